@@ -1,0 +1,9 @@
+# Google Benchmark programs. Speed is measured here, never asserted by a timed test; figures are
+# reported as ratios against a baseline measured in the same run (the machine is noisy).
+function(eyecatch_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_DEPS} eyecatch::flags benchmark::benchmark benchmark::benchmark_main)
+endfunction()
+
+eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)

@@ -1,0 +1,82 @@
+#include "core/camera_model.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/foveated_camera.h"
+#include "core/pinhole_camera.h"
+
+namespace eyecatch {
+
+double CameraDescription::Get(const std::string& name) const {
+  for (const auto& [key, value] : params) {
+    if (key == name) return value;
+  }
+  throw InputError("camera description", name, "missing parameter of a '" + model + "' camera");
+}
+
+std::string CameraDescription::ToString() const {
+  std::string s = model;
+  char buf[64];
+  for (const auto& [key, value] : params) {
+    std::snprintf(buf, sizeof buf, "%.17g", value);  // round-trips doubles exactly
+    s += " " + key + "=" + buf;
+  }
+  return s;
+}
+
+CameraDescription CameraDescription::Parse(const std::string& text) {
+  CameraDescription d;
+  std::istringstream in(text);
+  if (!(in >> d.model)) throw InputError("camera description", "", "is empty");
+  std::string item;
+  while (in >> item) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("camera description", item, "expected name=value");
+    }
+    const std::string value = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(x)) {
+      throw InputError("camera description", item.substr(0, eq), "not a finite number: '" + value + "'");
+    }
+    d.params.emplace_back(item.substr(0, eq), x);
+  }
+  return d;
+}
+
+void CameraModel::PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const {
+  for (std::size_t i = 0; i < uv.size(); ++i) dir_E[i] = PixelToRay(uv[i]);
+}
+
+namespace {
+int AsSize(const CameraDescription& d, const char* name) {
+  const double x = d.Get(name);
+  if (!(x >= 1 && x <= 16384 && x == std::floor(x))) {
+    throw InputError("camera description", name, "must be an integer in [1, 16384]");
+  }
+  return static_cast<int>(x);
+}
+double AsPositive(const CameraDescription& d, const char* name) {
+  const double x = d.Get(name);
+  if (!(x > 0)) throw InputError("camera description", name, "must be > 0");
+  return x;
+}
+}  // namespace
+
+std::unique_ptr<CameraModel> MakeCamera(const CameraDescription& d) {
+  if (d.model == "foveated") {
+    return std::make_unique<FoveatedCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "mar0_rad"),
+                                            AsPositive(d, "e2_rad"));
+  }
+  if (d.model == "pinhole") {
+    return std::make_unique<PinholeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
+                                           AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
+  }
+  throw InputError("camera description", "model", "unknown camera model '" + d.model + "' (foveated | pinhole)");
+}
+
+}  // namespace eyecatch

@@ -1,0 +1,69 @@
+#include "core/foveated_camera.h"
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/units.h"
+
+namespace eyecatch {
+
+FoveatedCamera::FoveatedCamera(int width, int height, double mar0_rad, double e2_rad)
+    : width_(width), height_(height), mar0_(mar0_rad), e2_(e2_rad),
+      cu_(0.5 * width - 0.5), cv_(0.5 * height - 0.5), k_(mar0_rad / e2_rad) {
+  EYECATCH_CHECK(width > 0 && height > 0 && mar0_rad > 0 && e2_rad > 0, "bad foveated camera");
+}
+
+FoveatedCamera FoveatedCamera::FromFieldOfView(int width, int height, double fov_rad, double e2_rad) {
+  // e(W/2) = fov/2  =>  k = log(1 + fov / (2 E2)) / (W/2).
+  const double k = std::log1p(0.5 * fov_rad / e2_rad) / (0.5 * width);
+  return FoveatedCamera(width, height, k * e2_rad, e2_rad);
+}
+
+int FoveatedCamera::SizeForFieldOfView(double fov_rad, double mar0_rad, double e2_rad) {
+  const double half = (e2_rad / mar0_rad) * std::log1p(0.5 * fov_rad / e2_rad);
+  return 2 * static_cast<int>(std::ceil(half - 1e-9));
+}
+
+double FoveatedCamera::EccentricityAtRadius(double r_px) const { return e2_ * std::expm1(k_ * r_px); }
+double FoveatedCamera::RadiusAtEccentricity(double e_rad) const { return std::log1p(e_rad / e2_) / k_; }
+
+Eigen::Vector3d FoveatedCamera::PixelToRay(const Eigen::Vector2d& uv) const {
+  const double du = uv.x() - cu_, dv = uv.y() - cv_;
+  const double r = std::hypot(du, dv);
+  if (r == 0.0) return Eigen::Vector3d::UnitX();
+  const double e = EccentricityAtRadius(r);
+  const double s = std::sin(e) / r;
+  return {std::cos(e), -s * du, -s * dv};
+}
+
+void FoveatedCamera::PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const {
+  for (std::size_t i = 0; i < uv.size(); ++i) dir_E[i] = FoveatedCamera::PixelToRay(uv[i]);
+}
+
+std::optional<Eigen::Vector2d> FoveatedCamera::RayToPixel(const Eigen::Vector3d& dir_E) const {
+  const double s = std::hypot(dir_E.y(), dir_E.z());
+  if (s == 0.0 && dir_E.x() <= 0.0) return std::nullopt;  // zero vector or straight behind
+  Eigen::Vector2d uv(cu_, cv_);
+  if (s > 0.0) {
+    const double e = std::atan2(s, dir_E.x());
+    const double r = RadiusAtEccentricity(e);
+    uv += Eigen::Vector2d(-dir_E.y() / s * r, -dir_E.z() / s * r);
+  }
+  if (uv.x() < -0.5 || uv.y() < -0.5 || uv.x() > width_ - 0.5 || uv.y() > height_ - 0.5) return std::nullopt;
+  return uv;
+}
+
+bool FoveatedCamera::IsValidPixel(const Eigen::Vector2d& uv) const {
+  return EccentricityAtRadius(std::hypot(uv.x() - cu_, uv.y() - cv_)) < kPi;
+}
+
+double FoveatedCamera::PixelAngularSize(const Eigen::Vector2d& uv) const {
+  return mar0_ * std::exp(k_ * std::hypot(uv.x() - cu_, uv.y() - cv_));
+}
+
+CameraDescription FoveatedCamera::Describe() const {
+  return {"foveated",
+          {{"width", width_}, {"height", height_}, {"mar0_rad", mar0_}, {"e2_rad", e2_}}};
+}
+
+}  // namespace eyecatch

@@ -1,0 +1,39 @@
+#pragma once
+// What every written eye image carries, so that anyone can turn its pixels back into rays: the camera
+// model and its parameters, the eye pose X_WE of the frame, its time and exposure, the seed and frame
+// index that keyed its random streams, and the Embree ISA that traced it. Stored as string attributes
+// named "eyecatch:<field>" (PNG text chunks, EXR header attributes).
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/camera_model.h"
+
+namespace eyecatch {
+
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+struct FrameMetadata {
+  CameraDescription camera;
+  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+  double t_s = 0.0;
+  double exposure_s = 0.0;
+  std::uint64_t seed = 0;
+  std::uint64_t frame = 0;
+  std::string embree_isa;
+
+  Attributes ToAttributes() const;
+  // Throws InputError(where, "eyecatch:camera", ...) when the camera or the pose is missing or bad.
+  static FrameMetadata FromAttributes(const Attributes& attributes, const std::string& where);
+};
+
+// "r00 r01 r02 t0 r10 ... t2": the top 3x4 of the pose, row-major, 17 significant digits.
+std::string PoseToString(const Eigen::Isometry3d& X);
+// Throws InputError(where, key, ...) unless the text holds 12 finite numbers forming a rotation.
+Eigen::Isometry3d PoseFromString(const std::string& text, const std::string& where, const std::string& key);
+
+}  // namespace eyecatch

@@ -1,0 +1,45 @@
+#include "core/pinhole_camera.h"
+
+#include <cmath>
+
+#include "core/check.h"
+
+namespace eyecatch {
+
+PinholeCamera::PinholeCamera(int width, int height, double fx, double fy, double cx, double cy)
+    : width_(width), height_(height), fx_(fx), fy_(fy), cx_(cx), cy_(cy) {
+  EYECATCH_CHECK(width > 0 && height > 0 && fx > 0 && fy > 0, "bad pinhole camera");
+}
+
+PinholeCamera PinholeCamera::FromFieldOfView(int width, int height, double fov_rad) {
+  const double f = 0.5 * width / std::tan(0.5 * fov_rad);
+  return PinholeCamera(width, height, f, f, 0.5 * width - 0.5, 0.5 * height - 0.5);
+}
+
+Eigen::Vector3d PinholeCamera::PixelToRay(const Eigen::Vector2d& uv) const {
+  const double x_C = (uv.x() - cx_) / fx_, y_C = (uv.y() - cy_) / fy_;
+  return Eigen::Vector3d(1.0, -x_C, -y_C).normalized();
+}
+
+std::optional<Eigen::Vector2d> PinholeCamera::RayToPixel(const Eigen::Vector3d& dir_E) const {
+  if (!(dir_E.x() > 0.0)) return std::nullopt;
+  const Eigen::Vector2d uv(cx_ + fx_ * (-dir_E.y() / dir_E.x()), cy_ + fy_ * (-dir_E.z() / dir_E.x()));
+  if (uv.x() < -0.5 || uv.y() < -0.5 || uv.x() > width_ - 0.5 || uv.y() > height_ - 0.5) return std::nullopt;
+  return uv;
+}
+
+double PinholeCamera::PixelAngularSize(const Eigen::Vector2d& uv) const {
+  // At normalised radius rho the tangential size 1 / (f sqrt(1 + rho^2)) exceeds the radial one
+  // 1 / (f (1 + rho^2)).
+  const double x = (uv.x() - cx_) / fx_, y = (uv.y() - cy_) / fy_;
+  return 1.0 / (std::sqrt(fx_ * fy_) * std::sqrt(1.0 + x * x + y * y));
+}
+
+double PinholeCamera::HalfFieldOfView() const { return std::atan2(0.5 * width_, fx_); }
+
+CameraDescription PinholeCamera::Describe() const {
+  return {"pinhole",
+          {{"width", width_}, {"height", height_}, {"fx", fx_}, {"fy", fy_}, {"cx", cx_}, {"cy", cy_}}};
+}
+
+}  // namespace eyecatch

@@ -1,0 +1,4 @@
+eyecatch_module(perception
+  SOURCES ball_detector.cc
+  PUBLIC_DEPS eyecatch::core
+  PRIVATE_DEPS ${OpenCV_LIBS})

@@ -1,0 +1,89 @@
+#include "render/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include "core/error.h"
+
+namespace eyecatch::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "dir/name.png" -> "dir/.name.partial.png": same directory (rename is atomic), same extension (the
+// writer picks the format from it).
+std::string TempPath(const std::string& path) {
+  const fs::path p(path);
+  return (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string())).string();
+}
+
+void Write(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* pixels,
+           const Attributes& attributes, bool exr) {
+  OIIO::ImageSpec spec(width, height, channels, type);
+  for (const auto& [key, value] : attributes) spec.attribute(key, value);
+  if (exr) {
+    spec.attribute("compression", "zip");
+    spec.attribute("DateTime", "1970:01:01 00:00:00");  // a fixed stamp keeps files byte-identical
+  }
+  const std::string tmp = TempPath(path);
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw InputError(path, "", "cannot create an image writer: " + OIIO::geterror());
+  bool ok = out->open(tmp, spec) && out->write_image(type, pixels);
+  ok = out->close() && ok;
+  if (!ok) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw InputError(path, "", "cannot write the image: " + why);
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "", "cannot move the image into place: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes) {
+  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT8, image.data(), attributes, false);
+}
+
+void WriteExr(const std::string& path, const ImageF& image, const Attributes& attributes) {
+  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::FLOAT, image.data(), attributes, true);
+}
+
+void WriteExr(const std::string& path, const Image<std::uint32_t>& image, const Attributes& attributes) {
+  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT32, image.data(), attributes, true);
+}
+
+ImageRgb8 ReadRgb8(const std::string& path, Attributes* attributes) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.width > 16384 || spec.height > 16384) {
+    throw InputError(path, "", "unsupported image size");
+  }
+  std::vector<std::uint8_t> raw(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data())) {
+    throw InputError(path, "", "cannot decode the image: " + in->geterror());
+  }
+  ImageRgb8 image(spec.width, spec.height, 3);
+  for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * spec.height; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) image.data()[3 * i + c] = raw[i * spec.nchannels + (spec.nchannels >= 3 ? c : 0)];
+  }
+  if (attributes) {
+    attributes->clear();
+    for (const auto& p : spec.extra_attribs) {
+      if (p.type() == OIIO::TypeDesc::STRING) attributes->emplace_back(p.name().string(), p.get_string());
+    }
+  }
+  in->close();
+  return image;
+}
+
+}  // namespace eyecatch::render

@@ -1,0 +1,142 @@
+#pragma once
+// The scene: everything one trial needs, as plain option structs with defaults. It is read from YAML
+// (scenes/scene_loader.h), where every key has the default written here, unknown keys are errors, and
+// numbers are range-checked; the schema in scene_schema.cc is the single list of keys, their ranges and
+// their documentation (`eyecatch keys` prints it).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace eyecatch::scenes {
+
+struct Interval {
+  double from_s = 0.0;
+  double to_s = 0.0;
+  bool Contains(double t) const { return t >= from_s && t < to_s; }
+};
+
+struct BallLaunch {
+  Eigen::Vector3d position{5.0, 0.2, 1.4};
+  // Either a velocity, or a target with a flight time (the ballistic solution is computed).
+  std::optional<Eigen::Vector3d> velocity;
+  std::optional<Eigen::Vector3d> target;
+  double flight_time_s = 1.2;
+};
+
+struct BallOptions {
+  double radius_m = 0.035;
+  Eigen::Vector3d color{1.0, 0.45, 0.05};  // linear RGB
+  double drag_coefficient = 0.0;           // Cd; 0 = vacuum
+  double mass_kg = 0.057;
+  BallLaunch launch;
+};
+
+struct CharacterOptions {
+  Eigen::Vector3d position{0.0, 0.0, 0.0};  // feet, on the ground
+  double yaw_deg = 0.0;                     // 0 = facing +x
+  std::string hand = "right";               // right | left: the catching hand
+  // Where the eye looks before the throw (the thrower's hand); defaults to the launch position.
+  std::optional<Eigen::Vector3d> initial_fixation;
+  Eigen::Vector3d shirt_color{0.18, 0.25, 0.45};
+  Eigen::Vector3d skin_color{0.45, 0.38, 0.34};
+};
+
+struct EyeOptions {
+  std::string camera = "foveated";  // foveated | pinhole
+  int width = 256, height = 256;    // eye.image_size
+  int samples_per_pixel = 4;
+  double fov_deg = 90.0;            // horizontal field of view
+  double e2_deg = 2.5;              // foveated: eccentricity at which the pixel size doubles
+  double mar0_arcmin = 0.0;         // foveated: central pixel size; 0 = derived from size and fov
+  double exposure_s = 0.0;          // shutter time ending at the frame instant; 0 = no motion blur
+};
+
+struct PerceptionOptions {
+  double acuity_arcmin = 1.0;       // MAR0 of the modelled observer
+  std::vector<Interval> occlusions; // the ball is not visible in these windows
+  int min_blob_px = 3;              // smaller blobs give no measurement
+  double angular_noise_px = 0.3;    // centre error of a well-resolved blob, in local pixels
+  double depth_weber = 0.01;        // floor of the relative depth error
+};
+
+struct EstimatorOptions {
+  std::string filter = "ukf";              // ukf (kf, ekf arrive with the estimator issue)
+  double accel_noise_psd = 0.05;           // m^2/s^3: continuous white acceleration
+  double initial_velocity_sigma_mps = 4.0; // velocity prior before the first measurements
+};
+
+struct MotorOptions {
+  bool saccades = true;
+  bool pursuit = true;
+  bool head = true;
+  double saccade_sigma_threshold_m = 0.1;   // the first saccade waits until est_sigma_m is below this
+  double visuomotor_cycle_s = 0.2;          // saccades, head and hand plans are issued on this cycle
+  double saccade_min_amplitude_deg = 1.0;   // smaller gaze errors are left to pursuit
+  double saccade_max_amplitude_deg = 60.0;  // targets further away are not chased
+  double saccade_ms_per_deg = 2.2;          // main sequence: duration = slope * A + intercept
+  double saccade_intercept_ms = 21.0;
+  double pursuit_gain = 0.9;                // fraction of the predicted target velocity
+  double pursuit_max_speed_deg_s = 80.0;
+  double oculomotor_range_deg = 45.0;       // eye-in-head limit
+  double head_dead_zone_deg = 20.0;         // Eq. (4)
+  double head_duration_s = 0.4;
+  double hand_duration_s = 0.4;             // reactive hand submovements
+  double ready_depression_deg = 30.0;       // the ready pose lies this far below the gaze (Eq. 6)
+  double ready_distance_m = 0.45;           // ... at this distance from the eye
+  double catch_distance_m = 0.6;            // radius of the preferred interception sphere (head centred)
+  double decision_sigma_m = 0.06;           // criterion on the interception point's uncertainty
+  double min_final_duration_s = 0.15;       // the final submovement lasts at least this long
+  double capture_radius_m = 0.07;           // ball centre within this of the palm centre: caught
+  double ik_damping = 0.02;
+};
+
+struct SimOptions {
+  double dt_before_pursuit_s = 0.01;  // the report's 10 ms steps during catch-up saccades
+  double dt_pursuit_s = 0.02;         // and 20 ms once pursuit runs
+  double after_catch_s = 0.2;         // the trial goes on this long after the catch
+};
+
+struct LightOptions {
+  Eigen::Vector3d sun_direction{-0.35, 0.45, 0.82};  // towards the sun (normalised on load)
+  double sun_intensity = 0.75;
+  double ambient = 0.2;
+};
+
+struct ThirdPersonOptions {
+  Eigen::Vector3d position{2.2, -3.4, 2.0};
+  Eigen::Vector3d look_at{1.6, 0.0, 1.3};
+  double fov_deg = 60.0;
+  int width = 480, height = 320;  // third_person.image_size
+  int samples_per_pixel = 1;
+};
+
+struct OutputOptions {
+  bool eye_frames = true;  // DIR/eye/*.png
+  bool video = true;       // DIR/view.mp4
+  bool plots = true;       // DIR/*.png plots (needs /usr/bin/python3 with matplotlib)
+};
+
+struct Scene {
+  std::string source = "<built-in>";  // the file it came from, for messages
+  std::vector<std::string> derived;   // keys whose values the loader derived (echoed as comments)
+  std::string name = "default";
+  std::uint64_t seed = 1;
+  double duration_s = 2.5;
+  BallOptions ball;
+  CharacterOptions character;
+  EyeOptions eye;
+  PerceptionOptions perception;
+  EstimatorOptions estimator;
+  MotorOptions motor;
+  SimOptions sim;
+  LightOptions light;
+  ThirdPersonOptions third_person;
+  OutputOptions output;
+};
+
+}  // namespace eyecatch::scenes

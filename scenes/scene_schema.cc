@@ -1,0 +1,441 @@
+#include "scenes/internal/scene_schema.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace eyecatch::scenes::internal {
+namespace {
+
+using Src = const Source&;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  // Shortest text that round-trips, for readable echoes.
+  for (int prec = 1; prec <= 17; ++prec) {
+    char b2[40];
+    std::snprintf(b2, sizeof b2, "%.*g", prec, x);
+    if (std::strtod(b2, nullptr) == x) return b2;
+  }
+  return buf;
+}
+
+std::string Describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  return "'" + node.Scalar() + "'";
+}
+
+double ParseNumber(const YAML::Node& node, Src src, const std::string& key) {
+  const std::string where = WhereOf(node, src);
+  if (!node.IsScalar()) throw InputError(where, key, "expected a number, got " + Describe(node));
+  const std::string& s = node.Scalar();
+  for (const char* special : {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"}) {
+    if (s == special) throw InputError(where, key, "must be finite, got " + Describe(node));
+  }
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0') {
+    throw InputError(where, key, "expected a number, got " + Describe(node));
+  }
+  if (!std::isfinite(x)) throw InputError(where, key, "must be finite, got " + Describe(node));
+  return x;
+}
+
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  std::string Text() const {
+    if (lo == -kInf && hi == kInf) return "any";
+    return std::string(lo_open ? "(" : "[") + (lo == -kInf ? "-inf" : Num(lo)) + ", " +
+           (hi == kInf ? "inf" : Num(hi)) + (hi_open ? ")" : "]");
+  }
+  void Check(double x, const std::string& where, const std::string& key) const {
+    const bool ok = (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+    if (!ok) throw InputError(where, key, "must be in " + Text() + ", got " + Num(x));
+  }
+};
+Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range Positive(double hi = kInf) { return {0.0, hi, true, false}; }
+Range NonNegative(double hi = kInf) { return {0.0, hi, false, false}; }
+
+template <typename Get>
+KeyEntry Number(std::string path, Range range, std::string doc, Get get) {
+  KeyEntry e{path, "number in " + range.Text(), std::move(doc), nullptr, nullptr};
+  e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    const double x = ParseNumber(n, src, path);
+    range.Check(x, w, path);
+    get(s) = x;
+  };
+  e.show = [get](const Scene& s) { return Num(get(const_cast<Scene&>(s))); };
+  return e;
+}
+
+template <typename Get>
+KeyEntry Integer(std::string path, long lo, long hi, std::string doc, Get get) {
+  KeyEntry e{path, "integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::move(doc), nullptr,
+             nullptr};
+  e.bind = [path, lo, hi, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    const double x = ParseNumber(n, src, path);
+    if (x != std::floor(x)) throw InputError(w, path, "expected an integer, got " + Describe(n));
+    if (x < lo || x > hi) {
+      throw InputError(w, path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + Num(x));
+    }
+    get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(x);
+  };
+  e.show = [get](const Scene& s) { return std::to_string(get(const_cast<Scene&>(s))); };
+  return e;
+}
+
+template <typename Get>
+KeyEntry Bool(std::string path, std::string doc, Get get) {
+  KeyEntry e{path, "true | false", std::move(doc), nullptr, nullptr};
+  e.bind = [path, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    bool b = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
+      throw InputError(w, path, "expected true or false, got " + Describe(n));
+    }
+    get(s) = b;
+  };
+  e.show = [get](const Scene& s) { return std::string(get(const_cast<Scene&>(s)) ? "true" : "false"); };
+  return e;
+}
+
+template <typename Get>
+KeyEntry Choice(std::string path, std::vector<std::string> choices, std::string doc, Get get) {
+  std::string type;
+  for (const auto& c : choices) type += (type.empty() ? "" : " | ") + c;
+  KeyEntry e{path, type, std::move(doc), nullptr, nullptr};
+  e.bind = [path, choices, type, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (!n.IsScalar()) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+    for (const auto& c : choices) {
+      if (n.Scalar() == c) {
+        get(s) = c;
+        return;
+      }
+    }
+    throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+  };
+  e.show = [get](const Scene& s) { return get(const_cast<Scene&>(s)); };
+  return e;
+}
+
+template <typename Get>
+KeyEntry Text(std::string path, std::string doc, Get get) {
+  KeyEntry e{path, "text", std::move(doc), nullptr, nullptr};
+  e.bind = [path, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (!n.IsScalar()) throw InputError(w, path, "expected text, got " + Describe(n));
+    get(s) = n.Scalar();
+  };
+  e.show = [get](const Scene& s) {
+    std::string out = "\"";
+    for (char c : get(const_cast<Scene&>(s))) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out + "\"";
+  };
+  return e;
+}
+
+Eigen::Vector3d ParseVec3(const YAML::Node& n, Src src, const std::string& path, const Range& range) {
+  const std::string w = WhereOf(n, src);
+  if (!n.IsSequence() || n.size() != 3) throw InputError(w, path, "expected a list of 3 numbers, got " + Describe(n));
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = ParseNumber(n[i], src, path);
+    range.Check(v[i], WhereOf(n[i], src), path);
+  }
+  return v;
+}
+
+std::string ShowVec3(const Eigen::Vector3d& v) {
+  return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
+}
+
+template <typename Get>
+KeyEntry Vec3(std::string path, Range range, std::string doc, Get get) {
+  KeyEntry e{path, "[x, y, z], each in " + range.Text(), std::move(doc), nullptr, nullptr};
+  e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src); get(s) = ParseVec3(n, src, path, range); };
+  e.show = [get](const Scene& s) { return ShowVec3(get(const_cast<Scene&>(s))); };
+  return e;
+}
+
+template <typename Get>
+KeyEntry OptionalVec3(std::string path, Range range, std::string doc, Get get) {
+  KeyEntry e{path, "[x, y, z] or null, each in " + range.Text(), std::move(doc), nullptr, nullptr};
+  e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (n.IsNull()) {
+      get(s).reset();
+    } else {
+      get(s) = ParseVec3(n, src, path, range);
+    }
+  };
+  e.show = [get](const Scene& s) {
+    const auto& v = get(const_cast<Scene&>(s));
+    return v ? ShowVec3(*v) : std::string("null");
+  };
+  return e;
+}
+
+template <typename Get>
+KeyEntry Size2(std::string path, int lo, int hi, std::string doc, Get get) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  KeyEntry e{path, "[width, height], integers in " + range, std::move(doc), nullptr, nullptr};
+  e.bind = [path, lo, hi, range, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (!n.IsSequence() || n.size() != 2) throw InputError(w, path, "expected [width, height], got " + Describe(n));
+    for (int i = 0; i < 2; ++i) {
+      const std::string wi = WhereOf(n[i], src);
+      const double x = ParseNumber(n[i], src, path);
+      if (x != std::floor(x) || x < lo || x > hi) {
+        throw InputError(wi, path, "expected an integer in " + range + ", got " + Describe(n[i]));
+      }
+      (i == 0 ? get(s).first : get(s).second) = static_cast<int>(x);
+    }
+  };
+  e.show = [get](const Scene& s) {
+    auto [a, b] = get(const_cast<Scene&>(s));
+    return "[" + std::to_string(a) + ", " + std::to_string(b) + "]";
+  };
+  return e;
+}
+
+// A pair of int references viewed as one value.
+struct IntPairRef {
+  int& first;
+  int& second;
+};
+
+template <typename Get>
+KeyEntry Intervals(std::string path, std::string doc, Get get) {
+  KeyEntry e{path, "list of [from_s, to_s] with 0 <= from_s < to_s", std::move(doc), nullptr, nullptr};
+  e.bind = [path, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (!n.IsSequence()) throw InputError(w, path, "expected a list of [from_s, to_s], got " + Describe(n));
+    std::vector<Interval> out;
+    for (const auto& item : n) {
+      const std::string wi = WhereOf(item, src);
+      if (!item.IsSequence() || item.size() != 2) {
+        throw InputError(wi, path, "expected [from_s, to_s], got " + Describe(item));
+      }
+      Interval iv{ParseNumber(item[0], src, path), ParseNumber(item[1], src, path)};
+      if (!(iv.from_s >= 0 && iv.from_s < iv.to_s)) {
+        throw InputError(wi, path, "expected 0 <= from_s < to_s, got [" + Num(iv.from_s) + ", " + Num(iv.to_s) + "]");
+      }
+      out.push_back(iv);
+    }
+    get(s) = std::move(out);
+  };
+  e.show = [get](const Scene& s) {
+    std::string t = "[";
+    for (const auto& iv : get(const_cast<Scene&>(s))) {
+      t += (t.size() > 1 ? ", [" : "[") + Num(iv.from_s) + ", " + Num(iv.to_s) + "]";
+    }
+    return t + "]";
+  };
+  return e;
+}
+
+std::vector<KeyEntry> BuildKeys() {
+  std::vector<KeyEntry> k;
+  // Top level.
+  k.push_back(Text("name", "scene name, for reports", [](Scene& s) -> std::string& { return s.name; }));
+  k.push_back(Integer("seed", 0, 9007199254740991L, "all randomness derives from it",
+                      [](Scene& s) -> std::uint64_t& { return s.seed; }));
+  k.push_back(Number("duration_s", Closed(0.1, 60.0), "simulated time limit",
+                     [](Scene& s) -> double& { return s.duration_s; }));
+  // Ball.
+  k.push_back(Number("ball.radius_m", Closed(0.005, 0.5), "ball radius; perception knows it (depth from size)",
+                     [](Scene& s) -> double& { return s.ball.radius_m; }));
+  k.push_back(Vec3("ball.color", Closed(0.0, 1.0), "linear RGB 0..1; perception knows it",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.ball.color; }));
+  k.push_back(Number("ball.drag_coefficient", Closed(0.0, 2.0), "quadratic drag coefficient Cd; 0 = no drag",
+                     [](Scene& s) -> double& { return s.ball.drag_coefficient; }));
+  k.push_back(Number("ball.mass_kg", Closed(0.001, 10.0), "ball mass (with drag)",
+                     [](Scene& s) -> double& { return s.ball.mass_kg; }));
+  k.push_back(Vec3("ball.launch.position", Closed(-100.0, 100.0), "release point, world frame (m)",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.ball.launch.position; }));
+  k.push_back(OptionalVec3("ball.launch.velocity", Closed(-50.0, 50.0),
+                           "release velocity (m/s); or give target and flight_time_s",
+                           [](Scene& s) -> std::optional<Eigen::Vector3d>& { return s.ball.launch.velocity; }));
+  k.push_back(OptionalVec3("ball.launch.target", Closed(-100.0, 100.0),
+                           "point the ball passes flight_time_s after release (m)",
+                           [](Scene& s) -> std::optional<Eigen::Vector3d>& { return s.ball.launch.target; }));
+  k.push_back(Number("ball.launch.flight_time_s", Closed(0.1, 10.0), "time from release to target (used with target)",
+                     [](Scene& s) -> double& { return s.ball.launch.flight_time_s; }));
+  // Character.
+  k.push_back(Vec3("character.position", Closed(-100.0, 100.0), "feet, on the ground (z is ignored: 0)",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.character.position; }));
+  k.push_back(Number("character.yaw_deg", Closed(-360.0, 360.0), "facing; 0 = +x",
+                     [](Scene& s) -> double& { return s.character.yaw_deg; }));
+  k.push_back(Choice("character.hand", {"right", "left"}, "the catching hand",
+                     [](Scene& s) -> std::string& { return s.character.hand; }));
+  k.push_back(OptionalVec3("character.initial_fixation", Closed(-100.0, 100.0),
+                           "where the eye looks before the throw; null = the launch position",
+                           [](Scene& s) -> std::optional<Eigen::Vector3d>& { return s.character.initial_fixation; }));
+  k.push_back(Vec3("character.shirt_color", Closed(0.0, 1.0), "linear RGB of torso and upper arms",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.character.shirt_color; }));
+  k.push_back(Vec3("character.skin_color", Closed(0.0, 1.0), "linear RGB of head, forearms and hands",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.character.skin_color; }));
+  // Eye.
+  k.push_back(Choice("eye.camera", {"foveated", "pinhole"}, "eye camera model",
+                     [](Scene& s) -> std::string& { return s.eye.camera; }));
+  {
+    KeyEntry e = Size2("eye.image_size", 8, 4096, "eye image size in pixels (with mar0_arcmin: derived)",
+                       [](Scene& s) { return IntPairRef{s.eye.width, s.eye.height}; });
+    k.push_back(std::move(e));
+  }
+  k.push_back(Integer("eye.samples_per_pixel", 1, 1024, "anti-aliasing samples per pixel",
+                      [](Scene& s) -> int& { return s.eye.samples_per_pixel; }));
+  k.push_back(Number("eye.fov_deg", {1.0, 170.0, false, false}, "horizontal field of view",
+                     [](Scene& s) -> double& { return s.eye.fov_deg; }));
+  k.push_back(Number("eye.e2_deg", Closed(0.1, 30.0), "foveated: eccentricity where pixel size doubles",
+                     [](Scene& s) -> double& { return s.eye.e2_deg; }));
+  k.push_back(Number("eye.mar0_arcmin", Closed(0.0, 60.0),
+                     "foveated: central pixel size; 0 = derived from image_size and fov_deg",
+                     [](Scene& s) -> double& { return s.eye.mar0_arcmin; }));
+  k.push_back(Number("eye.exposure_s", Closed(0.0, 0.1), "shutter time ending at the frame; 0 = no blur",
+                     [](Scene& s) -> double& { return s.eye.exposure_s; }));
+  // Perception.
+  k.push_back(Number("perception.acuity_arcmin", Closed(0.1, 60.0), "MAR0 of the modelled observer",
+                     [](Scene& s) -> double& { return s.perception.acuity_arcmin; }));
+  k.push_back(Intervals("perception.occlusions", "the ball is not visible in these windows",
+                        [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
+  k.push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
+                      [](Scene& s) -> int& { return s.perception.min_blob_px; }));
+  k.push_back(Number("perception.angular_noise_px", Positive(10.0), "centre error of a resolved blob (pixels)",
+                     [](Scene& s) -> double& { return s.perception.angular_noise_px; }));
+  k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "floor of the relative depth error",
+                     [](Scene& s) -> double& { return s.perception.depth_weber; }));
+  // Estimator.
+  k.push_back(Choice("estimator.filter", {"ukf"}, "the filter",
+                     [](Scene& s) -> std::string& { return s.estimator.filter; }));
+  k.push_back(Number("estimator.accel_noise_psd", NonNegative(100.0), "white acceleration density (m^2/s^3)",
+                     [](Scene& s) -> double& { return s.estimator.accel_noise_psd; }));
+  k.push_back(Number("estimator.initial_velocity_sigma_mps", Positive(100.0), "velocity prior",
+                     [](Scene& s) -> double& { return s.estimator.initial_velocity_sigma_mps; }));
+  // Motor.
+  auto& m = k;
+  m.push_back(Bool("motor.saccades", "false: no saccades", [](Scene& s) -> bool& { return s.motor.saccades; }));
+  m.push_back(Bool("motor.pursuit", "false: no smooth pursuit", [](Scene& s) -> bool& { return s.motor.pursuit; }));
+  m.push_back(Bool("motor.head", "false: head fixed on the torso", [](Scene& s) -> bool& { return s.motor.head; }));
+  m.push_back(Number("motor.saccade_sigma_threshold_m", Positive(10.0), "first saccade waits for est_sigma_m below",
+                     [](Scene& s) -> double& { return s.motor.saccade_sigma_threshold_m; }));
+  m.push_back(Number("motor.visuomotor_cycle_s", Closed(0.05, 1.0), "period of saccade and hand plans",
+                     [](Scene& s) -> double& { return s.motor.visuomotor_cycle_s; }));
+  m.push_back(Number("motor.saccade_min_amplitude_deg", Closed(0.0, 30.0), "smaller gaze errors: no saccade",
+                     [](Scene& s) -> double& { return s.motor.saccade_min_amplitude_deg; }));
+  m.push_back(Number("motor.saccade_max_amplitude_deg", Closed(1.0, 180.0), "larger gaze errors: no saccade",
+                     [](Scene& s) -> double& { return s.motor.saccade_max_amplitude_deg; }));
+  m.push_back(Number("motor.saccade_ms_per_deg", Closed(0.5, 10.0), "main sequence slope",
+                     [](Scene& s) -> double& { return s.motor.saccade_ms_per_deg; }));
+  m.push_back(Number("motor.saccade_intercept_ms", Closed(5.0, 100.0), "main sequence intercept",
+                     [](Scene& s) -> double& { return s.motor.saccade_intercept_ms; }));
+  m.push_back(Number("motor.pursuit_gain", Closed(0.0, 1.5), "pursuit velocity / predicted target velocity",
+                     [](Scene& s) -> double& { return s.motor.pursuit_gain; }));
+  m.push_back(Number("motor.pursuit_max_speed_deg_s", Closed(1.0, 1000.0), "pursuit speed limit",
+                     [](Scene& s) -> double& { return s.motor.pursuit_max_speed_deg_s; }));
+  m.push_back(Number("motor.oculomotor_range_deg", Closed(5.0, 90.0), "eye-in-head limit",
+                     [](Scene& s) -> double& { return s.motor.oculomotor_range_deg; }));
+  m.push_back(Number("motor.head_dead_zone_deg", Closed(0.0, 90.0), "Eq. (4): the head takes the gaze shift beyond",
+                     [](Scene& s) -> double& { return s.motor.head_dead_zone_deg; }));
+  m.push_back(Number("motor.head_duration_s", Closed(0.05, 2.0), "head submovement duration",
+                     [](Scene& s) -> double& { return s.motor.head_duration_s; }));
+  m.push_back(Number("motor.hand_duration_s", Closed(0.05, 2.0), "reactive hand submovement duration",
+                     [](Scene& s) -> double& { return s.motor.hand_duration_s; }));
+  m.push_back(Number("motor.ready_depression_deg", Closed(0.0, 80.0), "ready pose below the gaze (Eq. 6)",
+                     [](Scene& s) -> double& { return s.motor.ready_depression_deg; }));
+  m.push_back(Number("motor.ready_distance_m", Closed(0.1, 1.0), "ready pose distance from the eye",
+                     [](Scene& s) -> double& { return s.motor.ready_distance_m; }));
+  m.push_back(Number("motor.catch_distance_m", Closed(0.2, 1.2), "preferred interception distance from the head",
+                     [](Scene& s) -> double& { return s.motor.catch_distance_m; }));
+  m.push_back(Number("motor.decision_sigma_m", Positive(5.0), "criterion of the decision variable",
+                     [](Scene& s) -> double& { return s.motor.decision_sigma_m; }));
+  m.push_back(Number("motor.min_final_duration_s", Closed(0.02, 1.0), "shortest final hand submovement",
+                     [](Scene& s) -> double& { return s.motor.min_final_duration_s; }));
+  m.push_back(Number("motor.capture_radius_m", Closed(0.005, 0.5), "ball centre this close to the palm: caught",
+                     [](Scene& s) -> double& { return s.motor.capture_radius_m; }));
+  m.push_back(Number("motor.ik_damping", Closed(1e-6, 1.0), "damped least squares lambda",
+                     [](Scene& s) -> double& { return s.motor.ik_damping; }));
+  // Sim.
+  k.push_back(Number("sim.dt_before_pursuit_s", Closed(0.001, 0.1), "tick before pursuit begins",
+                     [](Scene& s) -> double& { return s.sim.dt_before_pursuit_s; }));
+  k.push_back(Number("sim.dt_pursuit_s", Closed(0.001, 0.1), "tick once pursuit runs",
+                     [](Scene& s) -> double& { return s.sim.dt_pursuit_s; }));
+  k.push_back(Number("sim.after_catch_s", Closed(0.0, 5.0), "simulated time after the catch",
+                     [](Scene& s) -> double& { return s.sim.after_catch_s; }));
+  // Light.
+  k.push_back(Vec3("light.sun_direction", Closed(-1.0, 1.0), "towards the sun (normalised)",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.light.sun_direction; }));
+  k.push_back(Number("light.sun_intensity", Closed(0.0, 100.0), "sun irradiance (linear units)",
+                     [](Scene& s) -> double& { return s.light.sun_intensity; }));
+  k.push_back(Number("light.ambient", Closed(0.0, 100.0), "ambient light (linear units)",
+                     [](Scene& s) -> double& { return s.light.ambient; }));
+  // Third-person view.
+  k.push_back(Vec3("third_person.position", Closed(-100.0, 100.0), "video camera position",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.third_person.position; }));
+  k.push_back(Vec3("third_person.look_at", Closed(-100.0, 100.0), "video camera target",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.third_person.look_at; }));
+  k.push_back(Number("third_person.fov_deg", Closed(5.0, 150.0), "video horizontal field of view",
+                     [](Scene& s) -> double& { return s.third_person.fov_deg; }));
+  k.push_back(Size2("third_person.image_size", 16, 4096, "video frame size",
+                    [](Scene& s) { return IntPairRef{s.third_person.width, s.third_person.height}; }));
+  k.push_back(Integer("third_person.samples_per_pixel", 1, 1024, "video anti-aliasing",
+                      [](Scene& s) -> int& { return s.third_person.samples_per_pixel; }));
+  // Output.
+  k.push_back(Bool("output.eye_frames", "write DIR/eye/*.png", [](Scene& s) -> bool& { return s.output.eye_frames; }));
+  k.push_back(Bool("output.video", "write DIR/view.mp4", [](Scene& s) -> bool& { return s.output.video; }));
+  k.push_back(Bool("output.plots", "write plots with matplotlib", [](Scene& s) -> bool& { return s.output.plots; }));
+  return k;
+}
+
+}  // namespace
+
+const std::vector<KeyEntry>& SceneKeys() {
+  static const std::vector<KeyEntry> keys = BuildKeys();
+  return keys;
+}
+
+const KeyEntry* FindKey(const std::string& path) {
+  for (const auto& e : SceneKeys()) {
+    if (e.path == path) return &e;
+  }
+  return nullptr;
+}
+
+bool IsSection(const std::string& path) {
+  static const std::set<std::string> sections = [] {
+    std::set<std::string> s;
+    for (const auto& e : SceneKeys()) {
+      for (std::size_t dot = e.path.find('.'); dot != std::string::npos; dot = e.path.find('.', dot + 1)) {
+        s.insert(e.path.substr(0, dot));
+      }
+    }
+    return s;
+  }();
+  return sections.count(path) > 0;
+}
+
+std::string WhereOf(const YAML::Node& node, const Source& source) {
+  if (source.is_override) return source.name;
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return source.name;
+  return source.name + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+}  // namespace eyecatch::scenes::internal

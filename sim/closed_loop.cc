@@ -1,0 +1,437 @@
+#include "sim/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "core/check.h"
+#include "core/foveated_camera.h"
+#include "core/pinhole_camera.h"
+#include "core/rotation.h"
+#include "core/units.h"
+#include "estimator/ball_tracker.h"
+#include "motor/body_ik.h"
+#include "motor/gaze_controller.h"
+#include "motor/hand_controller.h"
+#include "motor/head_controller.h"
+#include "perception/ball_detector.h"
+#include "scenes/ball_flight.h"
+#include "scenes/humanoid.h"
+
+namespace eyecatch::sim {
+
+using scenes::JointVector;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
+  if (eye.camera == "pinhole") {
+    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+  }
+  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
+}
+
+perception::DetectorOptions DetectorOptionsFrom(const scenes::Scene& s) {
+  perception::DetectorOptions o;
+  o.ball_color = s.ball.color;
+  o.ball_radius_m = s.ball.radius_m;
+  o.min_blob_px = s.perception.min_blob_px;
+  o.angular_noise_px = s.perception.angular_noise_px;
+  o.depth_weber = s.perception.depth_weber;
+  return o;
+}
+
+estimator::TrackerOptions TrackerOptionsFrom(const scenes::Scene& s) {
+  estimator::TrackerOptions o;
+  o.filter = s.estimator.filter;
+  o.model = scenes::BallFlight::Model(s.ball);
+  o.accel_noise_psd = s.estimator.accel_noise_psd;
+  o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
+  return o;
+}
+
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  const Eigen::Vector3d x = (to - from).normalized();
+  Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(x);
+  y = y.norm() < 1e-9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d(y.normalized());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() << x, y, x.cross(y);
+  X.translation() = from;
+  return X;
+}
+
+}  // namespace
+
+class ClosedLoop::Impl {
+ public:
+  explicit Impl(const scenes::Scene& scene);
+  bool Step();
+
+  // Posture, eye pose and scene state at any time within the last tick (q is interpolated).
+  struct BodyAt {
+    scenes::HumanoidPose pose;
+    Eigen::Isometry3d X_WE;
+  };
+  BodyAt BodyAtTime(double t) const;
+  Eigen::Vector3d BallAt(double t) const;
+  bool BallVisible(double t) const;
+  render::SceneState SceneStateAt(double t) const;
+  TrialResult Result() const;
+
+  const scenes::Scene scene_;
+  const scenes::Humanoid body_;
+  const scenes::BallFlight flight_;
+  const BallisticParams model_;
+  const std::unique_ptr<CameraModel> camera_;
+  render::Renderer renderer_;
+  const perception::BallDetector detector_;
+  estimator::BallTracker tracker_;
+  const motor::GazeController gaze_ctl_;
+  const motor::HeadController head_ctl_;
+  const motor::HandController hand_ctl_;
+  motor::IkOptions ik_;
+  const scenes::Side side_;
+
+  motor::GazeState gaze_;
+  motor::HeadState head_;
+  motor::HandState hand_;
+  JointVector q_, q_prev_;
+  double t_ = 0.0, t_prev_ = 0.0;
+  std::int64_t t_us_ = 0;
+
+  bool caught_ = false, done_ = false;
+  double catch_t_ = kNaN;
+  Eigen::Vector3d held_offset_ = Eigen::Vector3d::Zero();
+  std::string outcome_, reason_;
+  double closest_ = INFINITY;
+
+  render::Frame frame_;
+  Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
+  std::uint64_t frame_index_ = 0;
+  std::vector<TickRecord> timeline_;
+  StageTiming timing_;
+  int measurements_ = 0;
+};
+
+ClosedLoop::Impl::Impl(const scenes::Scene& scene)
+    : scene_(scene),
+      body_(scene.character),
+      flight_(scene.ball, scene.duration_s + 1.0),
+      model_(scenes::BallFlight::Model(scene.ball)),
+      camera_(MakeEyeCamera(scene.eye)),
+      renderer_(scene_, body_),
+      detector_(*camera_, DetectorOptionsFrom(scene)),
+      tracker_(TrackerOptionsFrom(scene)),
+      gaze_ctl_(motor::GazeOptions::FromScene(scene.motor)),
+      head_ctl_(motor::HeadOptions::FromScene(scene.motor)),
+      hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == "right")),
+      side_(scene.character.hand == "right" ? scenes::Side::kRight : scenes::Side::kLeft) {
+  ik_.damping = scene.motor.ik_damping;
+  q_ = body_.rest();
+  // Before the throw the character looks at the fixation point, head turned toward it.
+  const Eigen::Vector3d fixation = scene.character.initial_fixation.value_or(scene.ball.launch.position);
+  {
+    const scenes::HumanoidPose pose = body_.ForwardKinematics(q_);
+    const Eigen::Vector3d p_WE = pose.X_WL[scenes::kHead] * body_.X_HE0().translation();
+    const Eigen::Vector3d dir_T = pose.X_WL[scenes::kTorso].linear().transpose() * (fixation - p_WE);
+    const Eigen::Vector2d q_head = motor::HeadController::AnglesOf(dir_T);
+    q_[scenes::kNeckYaw] = q_head.x();
+    q_[scenes::kNeckPitch] = q_head.y();
+    head_ = head_ctl_.Initial(q_head);
+  }
+  const scenes::HumanoidPose pose = body_.ForwardKinematics(q_);
+  const Eigen::Vector3d p_WE = pose.X_WL[scenes::kHead] * body_.X_HE0().translation();
+  gaze_ = gaze_ctl_.Initial(AzElFromDirection(fixation - p_WE));
+  hand_ = hand_ctl_.Initial(body_.PalmPosition_W(pose, side_));
+  q_prev_ = q_;
+}
+
+ClosedLoop::Impl::BodyAt ClosedLoop::Impl::BodyAtTime(double t) const {
+  JointVector q = q_;
+  if (t < t_ && t_ > t_prev_) {
+    const double a = std::clamp((t - t_prev_) / (t_ - t_prev_), 0.0, 1.0);
+    q = (1 - a) * q_prev_ + a * q_;
+  }
+  BodyAt b;
+  b.pose = body_.ForwardKinematics(q);
+  // The eye: in its socket (head frame), turned so that gaze = head + eye-in-head points along the
+  // gaze controller's direction, within the oculomotor range.
+  const Eigen::Isometry3d X_WS = b.pose.X_WL[scenes::kHead] * body_.X_HE0();
+  const Eigen::Vector2d gaze = gaze_ctl_.Gaze(gaze_, t);
+  Eigen::Vector3d d_S = X_WS.linear().transpose() * DirectionFromAzEl(gaze.x(), gaze.y());
+  const double range = DegToRad(scene_.motor.oculomotor_range_deg);
+  const double ecc = AngleBetween(d_S, Eigen::Vector3d::UnitX());
+  if (ecc > range) {
+    const Eigen::Vector3d axis = Eigen::Vector3d::UnitX().cross(d_S).normalized();
+    d_S = Eigen::AngleAxisd(range, axis) * Eigen::Vector3d::UnitX();
+  }
+  const Eigen::Vector2d eye = AzElFromDirection(d_S);
+  b.X_WE = X_WS;
+  b.X_WE.linear() = X_WS.linear() * RotationFromAzEl(eye.x(), eye.y());
+  return b;
+}
+
+Eigen::Vector3d ClosedLoop::Impl::BallAt(double t) const {
+  if (caught_ && t >= catch_t_) {
+    return body_.PalmPosition_W(BodyAtTime(t).pose, side_) + held_offset_;
+  }
+  return flight_.PositionAt(t);
+}
+
+bool ClosedLoop::Impl::BallVisible(double t) const {
+  for (const auto& iv : scene_.perception.occlusions) {
+    if (iv.Contains(t)) return false;
+  }
+  return true;
+}
+
+render::SceneState ClosedLoop::Impl::SceneStateAt(double t) const {
+  render::SceneState s;
+  s.p_WBall = BallAt(t);
+  s.ball_visible = BallVisible(t);
+  s.X_WL = BodyAtTime(t).pose.X_WL;
+  return s;
+}
+
+bool ClosedLoop::Impl::Step() {
+  if (done_) return false;
+  const double t = t_;
+  TickRecord rec;
+  rec.t_s = t;
+
+  // 1-2. World and render.
+  auto t0 = Clock::now();
+  const BodyAt now = BodyAtTime(t);
+  const double t_open = t - scene_.eye.exposure_s;
+  render::Exposure exposure;
+  exposure.X_WC_close = now.X_WE;
+  exposure.close = SceneStateAt(t);
+  if (scene_.eye.exposure_s > 0) {
+    exposure.X_WC_open = BodyAtTime(t_open).X_WE;
+    exposure.open = SceneStateAt(t_open);
+  } else {
+    exposure.X_WC_open = exposure.X_WC_close;
+    exposure.open = exposure.close;
+  }
+  render::FrameRequest request;
+  request.view = render::View::kEye;
+  request.samples_per_pixel = scene_.eye.samples_per_pixel;
+  request.frame_index = frame_index_;
+  frame_ = renderer_.Render(*camera_, exposure, request);
+  frame_X_WE_ = now.X_WE;
+  auto t1 = Clock::now();
+  timing_.render_s += Seconds(t0, t1);
+
+  // 3. Detect, gated by the prediction.
+  std::optional<perception::Gate> gate;
+  if (tracker_.estimate()) gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_);
+  const perception::Detection det = detector_.Detect(frame_.rgb.view(), now.X_WE, t, gate);
+  auto t2 = Clock::now();
+  timing_.perception_s += Seconds(t1, t2);
+
+  // 4. Estimate.
+  tracker_.PredictTo(t);
+  if (det.measurement) {
+    const estimator::UpdateReport report = tracker_.Update(*det.measurement);
+    rec.meas = report.applied;
+    if (report.applied && !report.initialised) rec.nis = report.nis;
+    if (report.applied) ++measurements_;
+    if (!report.applied) rec.meas_reason = "update_failed";
+  } else {
+    rec.meas_reason = perception::ReasonName(det.reason);
+  }
+  auto t3 = Clock::now();
+  timing_.estimator_s += Seconds(t2, t3);
+
+  // 5. Plan.
+  const Eigen::Vector3d p_WEye = now.X_WE.translation();
+  const Eigen::Vector3d head_centre = body_.HeadCentre_W(now.pose);
+  motor::HandContext ctx;
+  ctx.t_s = t;
+  ctx.estimate = &tracker_.estimate();
+  ctx.X_WE = now.X_WE;
+  ctx.head_centre_W = head_centre;
+  ctx.shoulder_W = body_.ShoulderPosition_W(now.pose, side_);
+  ctx.model = model_;
+  // Once the ball is in the hand there is nothing left to track or plan; the loop only holds.
+  if (!caught_) {
+    if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), p_WEye, model_)) {
+      const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
+      head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
+      hand_ctl_.OnProgram(hand_, ctx);
+    }
+    hand_ctl_.Step(hand_, ctx);
+  }
+
+  // 6. Move.
+  const double dt = gaze_ctl_.PursuitBegun(gaze_, t) ? scene_.sim.dt_pursuit_s : scene_.sim.dt_before_pursuit_s;
+  const std::int64_t t_next_us = t_us_ + std::llround(dt * 1e6);
+  const double t_next = t_next_us * 1e-6;
+  JointVector q_next = q_;
+  const Eigen::Vector2d q_head = head_ctl_.Angles(head_, t_next);
+  q_next[scenes::kNeckYaw] = q_head.x();
+  q_next[scenes::kNeckPitch] = q_head.y();
+  const motor::IkResult ik = motor::SolvePalmIk(body_, q_next, side_, hand_ctl_.Target(hand_, t_next), ik_);
+  q_next = ik.q;
+  auto t4 = Clock::now();
+  timing_.motor_s += Seconds(t3, t4);
+
+  // 7. Contact over [t, t_next]: the palm moves linearly between the two postures.
+  const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
+  if (!caught_) {
+    const Eigen::Vector3d palm_next = body_.PalmPosition_W(body_.ForwardKinematics(q_next), side_);
+    constexpr int kSub = 20;
+    for (int k = 0; k <= kSub; ++k) {
+      const double a = static_cast<double>(k) / kSub, tk = t + a * dt;
+      const Eigen::Vector3d palm = (1 - a) * palm_now + a * palm_next;
+      const Eigen::Vector3d ball = flight_.PositionAt(tk);
+      const double d = (ball - palm).norm();
+      closest_ = std::min(closest_, d);
+      if (d < scene_.motor.capture_radius_m) {
+        caught_ = true;
+        catch_t_ = tk;
+        held_offset_ = ball - palm;
+        outcome_ = "caught";
+        break;
+      }
+    }
+  }
+
+  // 8. Log (truth is read here, for scoring only).
+  const auto& est = tracker_.estimate();
+  rec.phase = gaze_ctl_.InSaccade(gaze_, t) ? "saccade" : gaze_ctl_.PursuitBegun(gaze_, t) ? "pursuit" : "fixation";
+  rec.hand_phase = caught_ && t >= catch_t_ ? "holding" : motor::HandPhaseName(hand_.phase);
+  rec.ball_W = BallAt(t);
+  rec.ball_visible = BallVisible(t);
+  if (est) {
+    rec.has_estimate = true;
+    rec.est_W = est->p_W();
+    rec.est_sigma_m = est->PositionSigma();
+    rec.est_error_m = (est->p_W() - rec.ball_W).norm();
+    if (!caught_ || t < catch_t_) {
+      Vector6d e;
+      e << rec.ball_W - est->p_W(), flight_.VelocityAt(t) - est->v_W();
+      const Eigen::LDLT<Matrix6d> ldlt(est->P);
+      if (ldlt.info() == Eigen::Success) rec.nees = e.dot(ldlt.solve(e));
+    }
+  }
+  const Eigen::Vector3d to_ball_E = now.X_WE.inverse() * rec.ball_W;
+  rec.ball_ecc_deg = RadToDeg(AngleBetween(to_ball_E, Eigen::Vector3d::UnitX()));
+  const Eigen::Vector2d ball_dir = AzElFromDirection(rec.ball_W - p_WEye);
+  rec.ball_az_deg = RadToDeg(ball_dir.x());
+  rec.ball_el_deg = RadToDeg(ball_dir.y());
+  rec.blob_area_px = det.area_px;
+  if (det.area_px > 0) rec.blob_px = det.centre_px;
+  const Eigen::Vector2d gaze = AzElFromDirection(now.X_WE.linear().col(0));
+  rec.gaze_az_deg = RadToDeg(gaze.x());
+  rec.gaze_el_deg = RadToDeg(gaze.y());
+  rec.head_qz_deg = RadToDeg(q_[scenes::kNeckYaw]);
+  rec.head_qy_deg = RadToDeg(q_[scenes::kNeckPitch]);
+  rec.hand_W = palm_now;
+  rec.hand_target_W = hand_ctl_.Target(hand_, t);
+  if (!timeline_.empty() && t > timeline_.back().t_s) {
+    rec.hand_speed_mps = (palm_now - timeline_.back().hand_W).norm() / (t - timeline_.back().t_s);
+  }
+  rec.palm_ball_m = (rec.ball_W - palm_now).norm();
+  rec.decision_sigma_m = hand_.decision_variable_m;
+  timeline_.push_back(rec);
+  ++frame_index_;
+
+  // Advance and decide whether the trial is over.
+  q_prev_ = q_;
+  q_ = q_next;
+  t_prev_ = t;
+  t_ = t_next;
+  t_us_ = t_next_us;
+  if (caught_) {
+    if (t_ > catch_t_ + scene_.sim.after_catch_s) done_ = true;
+  } else if (flight_.PositionAt(t_).z() <= scene_.ball.radius_m) {
+    done_ = true;
+    outcome_ = "missed";
+    reason_ = "ball_hit_ground";
+  }
+  if (!done_ && t_ > scene_.duration_s + 1e-9) {
+    done_ = true;
+    if (!caught_) outcome_ = "missed", reason_ = "time_limit";
+  }
+  return !done_;
+}
+
+TrialResult ClosedLoop::Impl::Result() const {
+  TrialResult r;
+  r.scene_name = scene_.name;
+  r.seed = scene_.seed;
+  r.caught = caught_;
+  r.outcome = outcome_.empty() ? "running" : outcome_;
+  r.outcome_reason = reason_;
+  r.catch_time_s = catch_t_;
+  r.apex_time_s = flight_.ApexTime();
+  r.decision_time_s = hand_.decision_s;
+  r.closest_palm_ball_m = closest_;
+  for (const auto& s : gaze_.saccade_log) r.saccades.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
+  for (const auto& s : head_.log) r.head_submovements.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
+  for (const auto& s : hand_.log) r.hand_submovements.push_back({s.onset_s, s.end_s, kNaN, s.final});
+  double sq = 0, nees = 0;
+  int n = 0, n_nees = 0;
+  for (const auto& rec : timeline_) {
+    if (!rec.has_estimate || (caught_ && rec.t_s >= catch_t_)) continue;
+    sq += rec.est_error_m * rec.est_error_m;
+    ++n;
+    if (std::isfinite(rec.nees)) nees += rec.nees, ++n_nees;
+  }
+  r.position_rmse_m = n > 0 ? std::sqrt(sq / n) : kNaN;
+  r.nees_mean = n_nees > 0 ? nees / n_nees : kNaN;
+  r.measurements = measurements_;
+  r.frames = static_cast<int>(timeline_.size());
+  r.sim_time_s = t_;
+  r.timing = timing_;
+  r.camera = camera_->Describe().ToString();
+  r.embree_isa = renderer_.isa();
+  r.timeline = timeline_;
+  return r;
+}
+
+ClosedLoop::ClosedLoop(const scenes::Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+ClosedLoop::~ClosedLoop() = default;
+bool ClosedLoop::Step() { return impl_->Step(); }
+bool ClosedLoop::done() const { return impl_->done_; }
+double ClosedLoop::t_s() const { return impl_->t_; }
+const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
+const StageTiming& ClosedLoop::timing() const { return impl_->timing_; }
+TrialResult ClosedLoop::Result() const { return impl_->Result(); }
+
+FrameMetadata ClosedLoop::eye_metadata() const {
+  FrameMetadata m;
+  m.camera = impl_->camera_->Describe();
+  m.X_WE = impl_->frame_X_WE_;
+  m.t_s = impl_->t_prev_;
+  m.exposure_s = impl_->scene_.eye.exposure_s;
+  m.seed = impl_->scene_.seed;
+  m.frame = impl_->frame_index_ - 1;
+  m.embree_isa = impl_->renderer_.isa();
+  return m;
+}
+
+render::Frame ClosedLoop::RenderThirdPerson() {
+  const auto& tp = impl_->scene_.third_person;
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(tp.width, tp.height, DegToRad(tp.fov_deg));
+  render::Exposure e;
+  e.X_WC_open = e.X_WC_close = LookAt(tp.position, tp.look_at);
+  // The state of the last tick (t_prev_), which is what eye_frame() shows.
+  const double t = impl_->t_prev_;
+  const double saved_t = impl_->t_;
+  e.open = e.close = impl_->SceneStateAt(std::min(t, saved_t));
+  e.close.ball_visible = e.open.ball_visible = true;
+  render::FrameRequest r;
+  r.view = render::View::kThirdPerson;
+  r.samples_per_pixel = tp.samples_per_pixel;
+  r.frame_index = (1ull << 40) + impl_->frame_index_;
+  return impl_->renderer_.Render(camera, e, r);
+}
+
+}  // namespace eyecatch::sim

@@ -1,0 +1,56 @@
+#pragma once
+// The closed loop: one trial, tick by tick. This is the one place where the stages meet.
+//
+// Step() at time t:
+//   1. world:    the true ball at t (in flight, or held in the palm after the catch);
+//   2. render:   the eye frame from the eye pose X_WE(t) over the exposure (ball hidden inside
+//                perception.occlusions);
+//   3. detect:   perception on that image with the camera model, X_WE(t) and the gate predicted
+//                from the estimate -> a measurement, or a reason for none (the loop goes on);
+//   4. estimate: predict to t; update when there is a measurement (predict only otherwise);
+//   5. plan:     gaze (pursuit, and motor programs on the visuomotor cycle once the estimate is
+//                certain enough), head and hand respond to each program; the hand's decision
+//                variable is evaluated every tick (nothing to plan before the first estimate);
+//   6. move:     the next step is 10 ms before pursuit begins and 20 ms after; the palm target at
+//                t + dt is solved by IK from the current posture, the head follows its submovements;
+//   7. contact:  the ball and the palm over [t, t + dt]: caught when the ball centre comes within
+//                the capture radius of the palm centre;
+//   8. log:      the tick's record (truth is read here for scoring only).
+// The trial ends after_catch_s after a catch, when the ball reaches the ground, or at duration_s.
+
+#include <memory>
+#include <optional>
+
+#include "core/frame_metadata.h"
+#include "render/eye_renderer.h"
+#include "scenes/scene.h"
+#include "sim/trial_result.h"
+
+namespace eyecatch::sim {
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const scenes::Scene& scene);
+  ~ClosedLoop();
+
+  // Runs one tick; false once the trial is over.
+  bool Step();
+  bool done() const;
+  double t_s() const;
+
+  // The last tick's eye frame and its metadata.
+  const render::Frame& eye_frame() const;
+  FrameMetadata eye_metadata() const;
+  // A third-person frame of the current state.
+  render::Frame RenderThirdPerson();
+
+  // The summary so far (complete once done()).
+  TrialResult Result() const;
+  const StageTiming& timing() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace eyecatch::sim

@@ -1,0 +1,77 @@
+#pragma once
+// What one closed-loop trial produced: the per-tick timeline and the summary that trial.json holds.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace eyecatch::sim {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One row of timeline.csv: the tick at time t_s, after its estimate and plans.
+struct TickRecord {
+  double t_s = 0.0;
+  std::string phase;        // gaze: fixation | saccade | pursuit
+  std::string hand_phase;   // rest | reactive | proactive | holding
+  Eigen::Vector3d ball_W = Eigen::Vector3d::Zero();      // truth
+  bool has_estimate = false;
+  Eigen::Vector3d est_W = Eigen::Vector3d::Constant(kNaN);
+  double est_sigma_m = kNaN;
+  double est_error_m = kNaN;  // |estimate - truth|, for scoring only
+  double nees = kNaN;
+  bool meas = false;
+  std::string meas_reason;   // why not, else empty
+  double nis = kNaN;
+  double ball_ecc_deg = kNaN;   // true eccentricity of the ball in the eye image
+  double ball_az_deg = kNaN, ball_el_deg = kNaN;  // true direction of the ball from the eye, world
+  bool ball_visible = true;     // false inside perception.occlusions
+  double blob_area_px = 0.0;
+  Eigen::Vector2d blob_px = Eigen::Vector2d::Constant(kNaN);
+  double gaze_az_deg = 0.0, gaze_el_deg = 0.0;
+  double head_qz_deg = 0.0, head_qy_deg = 0.0;
+  Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();          // palm centre, actual
+  Eigen::Vector3d hand_target_W = Eigen::Vector3d::Zero();   // submovement target
+  double hand_speed_mps = 0.0;
+  double palm_ball_m = 0.0;
+  double decision_sigma_m = kNaN;
+};
+
+struct Interval {
+  double onset_s = 0.0;
+  double end_s = 0.0;
+  double amplitude_deg = kNaN;  // saccades and head movements
+  bool final = false;           // hand: part of the proactive catch
+};
+
+struct StageTiming {
+  double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0, output_s = 0;
+};
+
+struct TrialResult {
+  std::string scene_name;
+  std::uint64_t seed = 0;
+  bool caught = false;
+  std::string outcome;         // caught | missed
+  std::string outcome_reason;  // e.g. ball_hit_ground, time_limit
+  double catch_time_s = kNaN;
+  double apex_time_s = kNaN;
+  double decision_time_s = kNaN;
+  double closest_palm_ball_m = kNaN;
+  std::vector<Interval> saccades, head_submovements, hand_submovements;
+  double position_rmse_m = kNaN;
+  double nees_mean = kNaN;
+  int measurements = 0;
+  int frames = 0;
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+  StageTiming timing;
+  std::string camera;       // the eye camera's description (derived values included)
+  std::string embree_isa;
+  std::vector<TickRecord> timeline;
+};
+
+}  // namespace eyecatch::sim

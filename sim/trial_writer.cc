@@ -1,0 +1,102 @@
+#include "sim/trial_writer.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace eyecatch::sim {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Num(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
+
+ordered_json Intervals(const std::vector<Interval>& v, bool amplitude, bool final) {
+  ordered_json a = ordered_json::array();
+  for (const auto& i : v) {
+    ordered_json o = {{"onset_s", Num(i.onset_s)}, {"end_s", Num(i.end_s)}};
+    if (amplitude) o["amplitude_deg"] = Num(i.amplitude_deg);
+    if (final) o["final"] = i.final;
+    a.push_back(o);
+  }
+  return a;
+}
+
+}  // namespace
+
+std::string TrialJson(const TrialResult& r) {
+  ordered_json j;
+  j["scene"] = r.scene_name;
+  j["seed"] = r.seed;
+  j["caught"] = r.caught;
+  j["outcome"] = r.outcome;
+  j["outcome_reason"] = r.outcome_reason;
+  j["catch_time_s"] = Num(r.catch_time_s);
+  j["apex_time_s"] = Num(r.apex_time_s);
+  j["decision_time_s"] = Num(r.decision_time_s);
+  j["closest_palm_ball_m"] = Num(r.closest_palm_ball_m);
+  j["saccades"] = Intervals(r.saccades, true, false);
+  j["head_submovements"] = Intervals(r.head_submovements, true, false);
+  j["hand_submovements"] = Intervals(r.hand_submovements, false, true);
+  j["estimator"] = {{"position_rmse_m", Num(r.position_rmse_m)}, {"nees_mean", Num(r.nees_mean)},
+                    {"measurements", r.measurements}};
+  j["frames"] = r.frames;
+  j["sim_time_s"] = Num(r.sim_time_s);
+  j["wall_s"] = Num(r.wall_s);
+  j["timing"] = {{"render_s", Num(r.timing.render_s)},       {"perception_s", Num(r.timing.perception_s)},
+                 {"estimator_s", Num(r.timing.estimator_s)}, {"motor_s", Num(r.timing.motor_s)},
+                 {"output_s", Num(r.timing.output_s)}};
+  j["camera"] = r.camera;
+  j["embree_isa"] = r.embree_isa;
+  return j.dump(2) + "\n";
+}
+
+std::string TimelineCsv(const TrialResult& r) {
+  std::string out =
+      "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,nees,meas,meas_reason,nis,"
+      "ball_visible,ball_ecc_deg,ball_az_deg,ball_el_deg,blob_area_px,blob_u,blob_v,gaze_az_deg,gaze_el_deg,head_qz_deg,head_qy_deg,"
+      "hand_x,hand_y,hand_z,hand_target_x,hand_target_y,hand_target_z,hand_speed,palm_ball_m,decision_sigma_m\n";
+  char buf[64];
+  auto num = [&](double x) {
+    if (!std::isfinite(x)) {
+      out += ",";
+      return;
+    }
+    std::snprintf(buf, sizeof buf, ",%.9g", x);
+    out += buf;
+  };
+  for (const auto& t : r.timeline) {
+    std::snprintf(buf, sizeof buf, "%.6f", t.t_s);
+    out += buf;
+    out += "," + t.phase + "," + t.hand_phase;
+    for (int k = 0; k < 3; ++k) num(t.ball_W[k]);
+    for (int k = 0; k < 3; ++k) num(t.est_W[k]);
+    num(t.est_sigma_m);
+    num(t.est_error_m);
+    num(t.nees);
+    out += t.meas ? ",1," : ",0,";
+    out += t.meas_reason;
+    num(t.nis);
+    out += t.ball_visible ? ",1" : ",0";
+    num(t.ball_ecc_deg);
+    num(t.ball_az_deg);
+    num(t.ball_el_deg);
+    num(t.blob_area_px);
+    num(t.blob_px.x());
+    num(t.blob_px.y());
+    num(t.gaze_az_deg);
+    num(t.gaze_el_deg);
+    num(t.head_qz_deg);
+    num(t.head_qy_deg);
+    for (int k = 0; k < 3; ++k) num(t.hand_W[k]);
+    for (int k = 0; k < 3; ++k) num(t.hand_target_W[k]);
+    num(t.hand_speed_mps);
+    num(t.palm_ball_m);
+    num(t.decision_sigma_m);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace eyecatch::sim

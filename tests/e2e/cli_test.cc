@@ -1,0 +1,125 @@
+// The eyecatch program as a user runs it: exit codes, messages, and the files a trial writes.
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int code;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("eyecatch_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunResult Eyecatch(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(EYECATCH_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+  fs::path Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, CatchWritesTheTrialOutputs) {
+  const fs::path out = dir_ / "trial";
+  const RunResult r = Eyecatch("catch --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("caught at"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saccades"), std::string::npos);
+  const std::string json = Slurp(out / "trial.json");
+  for (const char* key : {"\"caught\": true", "\"outcome\"", "\"catch_time_s\"", "\"apex_time_s\"", "\"decision_time_s\"",
+                          "\"saccades\"", "\"onset_s\"", "\"amplitude_deg\"", "\"hand_submovements\"", "\"position_rmse_m\"",
+                          "\"nees_mean\"", "\"frames\"", "\"sim_time_s\"", "\"wall_s\"", "\"render_s\"", "\"perception_s\"",
+                          "\"estimator_s\"", "\"motor_s\"", "\"output_s\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  const std::string csv = Slurp(out / "timeline.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"t_s", "ball_x", "ball_y", "ball_z", "est_x", "est_y", "est_z", "est_sigma_m", "meas",
+                          "meas_reason", "ball_ecc_deg", "blob_area_px", "gaze_az_deg", "gaze_el_deg", "hand_x",
+                          "hand_y", "hand_z", "phase"}) {
+    EXPECT_NE(("," + header + ",").find(std::string(",") + col + ","), std::string::npos) << col;
+  }
+  const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  const auto frames = std::distance(fs::directory_iterator(out / "eye"), fs::directory_iterator{});
+  EXPECT_EQ(frames, rows);
+  EXPECT_GT(fs::file_size(out / "view.mp4"), 10000u);
+  EXPECT_TRUE(fs::exists(out / "scene.yaml"));
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(Cli, BadSceneExitsWithTwoNamingFileLineAndKey) {
+  struct Case {
+    std::string yaml, expect_where, expect_key;
+  };
+  const std::vector<Case> cases = {
+      {"ball:\n  radius_m: 0.03\n  colour: [1, 0, 0]\n", ":3:3", "ball.colour"},
+      {"ball:\n  radius_m: large\n", ":2:13", "ball.radius_m"},
+      {"ball:\n  radius_m: -0.035\n", ":2:13", "ball.radius_m"},
+      {"eye:\n  image_size: [256, 256, 3]\n", ":2:15", "eye.image_size"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path scene = Write("bad" + std::to_string(i) + ".yaml", cases[i].yaml);
+    const fs::path out = dir_ / ("out" + std::to_string(i));
+    const RunResult r = Eyecatch("catch " + scene.string() + " --quiet --out " + out.string());
+    EXPECT_EQ(r.code, 2) << cases[i].yaml;
+    EXPECT_NE(r.err.find(scene.string() + cases[i].expect_where), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'" + cases[i].expect_key + "'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for a bad scene";
+  }
+}
+
+TEST_F(Cli, BadArgumentsExitWithTwo) {
+  RunResult r = Eyecatch("catch --set ball.radius_m --quiet --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  r = Eyecatch("catch --set ball.radius_m=abc --quiet --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("ball.radius_m"), std::string::npos) << r.err;
+  r = Eyecatch("catch " + (dir_ / "missing.yaml").string() + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.yaml"), std::string::npos) << r.err;
+  r = Eyecatch("juggle");
+  EXPECT_EQ(r.code, 2);
+  r = Eyecatch("catch --threads -3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+  EXPECT_EQ(Eyecatch("--help").code, 0);
+  EXPECT_EQ(Eyecatch("catch --help").code, 0);
+}
+
+}  // namespace

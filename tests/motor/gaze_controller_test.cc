@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "core/rotation.h"
+#include "core/units.h"
+#include "motor/gaze_controller.h"
+
+namespace eyecatch::motor {
+namespace {
+
+BallEstimate Certain(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double t) {
+  BallEstimate e;
+  e.t_s = t;
+  e.x << p, v;
+  e.P = Matrix6d::Identity() * 1e-6;
+  return e;
+}
+
+TEST(GazeController, NoSaccadeUntilTheEstimateIsCertain) {
+  const GazeController c{GazeOptions{}};
+  GazeState s = c.Initial({0, 0});
+  BallEstimate e = Certain({3, 1, 0}, {0, 0, 0}, 0.0);
+  e.P = Matrix6d::Identity();  // sigma = sqrt(3) m
+  EXPECT_FALSE(c.Step(s, 0.0, e, Eigen::Vector3d::Zero(), BallisticParams{}));
+  EXPECT_FALSE(c.Step(s, 0.0, std::nullopt, Eigen::Vector3d::Zero(), BallisticParams{}));
+}
+
+TEST(GazeController, SaccadeFollowsTheMainSequenceAndLandsOnTheTarget) {
+  GazeOptions o;
+  o.pursuit = false;
+  const GazeController c{o};
+  GazeState s = c.Initial({0, 0});
+  BallisticParams still;
+  still.g_W.setZero();
+  const Eigen::Vector3d target = 3.0 * DirectionFromAzEl(DegToRad(10), 0);
+  const auto program = c.Step(s, 0.1, Certain(target, {0, 0, 0}, 0.1), Eigen::Vector3d::Zero(), still);
+  ASSERT_TRUE(program && program->saccade);
+  EXPECT_NEAR(RadToDeg(program->saccade->amplitude_rad), 10.0, 1e-9);
+  EXPECT_NEAR(program->saccade->end_s - program->saccade->onset_s, 0.0022 * 10 + 0.021, 1e-9);
+  EXPECT_NEAR(RadToDeg(c.Gaze(s, 1.0).x()), 10.0, 1e-9);
+  // The next program waits for the visuomotor cycle.
+  EXPECT_FALSE(c.Step(s, 0.2, Certain(3.0 * DirectionFromAzEl(0.5, 0), {0, 0, 0}, 0.2), Eigen::Vector3d::Zero(), still));
+}
+
+TEST(GazeController, PursuitIsVelocityLimitedWithGainBelowOne) {
+  GazeOptions o;
+  o.saccades = false;
+  const GazeController c{o};
+  GazeState s = c.Initial({0, 0});
+  BallisticParams still;
+  still.g_W.setZero();
+  // A target crossing at 4 m/s at 1 m: over 140 deg/s, faster than pursuit can go.
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.02 * k;
+    c.Step(s, t, Certain({1, 4 * t, 0}, {0, 4, 0}, t), Eigen::Vector3d::Zero(), still);
+  }
+  EXPECT_NEAR(RadToDeg(s.pursuit_velocity.norm()), o.pursuit_max_speed_rad_s * kRadToDeg, 1e-6);
+  // A slow target: the gaze velocity is the gain times the target's.
+  GazeState slow = c.Initial({0, 0});
+  for (int k = 0; k <= 5; ++k) {
+    const double t = 0.02 * k;
+    c.Step(slow, t, Certain({2, 0.2 * t, 0}, {0, 0.2, 0}, t), Eigen::Vector3d::Zero(), still);
+  }
+  EXPECT_NEAR(slow.pursuit_velocity.x(), o.pursuit_gain * 0.1, 1e-3);
+}
+
+}  // namespace
+}  // namespace eyecatch::motor

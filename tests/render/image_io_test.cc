@@ -1,0 +1,62 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "render/image_io.h"
+
+namespace eyecatch::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("eyecatch_image_io_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(ImageIo, PngRoundTripsPixelsAndMetadata) {
+  ImageRgb8 img(17, 9, 3);
+  for (std::size_t i = 0; i < img.size(); ++i) img.data()[i] = static_cast<std::uint8_t>(i * 7);
+  const std::string path = (dir_ / "a.png").string();
+  WritePng(path, img, {{"eyecatch:camera", "pinhole width=17"}, {"eyecatch:t_s", "0.5"}});
+  Attributes attrs;
+  const ImageRgb8 back = ReadRgb8(path, &attrs);
+  EXPECT_TRUE(back == img);
+  bool found = false;
+  for (const auto& [k, v] : attrs) found |= (k == "eyecatch:camera" && v == "pinhole width=17");
+  EXPECT_TRUE(found);
+  // No temporary left behind.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);
+}
+
+TEST_F(ImageIo, ExrIsByteIdenticalAcrossWrites) {
+  ImageF depth(8, 8, 1, 2.5f);
+  WriteExr((dir_ / "d1.exr").string(), depth, {{"eyecatch:seed", "1"}});
+  WriteExr((dir_ / "d2.exr").string(), depth, {{"eyecatch:seed", "1"}});
+  EXPECT_EQ(Bytes((dir_ / "d1.exr").string()), Bytes((dir_ / "d2.exr").string()));
+}
+
+TEST_F(ImageIo, UnwritableDirectoryIsAnInputErrorAndLeavesNothing) {
+  ImageRgb8 img(4, 4, 3);
+  EXPECT_THROW(WritePng((dir_ / "missing" / "a.png").string(), img, {}), InputError);
+  EXPECT_THROW(ReadRgb8((dir_ / "nothing.png").string(), nullptr), InputError);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 0);
+}
+
+}  // namespace
+}  // namespace eyecatch::render

@@ -1,0 +1,45 @@
+#pragma once
+// A renderer over the default world with the character standing at rest, for render and perception
+// tests: place the ball and the eye, render, look at the pixels.
+
+#include "core/rotation.h"
+#include "render/eye_renderer.h"
+#include "scenes/humanoid.h"
+#include "scenes/scene_loader.h"
+
+namespace eyecatch::testing {
+
+struct RenderFixture {
+  scenes::Scene scene = scenes::DefaultScene();
+  scenes::Humanoid body{scene.character};
+  render::Renderer renderer{scene, body};
+  scenes::HumanoidPose pose = body.ForwardKinematics(body.rest());
+
+  Eigen::Vector3d EyePosition() const { return pose.X_WL[scenes::kHead] * body.X_HE0().translation(); }
+
+  // The eye at its place in the head, looking at `target`.
+  Eigen::Isometry3d EyeLookingAt(const Eigen::Vector3d& target) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = EyePosition();
+    const Eigen::Vector2d d = AzElFromDirection(target - EyePosition());
+    X.linear() = RotationFromAzEl(d.x(), d.y());
+    return X;
+  }
+
+  render::Frame Render(const CameraModel& camera, const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball,
+                       render::View view = render::View::kEye, bool ball_visible = true, int spp = 4) {
+    render::Exposure e;
+    e.X_WC_open = e.X_WC_close = X_WE;
+    e.open.p_WBall = p_ball;
+    e.open.ball_visible = ball_visible;
+    e.open.X_WL = pose.X_WL;
+    e.close = e.open;
+    render::FrameRequest r;
+    r.view = view;
+    r.samples_per_pixel = spp;
+    r.aovs = true;
+    return renderer.Render(camera, e, r);
+  }
+};
+
+}  // namespace eyecatch::testing

@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "scenes/scene_loader.h"
+
+namespace eyecatch::scenes {
+namespace {
+
+// The InputError of loading `yaml` (with overrides), or a failure when it loads.
+InputError LoadError(const std::string& yaml, std::vector<Override> overrides = {}) {
+  try {
+    LoadSceneText(yaml, "bad.yaml", overrides);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "loaded without error: " << yaml;
+  return InputError("", "", "");
+}
+
+TEST(SceneLoader, DefaultSceneHasTheDesignKeys) {
+  const Scene s = DefaultScene();
+  EXPECT_EQ(s.name, "underhand-toss");
+  EXPECT_EQ(s.ball.radius_m, 0.035);
+  EXPECT_EQ(s.eye.camera, "foveated");
+  EXPECT_EQ(s.eye.width, 256);
+  ASSERT_TRUE(s.ball.launch.velocity.has_value());
+  EXPECT_FALSE(s.ball.launch.target.has_value());  // resolved into the velocity
+  EXPECT_GT(s.eye.mar0_arcmin, 0.0);                // derived from size and field of view
+  EXPECT_TRUE(s.motor.saccades && s.motor.pursuit && s.motor.head);
+}
+
+TEST(SceneLoader, EveryKeyHasADefault) {
+  const Scene s = LoadSceneText("name: minimal\n", "min.yaml");
+  EXPECT_EQ(s.name, "minimal");
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_TRUE(s.ball.launch.velocity.has_value());
+}
+
+TEST(SceneLoader, UnknownKeyNamesFileLineColumnAndKey) {
+  const InputError e = LoadError("ball:\n  radius_m: 0.03\n  radus: 4\n");
+  EXPECT_EQ(e.where(), "bad.yaml:3:3");
+  EXPECT_EQ(e.key(), "ball.radus");
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
+}
+
+TEST(SceneLoader, WrongTypeAndRange) {
+  InputError e = LoadError("ball:\n  radius_m: big\n");
+  EXPECT_EQ(e.where(), "bad.yaml:2:13");
+  EXPECT_EQ(e.key(), "ball.radius_m");
+  e = LoadError("ball:\n  radius_m: -0.1\n");
+  EXPECT_EQ(e.key(), "ball.radius_m");
+  EXPECT_NE(std::string(e.what()).find("must be in"), std::string::npos);
+  e = LoadError("eye:\n  image_size: [256]\n");
+  EXPECT_EQ(e.key(), "eye.image_size");
+  e = LoadError("ball:\n  radius_m: .nan\n");
+  EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos);
+  e = LoadError("motor:\n  saccades: maybe\n");
+  EXPECT_EQ(e.key(), "motor.saccades");
+  e = LoadError("eye:\n  camera: fisheye\n");
+  EXPECT_EQ(e.key(), "eye.camera");
+  e = LoadError("ball: 3\n");
+  EXPECT_EQ(e.key(), "ball");
+}
+
+TEST(SceneLoader, MalformedAndEmpty) {
+  EXPECT_EQ(LoadError("ball: [1, 2\n").where().rfind("bad.yaml", 0), 0u);
+  EXPECT_EQ(LoadError("").where(), "bad.yaml");
+  EXPECT_NE(std::string(LoadError("a: " + std::string(100, '[')).what()).find("nesting"), std::string::npos);
+  EXPECT_EQ(LoadError("seed: 1\nseed: 2\n").key(), "seed");  // duplicate
+}
+
+TEST(SceneLoader, CrossKeyRules) {
+  EXPECT_EQ(LoadError("ball:\n  launch:\n    velocity: [1, 0, 1]\n    target: [0, 0, 1]\n").key(), "ball.launch");
+  EXPECT_EQ(LoadError("ball:\n  launch:\n    position: [5, 0, -1]\n").key(), "ball.launch.position");
+  EXPECT_EQ(LoadError("eye:\n  mar0_arcmin: 2\n  image_size: [128, 128]\n  fov_deg: 60\n").key(), "eye.mar0_arcmin");
+}
+
+TEST(SceneLoader, Mar0AndFieldOfViewFixTheImageSize) {
+  const Scene s = LoadSceneText("eye:\n  mar0_arcmin: 4\n  fov_deg: 60\n", "x.yaml");
+  EXPECT_EQ(s.eye.mar0_arcmin, 4.0);
+  EXPECT_GT(s.eye.width, 100);
+  EXPECT_EQ(s.eye.width, s.eye.height);
+  // The size is rounded up to whole pixels; the field of view follows from it.
+  EXPECT_GE(s.eye.fov_deg, 60.0);
+  EXPECT_LT(s.eye.fov_deg, 62.0);
+}
+
+TEST(SceneLoader, OverridesApplyOnTopAndNameTheArgument) {
+  const Override o1 = ParseOverride("perception.occlusions=[[0.3, 0.6]]");
+  const Override o2 = ParseOverride("motor.saccades=false");
+  const Scene s = DefaultScene(std::vector<Override>{o1, o2});
+  ASSERT_EQ(s.perception.occlusions.size(), 1u);
+  EXPECT_EQ(s.perception.occlusions[0].from_s, 0.3);
+  EXPECT_FALSE(s.motor.saccades);
+  const InputError e = LoadError("name: x\n", {ParseOverride("ball.radius_m=-2")});
+  EXPECT_EQ(e.where(), "--set ball.radius_m=-2");
+  EXPECT_EQ(e.key(), "ball.radius_m");
+  EXPECT_EQ(LoadError("name: x\n", {ParseOverride("bal.radius_m=2")}).key(), "bal.radius_m");
+  EXPECT_THROW(ParseOverride("ball.radius_m"), InputError);
+  EXPECT_THROW(ParseOverride("=3"), InputError);
+}
+
+TEST(SceneLoader, ResolvedSceneReloadsToTheSameScene) {
+  const Scene s = DefaultScene();
+  const std::string yaml = ToYaml(s);
+  const Scene again = LoadSceneText(yaml, "echo.yaml");
+  EXPECT_EQ(ToYaml(again), yaml);
+  EXPECT_FALSE(DescribeKeys().empty());
+}
+
+}  // namespace
+}  // namespace eyecatch::scenes

@@ -1,0 +1,45 @@
+// eyecatch catch [SCENE] [--set k=v]... [--out DIR]: one closed-loop trial.
+
+#include <cmath>
+#include <cstdio>
+
+#include "sim/trial_runner.h"
+#include "tools/eyecatch/commands.h"
+#include "tools/eyecatch/plots.h"
+#include "tools/eyecatch/progress.h"
+#include "tools/eyecatch/scene_args.h"
+
+namespace eyecatch::tools {
+
+void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
+  struct Args {
+    SceneArgs scene;
+    std::string out = "out/catch";
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("catch", "run one closed-loop trial and write its outputs");
+  args->scene.Register(*cmd, false);
+  cmd->add_option("--out", args->out, "output directory")->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "no progress");
+  cmd->callback([args, &exit_code] {
+    const scenes::Scene scene = args->scene.Load();
+    Progress progress("catch " + scene.name);
+    sim::RunOptions options;
+    options.out_dir = args->out;
+    if (!args->quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
+    const sim::TrialResult r = sim::RunTrial(scene, options);
+    progress.Finish();
+    if (scene.output.plots) RunPlotScript("plot_trial.py", "'" + args->out + "'");
+    std::printf("%s", r.caught ? "caught" : "missed");
+    if (r.caught) std::printf(" at %.3f s", r.catch_time_s);
+    else std::printf(" (%s, closest %.3f m)", r.outcome_reason.c_str(), r.closest_palm_ball_m);
+    std::printf(" | %zu saccades", r.saccades.size());
+    if (std::isfinite(r.decision_time_s)) std::printf(" | decision %.3f s (apex %.3f s)", r.decision_time_s, r.apex_time_s);
+    std::printf(" | est. RMSE %.3f m | %d frames | %.2f s wall (render %.2f s) -> %s\n", r.position_rmse_m, r.frames,
+                r.wall_s, r.timing.render_s, args->out.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace eyecatch::tools

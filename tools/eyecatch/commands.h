@@ -1,0 +1,17 @@
+#pragma once
+// The eyecatch subcommands. Each Add* registers its subcommand and the callback that runs it; the
+// callback throws InputError for bad input (exit 2) and returns the exit code otherwise.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace eyecatch::tools {
+
+// Set by a subcommand's callback: its exit code (0 ok, 1 a failed check or run).
+using ExitCode = int;
+
+void AddCatchCommand(CLI::App& app, ExitCode& exit_code);
+void AddKeysCommand(CLI::App& app, ExitCode& exit_code);
+
+}  // namespace eyecatch::tools

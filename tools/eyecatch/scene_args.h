@@ -1,0 +1,21 @@
+#pragma once
+// The scene arguments shared by the commands: an optional scene file and --set overrides.
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "scenes/scene.h"
+
+namespace eyecatch::tools {
+
+struct SceneArgs {
+  std::string path;                // empty: the built-in default scene
+  std::vector<std::string> sets;   // "key=value"
+
+  void Register(CLI::App& command, bool scene_required);
+  scenes::Scene Load() const;      // throws InputError
+};
+
+}  // namespace eyecatch::tools
