@@ -122,6 +122,14 @@ Renderer::Impl::Impl(const scenes::Scene& scene, const scenes::Humanoid& body)
     parts[2].mesh = internal::MakeQuad({-2, 4, 0}, {8, 4, 0}, {8, 4, h}, {-2, 4, h});      // left wall
     parts[3].mesh = internal::MakeQuad({8, -4, 0}, {-2, -4, 0}, {-2, -4, h}, {8, -4, h});  // right wall
     for (int w = 1; w <= 3; ++w) parts[w].surface = Surface::kWall, parts[w].wall_index = w - 1;
+    for (const auto& d : scene.world.distractors) {
+      Part p;
+      p.surface = Surface::kStatic;
+      p.albedo = d.color.cast<float>();
+      p.id = ObjectId::kDistractor;
+      p.mesh = internal::MakeSphere(d.position.cast<float>(), static_cast<float>(d.radius_m), 4);
+      parts.push_back(std::move(p));
+    }
     AddInstance(std::move(parts), kMaskAll, false);
   }
   // The ball, in its own frame (centre at the origin).

@@ -45,7 +45,7 @@ enum class View {
 };
 
 // Instance ids written to the id AOV.
-enum class ObjectId : std::uint32_t { kBackground = 0, kBall = 1, kBody = 2 };
+enum class ObjectId : std::uint32_t { kBackground = 0, kBall = 1, kBody = 2, kDistractor = 3 };
 
 struct FrameRequest {
   View view = View::kEye;

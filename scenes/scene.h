@@ -115,6 +115,17 @@ struct ThirdPersonOptions {
   int samples_per_pixel = 1;
 };
 
+// A static sphere in the world, e.g. a ball-coloured distractor the gate must reject.
+struct Distractor {
+  Eigen::Vector3d position{3.0, 1.0, 1.5};
+  double radius_m = 0.035;
+  Eigen::Vector3d color{1.0, 0.45, 0.05};  // linear RGB
+};
+
+struct WorldOptions {
+  std::vector<Distractor> distractors;
+};
+
 struct OutputOptions {
   bool eye_frames = true;  // DIR/eye/*.png
   bool video = true;       // DIR/view.mp4
@@ -136,6 +147,7 @@ struct Scene {
   SimOptions sim;
   LightOptions light;
   ThirdPersonOptions third_person;
+  WorldOptions world;
   OutputOptions output;
 };
 

@@ -251,6 +251,49 @@ KeyEntry Intervals(std::string path, std::string doc, Get get) {
   return e;
 }
 
+template <typename Get>
+KeyEntry Distractors(std::string path, std::string doc, Get get) {
+  KeyEntry e{path, "list of {position, radius_m, color}", std::move(doc), nullptr, nullptr};
+  e.bind = [path, get](Scene& s, const YAML::Node& n, Src src) {
+    if (!n.IsSequence()) throw InputError(WhereOf(n, src), path, "expected a list of {position, radius_m, color}, got " + Describe(n));
+    std::vector<Distractor> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node item = n[i];
+      const std::string item_path = path + "[" + std::to_string(i) + "]";
+      if (!item.IsMap()) throw InputError(WhereOf(item, src), item_path, "expected a map, got " + Describe(item));
+      Distractor d;
+      bool has_position = false;
+      for (const auto& kv : item) {
+        const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : "";
+        const std::string key = item_path + "." + name;
+        if (name == "position") {
+          d.position = ParseVec3(kv.second, src, key, Closed(-100.0, 100.0));
+          has_position = true;
+        } else if (name == "radius_m") {
+          d.radius_m = ParseNumber(kv.second, src, key);
+          Closed(0.005, 5.0).Check(d.radius_m, WhereOf(kv.second, src), key);
+        } else if (name == "color") {
+          d.color = ParseVec3(kv.second, src, key, Closed(0.0, 1.0));
+        } else {
+          throw InputError(WhereOf(kv.first, src), key, "unknown key (position, radius_m, color)");
+        }
+      }
+      if (!has_position) throw InputError(WhereOf(item, src), item_path + ".position", "is required");
+      out.push_back(d);
+    }
+    get(s) = std::move(out);
+  };
+  e.show = [get](const Scene& s) {
+    std::string t = "[";
+    for (const auto& d : get(const_cast<Scene&>(s))) {
+      t += std::string(t.size() > 1 ? ", " : "") + "{position: " + ShowVec3(d.position) + ", radius_m: " + Num(d.radius_m) +
+           ", color: " + ShowVec3(d.color) + "}";
+    }
+    return t + "]";
+  };
+  return e;
+}
+
 std::vector<KeyEntry> BuildKeys() {
   std::vector<KeyEntry> k;
   // Top level.
@@ -397,6 +440,9 @@ std::vector<KeyEntry> BuildKeys() {
                     [](Scene& s) { return IntPairRef{s.third_person.width, s.third_person.height}; }));
   k.push_back(Integer("third_person.samples_per_pixel", 1, 1024, "video anti-aliasing",
                       [](Scene& s) -> int& { return s.third_person.samples_per_pixel; }));
+  // World.
+  k.push_back(Distractors("world.distractors", "static spheres: [{position: [x, y, z], radius_m: r, color: [r, g, b]}]",
+                          [](Scene& s) -> std::vector<Distractor>& { return s.world.distractors; }));
   // Output.
   k.push_back(Bool("output.eye_frames", "write DIR/eye/*.png", [](Scene& s) -> bool& { return s.output.eye_frames; }));
   k.push_back(Bool("output.video", "write DIR/view.mp4", [](Scene& s) -> bool& { return s.output.video; }));

@@ -97,6 +97,27 @@ TEST(Renderer, AnOccludedBallIsNotDrawnForTheEye) {
   EXPECT_GT(n, 0);
 }
 
+TEST(Renderer, DistractorsAreDrawnWithTheirOwnId) {
+  RenderFixture fx;
+  fx.scene.world.distractors.push_back({Eigen::Vector3d(3.0, -0.3, 1.6), 0.05, Eigen::Vector3d(1, 0.45, 0.05)});
+  render::Renderer renderer(fx.scene, fx.body);
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(96, 96, DegToRad(40));
+  Exposure e;
+  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(Eigen::Vector3d(3.0, 0.0, 1.6));
+  e.open.p_WBall = Eigen::Vector3d(3.0, 0.3, 1.6);
+  e.open.X_WL = fx.pose.X_WL;
+  e.close = e.open;
+  FrameRequest r;
+  r.aovs = true;
+  const Frame f = renderer.Render(camera, e, r);
+  int balls = 0, distractors = 0;
+  const Eigen::Vector2d cb = IdCentroid(f, ObjectId::kBall, &balls);
+  const Eigen::Vector2d cd = IdCentroid(f, ObjectId::kDistractor, &distractors);
+  EXPECT_GT(balls, 5);
+  EXPECT_GT(distractors, balls);  // larger
+  EXPECT_LT(cb.x(), cd.x());      // the ball is on the left (+y), the distractor on the right
+}
+
 TEST(Renderer, ShadowDarkensTheGround) {
   RenderFixture fx;
   // A big ball hanging above the ground casts a shadow along -sun.

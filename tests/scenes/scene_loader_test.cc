@@ -100,6 +100,17 @@ TEST(SceneLoader, OverridesApplyOnTopAndNameTheArgument) {
   EXPECT_THROW(ParseOverride("=3"), InputError);
 }
 
+TEST(SceneLoader, Distractors) {
+  const Scene s = LoadSceneText("world:\n  distractors:\n    - {position: [3, 1, 1.5], radius_m: 0.05}\n", "d.yaml");
+  ASSERT_EQ(s.world.distractors.size(), 1u);
+  EXPECT_EQ(s.world.distractors[0].radius_m, 0.05);
+  EXPECT_EQ(s.world.distractors[0].color, BallOptions{}.color);
+  const InputError e = LoadError("world:\n  distractors:\n    - {position: [3, 1, 1.5], size: 2}\n");
+  EXPECT_EQ(e.key(), "world.distractors[0].size");
+  EXPECT_EQ(e.where(), "bad.yaml:3:31");
+  EXPECT_EQ(LoadError("world:\n  distractors:\n    - {radius_m: 0.05}\n").key(), "world.distractors[0].position");
+}
+
 TEST(SceneLoader, ResolvedSceneReloadsToTheSameScene) {
   const Scene s = DefaultScene();
   const std::string yaml = ToYaml(s);
