@@ -9,6 +9,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(EYECATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(EYECATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(EYECATCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EYECATCH_FUZZ "Build only the libFuzzer harnesses (clang), with the sanitizers" OFF)
 
 # Third-party libraries, all Debian 12 packages (tools/debian-packages.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -22,6 +24,14 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 include(cmake/EyecatchFlags.cmake)
+
+if(EYECATCH_FUZZ)
+  # The fuzz build holds only what the harnesses exercise (tests/fuzz/README.md).
+  add_subdirectory(core)
+  add_subdirectory(scenes)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Modules, in dependency order (DESIGN.md): each is a library target eyecatch::<name>.
 add_subdirectory(core)

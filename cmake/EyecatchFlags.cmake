@@ -8,6 +8,17 @@ target_compile_options(eyecatch_flags INTERFACE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   -ffp-contract=off -fno-fast-math)
 target_include_directories(eyecatch_flags INTERFACE ${PROJECT_SOURCE_DIR})
+
+# Sanitizers: for the whole project (third-party libraries stay uninstrumented). Any report aborts, so
+# a test that triggers one fails.
+if(EYECATCH_SANITIZE OR EYECATCH_FUZZ)
+  set(EYECATCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
+  target_link_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
+endif()
+if(EYECATCH_FUZZ)
+  target_compile_options(eyecatch_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 target_compile_definitions(eyecatch_flags INTERFACE EIGEN_MPL2_ONLY)
 
 # eyecatch_module(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)

@@ -1,3 +1,7 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -117,6 +121,24 @@ TEST(SceneLoader, ResolvedSceneReloadsToTheSameScene) {
   const Scene again = LoadSceneText(yaml, "echo.yaml");
   EXPECT_EQ(ToYaml(again), yaml);
   EXPECT_FALSE(DescribeKeys().empty());
+}
+
+// Inputs the fuzzer found or that probe the parser's limits: each loads or is an InputError.
+TEST(SceneLoader, FuzzRegressionsLoadOrFailCleanly) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(EYECATCH_SOURCE_DIR "/tests/fuzz/regressions")) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      LoadSceneText(text.str(), entry.path().filename().string());
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().rfind(entry.path().filename().string(), 0), 0u) << e.what();
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 5);
 }
 
 }  // namespace
