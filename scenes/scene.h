@@ -126,6 +126,20 @@ struct WorldOptions {
   std::vector<Distractor> distractors;
 };
 
+// Trial-to-trial variation for batches, sweeps and datasets (scenes/trial_variation.h): each trial
+// draws its throw, ball and light uniformly from these ranges around the scene's values. Zero
+// half-widths and empty ranges mean no variation.
+struct VaryOptions {
+  Eigen::Vector3d launch_offset_m = Eigen::Vector3d::Zero();  // half-widths around ball.launch.position
+  Eigen::Vector3d target_offset_m = Eigen::Vector3d::Zero();  // half-widths around the target
+  std::vector<double> flight_time_s;     // [min, max] or empty
+  std::vector<double> ball_radius_m;     // [min, max] or empty
+  double ball_color_jitter = 0.0;        // +- on each linear channel
+  std::vector<double> sun_intensity;     // [min, max] or empty
+  std::vector<double> ambient;           // [min, max] or empty
+  double sun_azimuth_deg = 0.0;          // +- rotation of the sun about the vertical
+};
+
 struct OutputOptions {
   bool eye_frames = true;  // DIR/eye/*.png
   bool video = true;       // DIR/view.mp4
@@ -148,6 +162,7 @@ struct Scene {
   LightOptions light;
   ThirdPersonOptions third_person;
   WorldOptions world;
+  VaryOptions vary;
   OutputOptions output;
 };
 

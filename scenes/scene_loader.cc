@@ -135,8 +135,7 @@ void Resolve(Binder& b) {
     if (!launch.velocity) {
       throw InputError(file, "ball.launch.target", "no ballistic flight reaches it in flight_time_s");
     }
-    launch.target.reset();  // resolved: the velocity says it all, and the echo reloads as is
-  } else if (!launch.velocity) {
+    s.derived.push_back("ball.launch.velocity");  } else if (!launch.velocity) {
     launch.velocity = Eigen::Vector3d(-3.8, -0.15, 5.6);
   }
 

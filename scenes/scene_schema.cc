@@ -1,5 +1,6 @@
 #include "scenes/internal/scene_schema.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,16 +15,11 @@ namespace {
 using Src = const Source&;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The shortest text that reads back as the same double.
 std::string Num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  // Shortest text that round-trips, for readable echoes.
-  for (int prec = 1; prec <= 17; ++prec) {
-    char b2[40];
-    std::snprintf(b2, sizeof b2, "%.*g", prec, x);
-    if (std::strtod(b2, nullptr) == x) return b2;
-  }
-  return buf;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 std::string Describe(const YAML::Node& node) {
@@ -251,6 +247,30 @@ KeyEntry Intervals(std::string path, std::string doc, Get get) {
   return e;
 }
 
+// [min, max] with min <= max, or [] for none.
+template <typename Get>
+KeyEntry RangeKey(std::string path, Range range, std::string doc, Get get) {
+  KeyEntry e{path, "[min, max] in " + range.Text() + " or []", std::move(doc), nullptr, nullptr};
+  e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
+    const std::string w = WhereOf(n, src);
+    if (!n.IsSequence() || (n.size() != 0 && n.size() != 2)) {
+      throw InputError(w, path, "expected [min, max] or [], got " + Describe(n));
+    }
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      v.push_back(ParseNumber(n[i], src, path));
+      range.Check(v.back(), WhereOf(n[i], src), path);
+    }
+    if (v.size() == 2 && v[0] > v[1]) throw InputError(w, path, "min must not exceed max");
+    get(s) = std::move(v);
+  };
+  e.show = [get](const Scene& s) {
+    const auto& v = get(const_cast<Scene&>(s));
+    return v.empty() ? std::string("[]") : "[" + Num(v[0]) + ", " + Num(v[1]) + "]";
+  };
+  return e;
+}
+
 template <typename Get>
 KeyEntry Distractors(std::string path, std::string doc, Get get) {
   KeyEntry e{path, "list of {position, radius_m, color}", std::move(doc), nullptr, nullptr};
@@ -443,6 +463,23 @@ std::vector<KeyEntry> BuildKeys() {
   // World.
   k.push_back(Distractors("world.distractors", "static spheres: [{position: [x, y, z], radius_m: r, color: [r, g, b]}]",
                           [](Scene& s) -> std::vector<Distractor>& { return s.world.distractors; }));
+  // Variation between trials.
+  k.push_back(Vec3("vary.launch_offset_m", Closed(0.0, 10.0), "half-widths of the launch point's variation",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.vary.launch_offset_m; }));
+  k.push_back(Vec3("vary.target_offset_m", Closed(0.0, 2.0), "half-widths of the target's variation",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.vary.target_offset_m; }));
+  k.push_back(RangeKey("vary.flight_time_s", Closed(0.1, 10.0), "[min, max] of the flight time, or []",
+                       [](Scene& s) -> std::vector<double>& { return s.vary.flight_time_s; }));
+  k.push_back(RangeKey("vary.ball_radius_m", Closed(0.005, 0.5), "[min, max] of the ball radius, or []",
+                       [](Scene& s) -> std::vector<double>& { return s.vary.ball_radius_m; }));
+  k.push_back(Number("vary.ball_color_jitter", Closed(0.0, 1.0), "+- on each linear colour channel",
+                     [](Scene& s) -> double& { return s.vary.ball_color_jitter; }));
+  k.push_back(RangeKey("vary.sun_intensity", Closed(0.0, 100.0), "[min, max] of the sun, or []",
+                       [](Scene& s) -> std::vector<double>& { return s.vary.sun_intensity; }));
+  k.push_back(RangeKey("vary.ambient", Closed(0.0, 100.0), "[min, max] of the ambient light, or []",
+                       [](Scene& s) -> std::vector<double>& { return s.vary.ambient; }));
+  k.push_back(Number("vary.sun_azimuth_deg", Closed(0.0, 180.0), "+- rotation of the sun about the vertical",
+                     [](Scene& s) -> double& { return s.vary.sun_azimuth_deg; }));
   // Output.
   k.push_back(Bool("output.eye_frames", "write DIR/eye/*.png", [](Scene& s) -> bool& { return s.output.eye_frames; }));
   k.push_back(Bool("output.video", "write DIR/view.mp4", [](Scene& s) -> bool& { return s.output.video; }));

@@ -1,5 +1,11 @@
 eyecatch_module(sim
-  SOURCES atomic_file.cc closed_loop.cc trial_runner.cc trial_writer.cc
+  SOURCES atomic_file.cc batch.cc batch_report.cc build_info.cc closed_loop.cc dataset.cc frame_label.cc sha256.cc
+          sweep.cc trial_runner.cc
+          trial_writer.cc
   PUBLIC_DEPS eyecatch::core eyecatch::scenes eyecatch::render eyecatch::perception eyecatch::estimator
               eyecatch::motor
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)
+# The build is recorded in batch manifests.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _eyecatch_bt)
+set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS
+  "EYECATCH_BUILD_VERSION=\"${PROJECT_VERSION}\";EYECATCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";EYECATCH_BUILD_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";EYECATCH_BUILD_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_eyecatch_bt}} -ffp-contract=off\"")

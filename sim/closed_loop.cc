@@ -110,6 +110,7 @@ class ClosedLoop::Impl {
   std::string outcome_, reason_;
   double closest_ = INFINITY;
 
+  bool eye_aovs_ = false;
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
   std::uint64_t frame_index_ = 0;
@@ -222,6 +223,7 @@ bool ClosedLoop::Impl::Step() {
   request.view = render::View::kEye;
   request.samples_per_pixel = scene_.eye.samples_per_pixel;
   request.frame_index = frame_index_;
+  request.aovs = eye_aovs_;
   frame_ = renderer_.Render(*camera_, exposure, request);
   frame_X_WE_ = now.X_WE;
   auto t1 = Clock::now();
@@ -366,6 +368,12 @@ TrialResult ClosedLoop::Impl::Result() const {
   TrialResult r;
   r.scene_name = scene_.name;
   r.seed = scene_.seed;
+  r.throw_.launch_position = scene_.ball.launch.position;
+  r.throw_.launch_velocity = *scene_.ball.launch.velocity;
+  r.throw_.flight_time_s = scene_.ball.launch.flight_time_s;
+  r.throw_.ball_radius_m = scene_.ball.radius_m;
+  r.throw_.ball_color = scene_.ball.color;
+  r.throw_.sun_intensity = scene_.light.sun_intensity;
   r.caught = caught_;
   r.outcome = outcome_.empty() ? "running" : outcome_;
   r.outcome_reason = reason_;
@@ -402,6 +410,8 @@ bool ClosedLoop::Step() { return impl_->Step(); }
 bool ClosedLoop::done() const { return impl_->done_; }
 double ClosedLoop::t_s() const { return impl_->t_; }
 const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
+void ClosedLoop::set_eye_aovs(bool on) { impl_->eye_aovs_ = on; }
+const TickRecord& ClosedLoop::last_tick() const { return impl_->timeline_.back(); }
 const StageTiming& ClosedLoop::timing() const { return impl_->timing_; }
 TrialResult ClosedLoop::Result() const { return impl_->Result(); }
 

@@ -38,8 +38,11 @@ class ClosedLoop {
   bool done() const;
   double t_s() const;
 
-  // The last tick's eye frame and its metadata.
+  // Eye frames also carry depth and object-id AOVs (datasets).
+  void set_eye_aovs(bool on);
+  // The last tick's eye frame, its metadata, and its record (truth included: for labels and scores).
   const render::Frame& eye_frame() const;
+  const TickRecord& last_tick() const;
   FrameMetadata eye_metadata() const;
   // A third-person frame of the current state.
   render::Frame RenderThirdPerson();

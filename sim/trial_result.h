@@ -51,9 +51,20 @@ struct StageTiming {
   double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0, output_s = 0;
 };
 
+// The throw a trial ran (after variation), for summaries.
+struct ThrowRecord {
+  Eigen::Vector3d launch_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d launch_velocity = Eigen::Vector3d::Zero();
+  double flight_time_s = kNaN;
+  double ball_radius_m = kNaN;
+  Eigen::Vector3d ball_color = Eigen::Vector3d::Zero();
+  double sun_intensity = kNaN;
+};
+
 struct TrialResult {
   std::string scene_name;
   std::uint64_t seed = 0;
+  ThrowRecord throw_;
   bool caught = false;
   std::string outcome;         // caught | missed
   std::string outcome_reason;  // e.g. ball_hit_ground, time_limit

@@ -10,6 +10,7 @@
 #include "scenes/scene_loader.h"
 #include "sim/atomic_file.h"
 #include "sim/closed_loop.h"
+#include "sim/frame_label.h"
 #include "sim/trial_writer.h"
 
 namespace eyecatch::sim {
@@ -25,6 +26,10 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   }
 
   ClosedLoop loop(scene);
+  loop.set_eye_aovs(options.dataset);
+  std::unique_ptr<CameraModel> camera;
+  std::string labels;
+  if (write && options.dataset) EnsureDirectory(dir + "/eye");
   std::unique_ptr<render::VideoWriter> video;
   constexpr double kVideoPeriod = 0.02;
   if (write && scene.output.video) {
@@ -38,10 +43,21 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
     running = loop.Step();
     const auto t0 = Clock::now();
     const FrameMetadata md = loop.eye_metadata();
-    if (write && scene.output.eye_frames) {
-      char name[32];
-      std::snprintf(name, sizeof name, "/eye/%06llu.png", static_cast<unsigned long long>(md.frame));
-      render::WritePng(dir + name, loop.eye_frame().rgb, md.ToAttributes());
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "eye/%06llu", static_cast<unsigned long long>(md.frame));
+    const bool dataset_frame = write && options.dataset && md.frame % static_cast<std::uint64_t>(options.dataset_every) == 0;
+    if (write && (scene.output.eye_frames || dataset_frame)) {
+      render::WritePng(dir + "/" + stem + ".png", loop.eye_frame().rgb, md.ToAttributes());
+    }
+    if (dataset_frame) {
+      const render::Frame& f = loop.eye_frame();
+      render::WriteExr(dir + "/" + stem + "_depth.exr", f.depth, md.ToAttributes());
+      render::WriteExr(dir + "/" + stem + "_ids.exr", f.ids, md.ToAttributes());
+      if (!camera) camera = MakeCamera(md.camera);
+      const Eigen::Vector3d p_ball = loop.last_tick().ball_W;
+      const FrameLabel label = LabelFrame(*camera, md.X_WE, p_ball, scene.ball.radius_m, f.ids,
+                                          static_cast<std::uint32_t>(render::ObjectId::kBall));
+      labels += LabelJsonLine(label, md, p_ball, "", stem);
     }
     // One video frame per 20 ms slot, from the first tick in it.
     const long slot = std::lround(std::floor(md.t_s / kVideoPeriod + 1e-6));
@@ -58,11 +74,15 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
     if (video) video->Finish();
     WriteFileAtomic(dir + "/scene.yaml", scenes::ToYaml(scene));
     WriteFileAtomic(dir + "/timeline.csv", TimelineCsv(result));
+    if (options.dataset) WriteFileAtomic(dir + "/labels.jsonl", labels);
   }
   output_s += std::chrono::duration<double>(Clock::now() - t0).count();
   result.timing.output_s = output_s;
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (write) WriteFileAtomic(dir + "/trial.json", TrialJson(result));
+  if (write) {
+    if (!options.timing_in_trial_json) WriteFileAtomic(dir + "/timing.json", TimingJson(result));
+    WriteFileAtomic(dir + "/trial.json", TrialJson(result, options.timing_in_trial_json));
+  }
   return result;
 }
 

@@ -23,12 +23,33 @@ ordered_json Intervals(const std::vector<Interval>& v, bool amplitude, bool fina
   return a;
 }
 
+ordered_json Vec(const Eigen::Vector3d& v) { return ordered_json::array({Num(v.x()), Num(v.y()), Num(v.z())}); }
+
+ordered_json Timing(const TrialResult& r) {
+  return {{"render_s", Num(r.timing.render_s)},       {"perception_s", Num(r.timing.perception_s)},
+          {"estimator_s", Num(r.timing.estimator_s)}, {"motor_s", Num(r.timing.motor_s)},
+          {"output_s", Num(r.timing.output_s)}};
+}
+
 }  // namespace
 
-std::string TrialJson(const TrialResult& r) {
+std::string TimingJson(const TrialResult& r) {
+  ordered_json j;
+  j["wall_s"] = Num(r.wall_s);
+  j["timing"] = Timing(r);
+  return j.dump(2) + "\n";
+}
+
+std::string TrialJson(const TrialResult& r, bool timing) {
   ordered_json j;
   j["scene"] = r.scene_name;
   j["seed"] = r.seed;
+  j["throw"] = {{"launch_position", Vec(r.throw_.launch_position)},
+                {"launch_velocity", Vec(r.throw_.launch_velocity)},
+                {"flight_time_s", Num(r.throw_.flight_time_s)},
+                {"ball_radius_m", Num(r.throw_.ball_radius_m)},
+                {"ball_color", Vec(r.throw_.ball_color)},
+                {"sun_intensity", Num(r.throw_.sun_intensity)}};
   j["caught"] = r.caught;
   j["outcome"] = r.outcome;
   j["outcome_reason"] = r.outcome_reason;
@@ -43,10 +64,10 @@ std::string TrialJson(const TrialResult& r) {
                     {"measurements", r.measurements}};
   j["frames"] = r.frames;
   j["sim_time_s"] = Num(r.sim_time_s);
-  j["wall_s"] = Num(r.wall_s);
-  j["timing"] = {{"render_s", Num(r.timing.render_s)},       {"perception_s", Num(r.timing.perception_s)},
-                 {"estimator_s", Num(r.timing.estimator_s)}, {"motor_s", Num(r.timing.motor_s)},
-                 {"output_s", Num(r.timing.output_s)}};
+  if (timing) {
+    j["wall_s"] = Num(r.wall_s);
+    j["timing"] = Timing(r);
+  }
   j["camera"] = r.camera;
   j["embree_isa"] = r.embree_isa;
   return j.dump(2) + "\n";

@@ -8,7 +8,10 @@
 
 namespace eyecatch::sim {
 
-std::string TrialJson(const TrialResult& result);
+// With `timing` false the wall-clock fields (wall_s, timing) are left out: what remains is a pure
+// function of the scene, byte for byte (batches put the timing in a file of its own).
+std::string TrialJson(const TrialResult& result, bool timing = true);
+std::string TimingJson(const TrialResult& result);
 std::string TimelineCsv(const TrialResult& result);
 
 }  // namespace eyecatch::sim

@@ -38,5 +38,10 @@ eyecatch_test(motor_test SOURCES
   DEPS eyecatch::motor)
 eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core)
-add_dependencies(e2e_test eyecatch)
-target_compile_definitions(e2e_test PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
+eyecatch_test(batch_cli_test WHOLE SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+foreach(t e2e_test batch_cli_test)
+  add_dependencies(${t} eyecatch)
+  target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
+endforeach()
+eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
+  DEPS eyecatch::sim nlohmann_json::nlohmann_json)

@@ -28,7 +28,7 @@ TEST(SceneLoader, DefaultSceneHasTheDesignKeys) {
   EXPECT_EQ(s.eye.camera, "foveated");
   EXPECT_EQ(s.eye.width, 256);
   ASSERT_TRUE(s.ball.launch.velocity.has_value());
-  EXPECT_FALSE(s.ball.launch.target.has_value());  // resolved into the velocity
+  EXPECT_TRUE(s.ball.launch.target.has_value());    // the velocity is derived from it
   EXPECT_GT(s.eye.mar0_arcmin, 0.0);                // derived from size and field of view
   EXPECT_TRUE(s.motor.saccades && s.motor.pursuit && s.motor.head);
 }

@@ -13,5 +13,8 @@ using ExitCode = int;
 
 void AddCatchCommand(CLI::App& app, ExitCode& exit_code);
 void AddKeysCommand(CLI::App& app, ExitCode& exit_code);
+void AddBatchCommands(CLI::App& app, ExitCode& exit_code);  // batch, verify, merge
+void AddSweepCommand(CLI::App& app, ExitCode& exit_code);
+void AddDatasetCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools

@@ -20,7 +20,7 @@ void Progress::Update(double done, double total, const char* unit) {
   const int width = 30, filled = total > 0 ? static_cast<int>(width * std::min(1.0, done / total)) : 0;
   std::string bar(filled, '#');
   bar.resize(width, '.');
-  std::fprintf(stderr, "%s%s [%s] %.2f/%.2f %s, %.2f %s/s, %.0f s left%s", tty_ ? "\r" : "", label_.c_str(),
+  std::fprintf(stderr, "%s%s [%s] %g/%g %s, %.3g %s/s, %.0f s left%s", tty_ ? "\r" : "", label_.c_str(),
                bar.c_str(), done, total, unit, rate, unit, left, tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
   drawn_ = true;

@@ -12,9 +12,10 @@ void SceneArgs::Register(CLI::App& command, bool scene_required) {
       ->allow_extra_args(false);
 }
 
-scenes::Scene SceneArgs::Load() const {
+scenes::Scene SceneArgs::Load(const std::vector<scenes::Override>& extra) const {
   std::vector<scenes::Override> overrides;
   for (const auto& s : sets) overrides.push_back(scenes::ParseOverride(s));
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
   return path.empty() ? scenes::DefaultScene(overrides) : scenes::LoadSceneFile(path, overrides);
 }
 

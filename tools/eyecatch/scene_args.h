@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "scenes/scene.h"
+#include "scenes/scene_loader.h"
 
 namespace eyecatch::tools {
 
@@ -15,7 +16,8 @@ struct SceneArgs {
   std::vector<std::string> sets;   // "key=value"
 
   void Register(CLI::App& command, bool scene_required);
-  scenes::Scene Load() const;      // throws InputError
+  // Throws InputError. `extra` overrides apply after the --set ones.
+  scenes::Scene Load(const std::vector<scenes::Override>& extra = {}) const;
 };
 
 }  // namespace eyecatch::tools

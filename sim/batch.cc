@@ -1,0 +1,289 @@
+#include "sim/batch.h"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scenes/scene_loader.h"
+#include "scenes/trial_variation.h"
+#include "sim/atomic_file.h"
+#include "sim/internal/batch_report.h"
+#include "sim/build_info.h"
+#include "sim/sha256.h"
+#include "sim/trial_runner.h"
+
+namespace eyecatch::sim {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+Shard Shard::Parse(const std::string& text, const std::string& where) {
+  Shard s;
+  char slash = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> s.index >> slash >> s.count) || slash != '/' || (in >> extra) || s.count < 1 || s.index < 0 ||
+      s.index >= s.count) {
+    throw InputError(where, "", "expected I/K with 0 <= I < K (e.g. 2/8), got '" + text + "'");
+  }
+  return s;
+}
+
+namespace {
+
+std::string TrialName(int i) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%06d", i);
+  return buf;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string(), "", "cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ordered_json ReadJson(const fs::path& p) {
+  try {
+    return ordered_json::parse(ReadText(p));
+  } catch (const ordered_json::exception& e) {
+    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+ordered_json Identity(const scenes::Scene& base, int trials, const Shard& shard) {
+  ordered_json j;
+  j["scene"] = base.name;
+  j["scene_sha256"] = Sha256Hex(scenes::ToYaml(base));
+  j["trials"] = trials;
+  j["shard"] = shard.ToString();
+  return j;
+}
+
+// The base scene as the batch stores it: with the outputs a batch writes per trial.
+scenes::Scene TrialScene(const scenes::Scene& base, int i, bool eye_frames) {
+  scenes::Scene s = scenes::VaryScene(base, static_cast<std::uint64_t>(i));
+  s.output.eye_frames = eye_frames;
+  s.output.video = false;
+  s.output.plots = false;
+  return s;
+}
+
+}  // namespace
+
+BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
+  if (o.trials < 1) throw InputError("argument --trials", "", "must be at least 1");
+  if (o.jobs < 1) throw InputError("argument --jobs", "", "must be at least 1");
+  const fs::path dir(o.out_dir), trials_dir = dir / "trials";
+  EnsureDirectory(trials_dir.string());
+  const ordered_json identity = Identity(base, o.trials, o.shard);
+  const fs::path id_path = dir / "batch.json";
+  if (fs::exists(id_path)) {
+    if (ReadJson(id_path) != identity) {
+      throw InputError(dir.string(), "", "holds a different batch (scene, trial count or shard differ): use another --out");
+    }
+  } else {
+    WriteFileAtomic(id_path.string(), identity.dump(2) + "\n");
+  }
+  // Leftovers of an interrupted run.
+  for (const auto& e : fs::directory_iterator(trials_dir)) {
+    if (e.path().filename().string().find(".partial") != std::string::npos) fs::remove_all(e.path());
+  }
+
+  const int begin = o.shard.Begin(o.trials), end = o.shard.End(o.trials), total = end - begin;
+  std::vector<int> todo;
+  BatchResult result;
+  for (int i = begin; i < end; ++i) {
+    if (fs::exists(trials_dir / TrialName(i) / "trial.json")) {
+      ++result.skipped;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  // Check every trial's scene before spending time on any (a drawn throw may be impossible).
+  for (int i : todo) TrialScene(base, i, o.eye_frames);
+
+  std::atomic<int> next{0}, done{result.skipped};
+  std::mutex mu;
+  std::exception_ptr failure;
+  if (o.progress) o.progress(done, total);
+  auto worker = [&] {
+    tbb::task_arena single(1);  // one thread per trial: parallelism is across trials
+    for (int k = next++; k < static_cast<int>(todo.size()); k = next++) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (failure) return;
+      }
+      const int i = todo[k];
+      try {
+        const fs::path partial = trials_dir / ("." + TrialName(i) + ".partial");
+        fs::remove_all(partial);
+        RunOptions run;
+        run.out_dir = partial.string();
+        run.timing_in_trial_json = false;
+        run.dataset = o.dataset;
+        run.dataset_every = o.dataset_every;
+        single.execute([&] { RunTrial(TrialScene(base, i, o.eye_frames), run); });
+        fs::rename(partial, trials_dir / TrialName(i));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+      const int d = ++done;
+      std::lock_guard<std::mutex> lock(mu);
+      if (o.progress) o.progress(d, total);
+    }
+  };
+  std::vector<std::thread> pool;
+  const int workers = std::min<int>(o.jobs, std::max<std::size_t>(1, todo.size()));
+  for (int w = 0; w < workers; ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.ran = static_cast<int>(todo.size());
+  WriteBatchIndex(dir.string());
+  return result;
+}
+
+void WriteBatchIndex(const std::string& dir_text) {
+  const fs::path dir(dir_text), trials_dir = dir / "trials";
+  const ordered_json identity = ReadJson(dir / "batch.json");
+  const int trials = identity.at("trials").get<int>();
+  const Shard shard = Shard::Parse(identity.at("shard").get<std::string>(), (dir / "batch.json").string());
+  const BuildInfo& build = GetBuildInfo();
+
+  ordered_json manifest;
+  manifest["eyecatch"] = {{"version", build.version}, {"build_type", build.build_type},
+                          {"compiler", build.compiler}, {"flags", build.flags},
+                          {"embree_isa", nullptr}, {"threads_per_trial", 1}};
+  manifest["batch"] = identity;
+  manifest["trials"] = ordered_json::array();
+  std::vector<ordered_json> results;
+  for (int i = shard.Begin(trials); i < shard.End(trials); ++i) {
+    const fs::path t = trials_dir / TrialName(i);
+    if (!fs::exists(t / "trial.json")) continue;
+    const ordered_json trial = ReadJson(t / "trial.json");
+    if (manifest["eyecatch"]["embree_isa"].is_null()) manifest["eyecatch"]["embree_isa"] = trial.value("embree_isa", "");
+    ordered_json files = ordered_json::object();
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(t)) {
+      if (!e.is_regular_file()) continue;
+      const std::string rel = fs::relative(e.path(), t).generic_string();
+      if (rel != "timing.json") names.push_back(rel);
+    }
+    std::sort(names.begin(), names.end());
+    for (const auto& n : names) files[n] = Sha256File((t / n).string());
+    manifest["trials"].push_back({{"index", i}, {"seed", trial.at("seed")}, {"outcome", trial.at("outcome")},
+                                  {"files", files}});
+    ordered_json row = trial;
+    row["index"] = i;
+    results.push_back(std::move(row));
+  }
+  const std::string summary = SummaryCsv(results);
+  const std::string report = ReportMarkdown(identity, results);
+  WriteFileAtomic((dir / "summary.csv").string(), summary);
+  WriteFileAtomic((dir / "report.md").string(), report);
+  manifest["summary.csv"] = Sha256Hex(summary);
+  manifest["report.md"] = Sha256Hex(report);
+  WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+}
+
+}  // namespace eyecatch::sim
+
+namespace eyecatch::sim {
+
+bool VerifyBatch(const std::string& dir_text, std::vector<std::string>* problems, int* files_checked) {
+  const fs::path dir(dir_text);
+  if (!fs::exists(dir / "manifest.json")) throw InputError(dir_text, "", "not a batch directory (no manifest.json)");
+  const ordered_json manifest = ReadJson(dir / "manifest.json");
+  int checked = 0;
+  auto check = [&](const fs::path& p, const std::string& want) {
+    ++checked;
+    if (!fs::exists(p)) {
+      problems->push_back("missing: " + fs::relative(p, dir).generic_string());
+    } else if (Sha256File(p.string()) != want) {
+      problems->push_back("changed: " + fs::relative(p, dir).generic_string());
+    }
+  };
+  std::vector<int> listed;
+  for (const auto& t : manifest.at("trials")) {
+    const int i = t.at("index").get<int>();
+    listed.push_back(i);
+    for (const auto& [name, sha] : t.at("files").items()) check(dir / "trials" / TrialName(i) / name, sha.get<std::string>());
+  }
+  for (const char* f : {"summary.csv", "report.md"}) {
+    if (manifest.contains(f)) check(dir / f, manifest[f].get<std::string>());
+  }
+  if (fs::exists(dir / "trials")) {
+    for (const auto& e : fs::directory_iterator(dir / "trials")) {
+      const std::string name = e.path().filename().string();
+      if (name.find(".partial") != std::string::npos) continue;
+      const int i = std::atoi(name.c_str());
+      if (std::find(listed.begin(), listed.end(), i) == listed.end()) problems->push_back("not in the manifest: trials/" + name);
+    }
+  }
+  if (files_checked) *files_checked = checked;
+  return problems->empty();
+}
+
+void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_text) {
+  if (shard_dirs.empty()) throw InputError("merge", "", "give at least one shard directory");
+  ordered_json first;
+  int trials = 0;
+  std::vector<std::string> owner;  // shard directory of each trial
+  for (const auto& d : shard_dirs) {
+    const fs::path id = fs::path(d) / "batch.json";
+    if (!fs::exists(id)) throw InputError(d, "", "not a batch directory (no batch.json)");
+    ordered_json j = ReadJson(id);
+    const Shard shard = Shard::Parse(j.at("shard").get<std::string>(), id.string());
+    j.erase("shard");
+    if (first.is_null()) {
+      first = j;
+      trials = j.at("trials").get<int>();
+      owner.assign(trials, "");
+    } else if (j != first) {
+      throw InputError(d, "", "is a shard of another batch than " + shard_dirs.front() + " (scene or trial count differ)");
+    }
+    for (int i = shard.Begin(trials); i < shard.End(trials); ++i) {
+      if (!fs::exists(fs::path(d) / "trials" / TrialName(i) / "trial.json")) continue;
+      if (!owner[i].empty()) {
+        throw InputError(d, "", "overlaps " + owner[i] + ": both hold trial " + std::to_string(i));
+      }
+      owner[i] = d;
+    }
+  }
+  std::string gaps;
+  for (int i = 0; i < trials; ++i) {
+    if (owner[i].empty()) gaps += (gaps.empty() ? "" : ", ") + std::to_string(i);
+  }
+  if (!gaps.empty()) throw InputError("merge", "", "trials missing from every shard: " + gaps);
+
+  const fs::path out(out_text);
+  EnsureDirectory((out / "trials").string());
+  ordered_json identity = first;
+  identity["shard"] = "0/1";
+  WriteFileAtomic((out / "batch.json").string(), identity.dump(2) + "\n");
+  for (int i = 0; i < trials; ++i) {
+    const fs::path src = fs::path(owner[i]) / "trials" / TrialName(i), dst = out / "trials" / TrialName(i);
+    if (fs::exists(dst / "trial.json")) continue;
+    const fs::path partial = out / "trials" / ("." + TrialName(i) + ".partial");
+    fs::remove_all(partial);
+    fs::copy(src, partial, fs::copy_options::recursive);
+    fs::rename(partial, dst);
+  }
+  WriteBatchIndex(out.string());
+}
+
+}  // namespace eyecatch::sim

@@ -1,0 +1,205 @@
+// Batches, sweeps and datasets through the command line: byte-identical outputs whatever the number of
+// jobs, resumption after kill -9, sharding and merging, verification, paired sweeps, labels.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs eyecatch; batch, sweep and dataset get --quiet (and --no-plots where it applies).
+int Eyecatch(const std::string& args) {
+  std::string flags;
+  for (const char* cmd : {"batch ", "sweep ", "dataset "}) {
+    if (args.rfind(cmd, 0) == 0) flags = std::string(" --quiet") + (args.rfind("dataset", 0) == 0 ? "" : " --no-plots");
+  }
+  const std::string cmd = std::string(EYECATCH_EXE) + " " + args + flags + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Every file under dir (relative path -> bytes), without timing.json (wall-clock seconds).
+std::map<std::string, std::string> Tree(const fs::path& dir) {
+  std::map<std::string, std::string> t;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().filename() != "timing.json") t[fs::relative(e.path(), dir).string()] = Slurp(e.path());
+  }
+  return t;
+}
+
+class BatchCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("eyecatch_batch_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    // The reference: 4 trials, 2 jobs, uninterrupted.
+    ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 2 --out " + (root_ / "ref").string()), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static fs::path root_;
+};
+fs::path BatchCli::root_;
+
+TEST_F(BatchCli, WritesTrialsManifestSummaryAndReport) {
+  const fs::path ref = root_ / "ref";
+  for (int i = 0; i < 4; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%06d", i);
+    for (const char* f : {"trial.json", "timeline.csv", "scene.yaml", "timing.json"}) {
+      EXPECT_TRUE(fs::exists(ref / "trials" / name / f)) << name << "/" << f;
+    }
+  }
+  const auto manifest = nlohmann::json::parse(Slurp(ref / "manifest.json"));
+  EXPECT_EQ(manifest["trials"].size(), 4u);
+  EXPECT_EQ(manifest["eyecatch"]["threads_per_trial"], 1);
+  EXPECT_FALSE(manifest["eyecatch"]["embree_isa"].get<std::string>().empty());
+  EXPECT_EQ(manifest["trials"][2]["files"]["trial.json"].get<std::string>().size(), 64u);
+  const std::string summary = Slurp(ref / "summary.csv");
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);
+  EXPECT_NE(Slurp(ref / "report.md").find("Wilson interval"), std::string::npos);
+  // The throws differ from trial to trial.
+  EXPECT_NE(Slurp(ref / "trials/000000/scene.yaml"), Slurp(ref / "trials/000001/scene.yaml"));
+}
+
+TEST_F(BatchCli, SameBytesWithOneOrTwoJobs) {
+  ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 1 --out " + (root_ / "one").string()), 0);
+  EXPECT_EQ(Tree(root_ / "one"), Tree(root_ / "ref"));
+}
+
+TEST_F(BatchCli, RerunSkipsFinishedTrials) {
+  const fs::path dir = root_ / "ref";
+  const auto before = fs::last_write_time(dir / "trials/000001/trial.json");
+  ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 2 --out " + dir.string()), 0);
+  EXPECT_EQ(fs::last_write_time(dir / "trials/000001/trial.json"), before);
+  // Another batch in the same directory is refused.
+  EXPECT_EQ(Eyecatch("batch " + kScene + " --trials 5 --out " + dir.string()), 2);
+}
+
+TEST_F(BatchCli, KilledRunResumesToTheSameBytes) {
+  const fs::path dir = root_ / "killed";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = dir.string();
+    execl(EYECATCH_EXE, EYECATCH_EXE, "batch", kScene.c_str(), "--trials", "4", "--jobs", "2", "--quiet", "--no-plots",
+          "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it mid-batch: once the first trial is in place, while others are being written.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(dir / "trials" / "000000" / "trial.json") && !fs::exists(dir / "trials" / "000001" / "trial.json") &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the batch finished before it could be killed";
+  EXPECT_FALSE(fs::exists(dir / "manifest.json"));
+  ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 2 --out " + dir.string()), 0);
+  EXPECT_EQ(Tree(dir), Tree(root_ / "ref"));
+}
+
+TEST_F(BatchCli, ShardsMergeIntoTheUnshardedBatch) {
+  for (int s = 0; s < 3; ++s) {
+    ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 1 --shard " + std::to_string(s) + "/3 --out " +
+                  (root_ / ("shard" + std::to_string(s))).string()),
+              0);
+  }
+  const std::string shards = (root_ / "shard0").string() + " " + (root_ / "shard1").string() + " " + (root_ / "shard2").string();
+  ASSERT_EQ(Eyecatch("merge " + shards + " --out " + (root_ / "merged").string()), 0);
+  EXPECT_EQ(Tree(root_ / "merged"), Tree(root_ / "ref"));
+  // A gap (shard 1 missing) and an overlap (shard 0 twice) are refused.
+  EXPECT_EQ(Eyecatch("merge " + (root_ / "shard0").string() + " " + (root_ / "shard2").string() + " --out " +
+                (root_ / "gap").string()),
+            2);
+  EXPECT_EQ(Eyecatch("merge " + shards + " " + (root_ / "shard0").string() + " --out " + (root_ / "overlap").string()), 2);
+  EXPECT_FALSE(fs::exists(root_ / "gap" / "manifest.json"));
+  EXPECT_EQ(Eyecatch("batch " + kScene + " --trials 4 --shard 3/3 --out " + (root_ / "bad").string()), 2);
+}
+
+TEST_F(BatchCli, VerifyFindsAChangedFile) {
+  const fs::path copy = root_ / "verify";
+  fs::copy(root_ / "ref", copy, fs::copy_options::recursive);
+  EXPECT_EQ(Eyecatch("verify " + copy.string()), 0);
+  { std::ofstream(copy / "trials/000002/timeline.csv", std::ios::app) << "tampered\n"; }
+  EXPECT_EQ(Eyecatch("verify " + copy.string()), 1);
+  EXPECT_EQ(Eyecatch("verify " + (root_ / "nothing").string()), 2);
+}
+
+TEST_F(BatchCli, SweepSettingsShareTheirThrows) {
+  const fs::path dir = root_ / "sweep";
+  ASSERT_EQ(Eyecatch("sweep " + kScene + " --set motor.saccades=true,false --set eye.samples_per_pixel=1 --trials 2 --jobs 2 --out " +
+                dir.string()),
+            0);
+  const std::string csv = Slurp(dir / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  for (const char* t : {"000000", "000001"}) {
+    const auto a = nlohmann::json::parse(Slurp(dir / "settings/000" / "trials" / t / "trial.json"));
+    const auto b = nlohmann::json::parse(Slurp(dir / "settings/001" / "trials" / t / "trial.json"));
+    EXPECT_EQ(a["throw"], b["throw"]) << t;  // paired
+    EXPECT_EQ(b["saccades"].size(), 0u);
+  }
+  // Setting 0 of the sweep is the same batch as the reference: same bytes for the same trials.
+  EXPECT_EQ(Slurp(dir / "settings/000/trials/000001/timeline.csv"), Slurp(root_ / "ref/trials/000001/timeline.csv"));
+}
+
+TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
+  const fs::path dir = root_ / "dataset";
+  ASSERT_EQ(Eyecatch("dataset " + kScene + " --trials 1 --every 4 --format coco --out " + dir.string()), 0);
+  std::ifstream in(dir / "labels.jsonl");
+  std::string line;
+  int frames = 0, visible = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ++frames;
+    EXPECT_TRUE(fs::exists(dir / j["image"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(dir / j["depth"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(dir / j["ids"].get<std::string>()));
+    const auto& b = j["ball"];
+    if (b["visible_fraction"].get<double>() > 0.99 && b["radius_px"].get<double>() > 3) {
+      // A fully visible ball: its visible box (rendered pixels) holds the projected centre and matches
+      // the amodal box (the limb projected through the camera model) to a pixel on every side.
+      ++visible;
+      const auto& box = b["bbox_visible"];
+      const auto& amodal = b["bbox_amodal"];
+      const double u = b["centre_px"][0], v = b["centre_px"][1];
+      EXPECT_GT(u, box[0].get<double>());
+      EXPECT_LT(u, box[2].get<double>());
+      EXPECT_GT(v, box[1].get<double>());
+      EXPECT_LT(v, box[3].get<double>());
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k].get<double>(), amodal[k].get<double>(), 1.0) << k;
+    }
+  }
+  EXPECT_GT(frames, 5);
+  EXPECT_GT(visible, 3);
+  const auto coco = nlohmann::json::parse(Slurp(dir / "annotations.json"));
+  EXPECT_EQ(coco["images"].size(), static_cast<std::size_t>(frames));
+  EXPECT_GT(coco["annotations"].size(), 0u);
+  EXPECT_EQ(coco["categories"][0]["name"], "ball");
+  EXPECT_EQ(coco["annotations"][0]["bbox"].size(), 4u);
+}
+
+}  // namespace
