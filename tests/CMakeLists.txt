@@ -45,3 +45,7 @@ foreach(t e2e_test batch_cli_test)
 endforeach()
 eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)
+
+# A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root).
+add_test(NAME slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:eyecatch> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
