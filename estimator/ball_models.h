@@ -1,12 +1,26 @@
 #pragma once
-// The ball's process and measurement models, shared by the filters.
+// The ball's process and measurement models, shared by the three filters (UKF, EKF, KF).
 //
-// Process: x = [p_W; v_W], ballistic flight with gravity (the report's quadratic internal model) and
-// optional quadratic drag (core/ballistics.h). Process noise: continuous white acceleration of power
-// spectral density q (m^2/s^3) on each axis, whose exact discretisation over dt is
-//   Q = q [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I].
-// Measurement: z = h(x) = [azimuth, elevation, range] of p_E = X_EW p_W (core/eye_coordinates.h), with
-// azimuth and elevation residuals wrapped to (-pi, pi].
+// State x = [p_W; v_W] (m, m/s), world frame.
+//
+// Process: ballistic flight with gravity, the report's quadratic internal model
+//   p(t + dt) = p + v dt + g dt^2 / 2,   v(t + dt) = v + g dt,
+// or with quadratic air drag dv/dt = g - k |v| v (nonlinear; RK4, core/ballistics.h). Templated on the
+// scalar: the UKF evaluates it in double, the EKF's Jacobian F = df/dx is its forward-mode autodiff
+// (Ceres Jets, inside estimator/ball_models.cc).
+//
+// Process noise: a continuous white acceleration of power spectral density q (m^2/s^3) on each world
+// axis, E[w(t) w(s)^T] = q I delta(t - s), added to dv/dt. Its exact discretisation over dt for the
+// gravity model (F = [I dt I; 0 I], G = [0; I], Q = int_0^dt F(s) G q G^T F(s)^T ds) is
+//   Q = q [dt^3/3 I, dt^2/2 I; dt^2/2 I, dt I],
+// which the filters also use with drag (drag changes F by O(k |v| dt), a small correction).
+//
+// Measurement: z = h(x) = [azimuth, elevation, range] of p_E = X_EW p_W (core/eye_coordinates.h), in
+// the eye frame of the measurement's own frame; residuals of the two angles are wrapped to [-pi, pi].
+// Its Jacobian H = dh/dx is again by autodiff.
+//
+// The KF baseline (Yeo et al.) does not filter z itself: ConvertToWorld turns z into a Cartesian
+// position p_W = X_WE p_E(z) with the linearised covariance R_W = A R A^T, A = R_WE dp_E/dz at z.
 
 #include <cmath>
 
@@ -16,11 +30,13 @@
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
 #include "core/eye_coordinates.h"
+#include "core/measurement.h"
 
 namespace eyecatch::estimator {
 
 using Vector6d = eyecatch::Vector6d;
 using Matrix6d = eyecatch::Matrix6d;
+using Matrix36d = Eigen::Matrix<double, 3, 6>;
 
 struct BallisticProcessModel {
   BallisticParams params;
@@ -33,8 +49,12 @@ struct BallisticProcessModel {
     out << p, v;
     return out;
   }
+
+  // F = df/dx at x, by autodiff.
+  Matrix6d Jacobian(const Vector6d& x, double dt) const;
 };
 
+// Q of the continuous white-acceleration model over dt (see the header).
 inline Matrix6d WhiteAccelerationNoise(double q, double dt) {
   Matrix6d Q = Matrix6d::Zero();
   Q.topLeftCorner<3, 3>().diagonal().setConstant(q * dt * dt * dt / 3.0);
@@ -42,6 +62,18 @@ inline Matrix6d WhiteAccelerationNoise(double q, double dt) {
   Q.bottomLeftCorner<3, 3>().diagonal().setConstant(q * dt * dt / 2.0);
   Q.bottomRightCorner<3, 3>().diagonal().setConstant(q * dt);
   return Q;
+}
+
+// The gravity model as a linear system x' = F x + u (drag ignored): what the KF can represent.
+struct LinearTransition {
+  Matrix6d F = Matrix6d::Identity();
+  Vector6d u = Vector6d::Zero();
+};
+inline LinearTransition GravityTransition(const Eigen::Vector3d& g_W, double dt) {
+  LinearTransition t;
+  t.F.topRightCorner<3, 3>().diagonal().setConstant(dt);
+  t.u << 0.5 * dt * dt * g_W, dt * g_W;
+  return t;
 }
 
 struct EyeMeasurementModel {
@@ -54,12 +86,25 @@ struct EyeMeasurementModel {
     return EyeSphericalFromPoint<T>(p_E);
   }
 
+  // H = dh/dx at x, by autodiff.
+  Matrix36d Jacobian(const Vector6d& x) const;
+
   Eigen::Vector3d Residual(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
     Eigen::Vector3d r = a - b;
-    r[0] = std::remainder(r[0], 2.0 * 3.14159265358979323846);
-    r[1] = std::remainder(r[1], 2.0 * 3.14159265358979323846);
+    r[0] = std::remainder(r[0], kTwoPi);
+    r[1] = std::remainder(r[1], kTwoPi);
     return r;
   }
 };
+
+// dp_E/dz of p_E = PointFromEyeSpherical(z), z = [azimuth, elevation, range].
+Eigen::Matrix3d EyePointJacobian(const Eigen::Vector3d& z);
+
+struct ConvertedMeasurement {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_W = Eigen::Matrix3d::Identity();
+};
+ConvertedMeasurement ConvertToWorld(const BallMeasurement& m);
 
 }  // namespace eyecatch::estimator

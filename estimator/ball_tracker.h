@@ -1,9 +1,27 @@
 #pragma once
-// The ball tracker: the estimator as the closed loop sees it. It starts with no estimate, is
-// initialised by the first measurement (position from it, velocity from a wide zero-mean prior), then
-// predicts to each frame time and updates with each measurement in the eye frame, using the eye pose
-// the measurement carries. Without a measurement it only predicts. It never sees the true ball.
+// The ball tracker: the estimator as the closed loop sees it. It never sees the true ball.
+//
+// In:  eye-frame measurements (core/measurement.h), each stamped with the time its frame was taken and
+//      carrying that frame's eye pose, delivered possibly late and possibly out of order; and the
+//      current time (PredictTo).
+// Out: estimate(), the belief at the current time: the newest posterior predicted forward.
+//
+// - Start: no estimate until the first measurement, which gives the position (its Cartesian
+//   conversion with linearised covariance) and a zero-mean velocity prior of initial_velocity_sigma_mps.
+// - Filters: `ukf` (default), `ekf` or `kf` (estimator/internal/ball_filter.h), on the ballistic model
+//   with the white-acceleration process noise of estimator/ball_models.h.
+// - Missing measurements: the estimate is only predicted (its covariance grows).
+// - Gate: a measurement whose NIS against the prediction exceeds the chi-square bound of
+//   gate_probability (3 degrees of freedom) is rejected and reported with its NIS. After
+//   reacquire_after rejections in a row the track restarts from the newest measurement (a filter
+//   that has lost the ball would otherwise reject it for ever).
+// - Latency: measurements are applied at their own time. The tracker keeps the posteriors of the
+//   measurements of the last history_s seconds; a measurement older than the newest one is inserted in
+//   time order and the later ones are re-applied from the posterior before it; one older than the
+//   history is dropped as too late. The estimate is then re-predicted to the current time.
 
+#include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,19 +32,49 @@
 
 namespace eyecatch::estimator {
 
+namespace internal {
+class BallFilter;
+}
+
 struct TrackerOptions {
-  std::string filter = "ukf";
-  BallisticParams model;                    // the internal model (gravity, optional drag)
-  double accel_noise_psd = 0.05;            // m^2/s^3
+  std::string filter = "ukf";             // ukf | ekf | kf
+  double ukf_alpha = 1.0, ukf_beta = 2.0, ukf_kappa = 0.0;  // sigma points (estimator/unscented_kalman_filter.h)
+  // Updates per measurement: 1 is the standard UKF / EKF; 2 or more iterate the linearisation at the
+  // posterior (UKF: posterior linearisation, EKF: Gauss-Newton). The first steps after the start, when
+  // the prediction is centimetres off the measured ray, need it to stay consistent.
+  int update_iterations = 2;
+  BallisticParams model;                  // the internal model (gravity, optional drag)
+  double accel_noise_psd = 0.05;          // q, m^2/s^3
   double initial_velocity_sigma_mps = 4.0;
+  double gate_probability = 0.999;        // chi-square gate on the NIS; 1 = no gate
+  int reacquire_after = 5;                // rejections in a row that restart the track
+  double history_s = 0.5;                 // how far back a late measurement can still be applied
 
   bool IsValid(std::string* why) const;
 };
 
+enum class MeasurementOutcome {
+  kInitialised,    // it started the track
+  kApplied,        // it updated the estimate
+  kRejected,       // its NIS exceeded the gate
+  kReinitialised,  // it was rejected once too often in a row and restarted the track
+  kUpdateFailed,   // the innovation covariance was not positive definite
+  kTooLate,        // older than the history
+  kInvalid,        // non-finite values or a covariance that is not positive definite
+};
+// "initialised", "applied", "nis_gate", "reinitialised", "update_failed", "too_late", "invalid".
+const char* OutcomeName(MeasurementOutcome outcome);
+
 struct UpdateReport {
-  bool initialised = false;  // this measurement started the track
-  bool applied = false;      // it changed the estimate
-  double nis = 0.0;          // normalised innovation squared (0 when initialising)
+  MeasurementOutcome outcome = MeasurementOutcome::kInvalid;
+  double nis = std::numeric_limits<double>::quiet_NaN();  // against the prediction (NaN when starting)
+  double lateness_s = 0.0;  // current time minus the measurement's time, on arrival
+  int resequenced = 0;      // later measurements re-applied because this one came out of order
+
+  bool used() const {
+    return outcome == MeasurementOutcome::kInitialised || outcome == MeasurementOutcome::kApplied ||
+           outcome == MeasurementOutcome::kReinitialised;
+  }
 };
 
 class BallTracker {
@@ -36,19 +84,45 @@ class BallTracker {
   BallTracker(BallTracker&&) noexcept;
   BallTracker& operator=(BallTracker&&) noexcept;
 
-  // Predicts the estimate forward to t_s (no-op before initialisation or for t_s <= current time).
+  // Advances the current time to t_s (never backwards) and predicts the estimate to it.
   void PredictTo(double t_s);
-  // Predicts to the measurement's time, then updates (or initialises).
+  // Applies the measurement at its own time (see the header) and predicts the estimate to the
+  // current time, which becomes at least the measurement's time.
   UpdateReport Update(const BallMeasurement& measurement);
 
+  // The belief at the current time (nullopt before the first measurement).
   const std::optional<BallEstimate>& estimate() const { return estimate_; }
+  // The belief at the newest measurement's time (or earlier, when that one was rejected).
+  std::optional<BallEstimate> posterior() const;
+  double now_s() const { return now_; }
+  // The NIS bound of the gate (infinity without a gate).
+  double gate_nis() const { return gate_nis_; }
   int covariance_repairs() const;
+  const TrackerOptions& options() const { return options_; }
 
  private:
-  class Filter;
+  struct Entry {
+    BallMeasurement m;
+    MeasurementOutcome outcome = MeasurementOutcome::kApplied;
+    double nis = std::numeric_limits<double>::quiet_NaN();
+    int rejected_in_row = 0;              // consecutive rejections ending with this entry
+    std::optional<BallEstimate> posterior;
+  };
+  // Runs one entry from the belief before it.
+  void Process(Entry& e, const std::optional<BallEstimate>& prior, int prior_rejected_in_row);
+  BallEstimate Initial(const BallMeasurement& m) const;
+  void Trim();
+  void Refresh();
+
   TrackerOptions options_;
+  double gate_nis_ = 0.0;
+  std::unique_ptr<internal::BallFilter> filter_;
+  std::optional<BallEstimate> base_;   // the belief before history_.front() (nullopt: no track yet)
+  int base_rejected_in_row_ = 0;
+  double base_t_s_ = -std::numeric_limits<double>::infinity();  // newest measurement trimmed away
+  std::deque<Entry> history_;
+  double now_ = -std::numeric_limits<double>::infinity();
   std::optional<BallEstimate> estimate_;
-  std::unique_ptr<Filter> filter_;
 };
 
 }  // namespace eyecatch::estimator

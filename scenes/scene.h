@@ -62,12 +62,18 @@ struct PerceptionOptions {
   int min_blob_px = 3;              // smaller blobs give no measurement
   double angular_noise_px = 0.3;    // centre error of a well-resolved blob, in local pixels
   double depth_weber = 0.01;        // floor of the relative depth error
+  double latency_s = 0.0;           // a measurement of time t reaches the estimator at t + latency_s
 };
 
 struct EstimatorOptions {
-  std::string filter = "ukf";              // ukf (kf, ekf arrive with the estimator issue)
+  std::string filter = "ukf";              // ukf | ekf | kf
   double accel_noise_psd = 0.05;           // m^2/s^3: continuous white acceleration
   double initial_velocity_sigma_mps = 4.0; // velocity prior before the first measurements
+  double ukf_alpha = 1.0, ukf_beta = 2.0, ukf_kappa = 0.0;  // scaled sigma points
+  int update_iterations = 2;               // 1 = standard UKF/EKF update; more = iterated linearisation
+  double gate_probability = 0.999;         // chi-square gate on the NIS (3 dof); 1 = no gate
+  int reacquire_after = 5;                 // rejections in a row after which the track restarts
+  double history_s = 0.5;                  // how late an out-of-order measurement may still be applied
 };
 
 struct MotorOptions {

@@ -365,13 +365,33 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.perception.angular_noise_px; }));
   k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "floor of the relative depth error",
                      [](Scene& s) -> double& { return s.perception.depth_weber; }));
+  k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
+                     "visual latency: a measurement of time t reaches the estimator at t + latency_s",
+                     [](Scene& s) -> double& { return s.perception.latency_s; }));
   // Estimator.
-  k.push_back(Choice("estimator.filter", {"ukf"}, "the filter",
+  k.push_back(Choice("estimator.filter", {"ukf", "ekf", "kf"},
+                     "ukf; ekf (autodiff Jacobians); kf (Cartesian conversion, gravity only: Yeo et al.)",
                      [](Scene& s) -> std::string& { return s.estimator.filter; }));
   k.push_back(Number("estimator.accel_noise_psd", NonNegative(100.0), "white acceleration density (m^2/s^3)",
                      [](Scene& s) -> double& { return s.estimator.accel_noise_psd; }));
   k.push_back(Number("estimator.initial_velocity_sigma_mps", Positive(100.0), "velocity prior",
                      [](Scene& s) -> double& { return s.estimator.initial_velocity_sigma_mps; }));
+  k.push_back(Number("estimator.ukf_alpha", Positive(1.0), "UKF sigma-point spread",
+                     [](Scene& s) -> double& { return s.estimator.ukf_alpha; }));
+  k.push_back(Number("estimator.ukf_beta", Closed(0.0, 10.0), "UKF prior knowledge (2: Gaussian)",
+                     [](Scene& s) -> double& { return s.estimator.ukf_beta; }));
+  k.push_back(Number("estimator.ukf_kappa", Closed(-5.0, 100.0), "UKF secondary scaling",
+                     [](Scene& s) -> double& { return s.estimator.ukf_kappa; }));
+  k.push_back(Integer("estimator.update_iterations", 1, 20,
+                      "updates per measurement (ukf, ekf): 1 = standard, more = iterated linearisation",
+                      [](Scene& s) -> int& { return s.estimator.update_iterations; }));
+  k.push_back(Number("estimator.gate_probability", Positive(1.0),
+                     "chi-square gate on the NIS (3 dof): 0.999 = NIS 16.27; 1 = no gate",
+                     [](Scene& s) -> double& { return s.estimator.gate_probability; }));
+  k.push_back(Integer("estimator.reacquire_after", 1, 1000, "gate rejections in a row that restart the track",
+                      [](Scene& s) -> int& { return s.estimator.reacquire_after; }));
+  k.push_back(Number("estimator.history_s", Closed(0.0, 5.0), "how late an out-of-order measurement is still applied",
+                     [](Scene& s) -> double& { return s.estimator.history_s; }));
   // Motor.
   auto& m = k;
   m.push_back(Bool("motor.saccades", "false: no saccades", [](Scene& s) -> bool& { return s.motor.saccades; }));

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 
 #include <Eigen/Cholesky>
 
@@ -11,6 +12,7 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "estimator/ball_tracker.h"
+#include "estimator/trajectory_fit.h"
 #include "motor/body_ik.h"
 #include "motor/gaze_controller.h"
 #include "motor/hand_controller.h"
@@ -52,6 +54,13 @@ estimator::TrackerOptions TrackerOptionsFrom(const scenes::Scene& s) {
   o.model = scenes::BallFlight::Model(s.ball);
   o.accel_noise_psd = s.estimator.accel_noise_psd;
   o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
+  o.ukf_alpha = s.estimator.ukf_alpha;
+  o.ukf_beta = s.estimator.ukf_beta;
+  o.ukf_kappa = s.estimator.ukf_kappa;
+  o.update_iterations = s.estimator.update_iterations;
+  o.gate_probability = s.estimator.gate_probability;
+  o.reacquire_after = s.estimator.reacquire_after;
+  o.history_s = s.estimator.history_s;
   return o;
 }
 
@@ -82,6 +91,8 @@ class ClosedLoop::Impl {
   bool BallVisible(double t) const;
   render::SceneState SceneStateAt(double t) const;
   TrialResult Result() const;
+  // The offline reference over the flight's measurements, once the trial is over.
+  void FitReference();
 
   const scenes::Scene scene_;
   const scenes::Humanoid body_;
@@ -116,6 +127,11 @@ class ClosedLoop::Impl {
   std::vector<TickRecord> timeline_;
   StageTiming timing_;
   int measurements_ = 0;
+  // Estimator: the visual delay line, every measurement perception made (for the reference) and
+  // the offline reference fitted to them.
+  std::deque<BallMeasurement> in_flight_;
+  std::vector<BallMeasurement> measured_;
+  std::optional<estimator::TrajectoryFit> reference_;
 };
 
 ClosedLoop::Impl::Impl(const scenes::Scene& scene)
@@ -234,16 +250,29 @@ bool ClosedLoop::Impl::Step() {
   auto t2 = Clock::now();
   timing_.perception_s += Seconds(t1, t2);
 
-  // 4. Estimate.
+  // 4. Estimate: predict to t; the frame's measurement joins the visual delay line
+  // (perception.latency_s) and those due by t reach the tracker stamped with their own time, which
+  // applies them there (or gates them out) and predicts to t again.
   tracker_.PredictTo(t);
   if (det.measurement) {
-    const estimator::UpdateReport report = tracker_.Update(*det.measurement);
-    rec.meas = report.applied;
-    if (report.applied && !report.initialised) rec.nis = report.nis;
-    if (report.applied) ++measurements_;
-    if (!report.applied) rec.meas_reason = "update_failed";
+    in_flight_.push_back(*det.measurement);
+    measured_.push_back(*det.measurement);
+    rec.meas_reason = "latency";  // until it arrives
   } else {
     rec.meas_reason = perception::ReasonName(det.reason);
+  }
+  while (!in_flight_.empty() && in_flight_.front().t_s + scene_.perception.latency_s <= t + 1e-9) {
+    const BallMeasurement m = in_flight_.front();
+    in_flight_.pop_front();
+    const estimator::UpdateReport report = tracker_.Update(m);
+    rec.meas_t_s = m.t_s;
+    rec.nis = report.nis;
+    rec.meas_outcome = estimator::OutcomeName(report.outcome);
+    if (report.used()) {
+      rec.meas = true;
+      ++measurements_;
+    }
+    rec.meas_reason = rec.meas ? "" : estimator::OutcomeName(report.outcome);
   }
   auto t3 = Clock::now();
   timing_.estimator_s += Seconds(t2, t3);
@@ -359,7 +388,20 @@ bool ClosedLoop::Impl::Step() {
     done_ = true;
     if (!caught_) outcome_ = "missed", reason_ = "time_limit";
   }
+  if (done_) FitReference();
   return !done_;
+}
+
+void ClosedLoop::Impl::FitReference() {
+  const auto t0 = Clock::now();
+  std::vector<BallMeasurement> flight;
+  for (const auto& m : measured_) {
+    if (!caught_ || m.t_s < catch_t_) flight.push_back(m);
+  }
+  estimator::TrajectoryFitOptions o;
+  o.model = model_;
+  reference_ = estimator::FitTrajectory(flight, o);
+  timing_.estimator_s += Seconds(t0, Clock::now());
 }
 
 TrialResult ClosedLoop::Impl::Result() const {
@@ -376,16 +418,28 @@ TrialResult ClosedLoop::Impl::Result() const {
   for (const auto& s : gaze_.saccade_log) r.saccades.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
   for (const auto& s : head_.log) r.head_submovements.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
   for (const auto& s : hand_.log) r.hand_submovements.push_back({s.onset_s, s.end_s, kNaN, s.final});
-  double sq = 0, nees = 0;
-  int n = 0, n_nees = 0;
+  // Estimator statistics over the flight (until the catch); the reference is scored on the same ticks.
+  double sq = 0, nees = 0, nis = 0, sq_ref = 0;
+  int n = 0, n_nees = 0, n_nis = 0, rejected = 0;
+  const bool have_reference = reference_ && reference_->ok;
   for (const auto& rec : timeline_) {
-    if (!rec.has_estimate || (caught_ && rec.t_s >= catch_t_)) continue;
+    if (caught_ && rec.t_s >= catch_t_) continue;
+    if (rec.meas_outcome == "nis_gate") ++rejected;
+    if (rec.meas_outcome == "applied") nis += rec.nis, ++n_nis;
+    if (!rec.has_estimate) continue;
     sq += rec.est_error_m * rec.est_error_m;
     ++n;
     if (std::isfinite(rec.nees)) nees += rec.nees, ++n_nees;
+    if (have_reference) sq_ref += (reference_->StateAt(rec.t_s).head<3>() - rec.ball_W).squaredNorm();
   }
+  r.filter = scene_.estimator.filter;
   r.position_rmse_m = n > 0 ? std::sqrt(sq / n) : kNaN;
   r.nees_mean = n_nees > 0 ? nees / n_nees : kNaN;
+  r.nis_mean = n_nis > 0 ? nis / n_nis : kNaN;
+  r.rejected_measurements = rejected;
+  r.covariance_repairs = tracker_.covariance_repairs();
+  r.reference_position_rmse_m = have_reference && n > 0 ? std::sqrt(sq_ref / n) : kNaN;
+  r.reference_measurements = have_reference ? reference_->measurements : 0;
   r.measurements = measurements_;
   r.frames = static_cast<int>(timeline_.size());
   r.sim_time_s = t_;

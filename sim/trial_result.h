@@ -25,7 +25,9 @@ struct TickRecord {
   double nees = kNaN;
   bool meas = false;
   std::string meas_reason;   // why not, else empty
-  double nis = kNaN;
+  double nis = kNaN;         // of the measurement that reached the estimator (used or gated)
+  double meas_t_s = kNaN;    // when that measurement's frame was taken (t_s - latency)
+  std::string meas_outcome;  // what the estimator did with it (estimator::OutcomeName), else empty
   double ball_ecc_deg = kNaN;   // true eccentricity of the ball in the eye image
   double ball_az_deg = kNaN, ball_el_deg = kNaN;  // true direction of the ball from the eye, world
   bool ball_visible = true;     // false inside perception.occlusions
@@ -62,9 +64,16 @@ struct TrialResult {
   double decision_time_s = kNaN;
   double closest_palm_ball_m = kNaN;
   std::vector<Interval> saccades, head_submovements, hand_submovements;
+  // Estimator, over the flight (until the catch).
+  std::string filter;                        // ukf | ekf | kf
   double position_rmse_m = kNaN;
   double nees_mean = kNaN;
-  int measurements = 0;
+  double nis_mean = kNaN;                    // over the measurements applied
+  int measurements = 0;                      // used by the estimator, whole trial
+  int rejected_measurements = 0;             // by the estimator's NIS gate
+  int covariance_repairs = 0;
+  double reference_position_rmse_m = kNaN;   // the offline ballistic fit, on the same ticks
+  int reference_measurements = 0;
   int frames = 0;
   double sim_time_s = 0.0;
   double wall_s = 0.0;

@@ -39,8 +39,15 @@ std::string TrialJson(const TrialResult& r) {
   j["saccades"] = Intervals(r.saccades, true, false);
   j["head_submovements"] = Intervals(r.head_submovements, true, false);
   j["hand_submovements"] = Intervals(r.hand_submovements, false, true);
-  j["estimator"] = {{"position_rmse_m", Num(r.position_rmse_m)}, {"nees_mean", Num(r.nees_mean)},
-                    {"measurements", r.measurements}};
+  j["estimator"] = {{"filter", r.filter},
+                    {"position_rmse_m", Num(r.position_rmse_m)},
+                    {"nees_mean", Num(r.nees_mean)},
+                    {"nis_mean", Num(r.nis_mean)},
+                    {"measurements", r.measurements},
+                    {"rejected_measurements", r.rejected_measurements},
+                    {"covariance_repairs", r.covariance_repairs},
+                    {"reference_position_rmse_m", Num(r.reference_position_rmse_m)},
+                    {"reference_measurements", r.reference_measurements}};
   j["frames"] = r.frames;
   j["sim_time_s"] = Num(r.sim_time_s);
   j["wall_s"] = Num(r.wall_s);
@@ -54,7 +61,7 @@ std::string TrialJson(const TrialResult& r) {
 
 std::string TimelineCsv(const TrialResult& r) {
   std::string out =
-      "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,nees,meas,meas_reason,nis,"
+      "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,nees,meas,meas_reason,nis,meas_t_s,"
       "ball_visible,ball_ecc_deg,ball_az_deg,ball_el_deg,blob_area_px,blob_u,blob_v,gaze_az_deg,gaze_el_deg,head_qz_deg,head_qy_deg,"
       "hand_x,hand_y,hand_z,hand_target_x,hand_target_y,hand_target_z,hand_speed,palm_ball_m,decision_sigma_m\n";
   char buf[64];
@@ -78,6 +85,7 @@ std::string TimelineCsv(const TrialResult& r) {
     out += t.meas ? ",1," : ",0,";
     out += t.meas_reason;
     num(t.nis);
+    num(t.meas_t_s);
     out += t.ball_visible ? ",1" : ",0";
     num(t.ball_ecc_deg);
     num(t.ball_az_deg);

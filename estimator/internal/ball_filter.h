@@ -1,0 +1,38 @@
+#pragma once
+// The three filters behind one interface, on an explicit belief: the tracker owns the beliefs (its
+// history of posteriors), a BallFilter only maps a belief forward in time or through a measurement.
+//   ukf: UnscentedKalmanFilter on the ballistic model (drag included) and the eye-frame measurement;
+//   ekf: ExtendedKalmanFilter on the same models, Jacobians by autodiff;
+//   kf:  KalmanFilter on the gravity-only linear model (drag ignored) and the measurement converted to
+//        a Cartesian position with linearised noise (Yeo et al. 2012).
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/ball_estimate.h"
+#include "core/ballistics.h"
+#include "core/measurement.h"
+#include "estimator/innovation.h"
+#include "estimator/unscented_kalman_filter.h"
+
+namespace eyecatch::estimator::internal {
+
+class BallFilter {
+ public:
+  virtual ~BallFilter() = default;
+  // The belief predicted to t_s (unchanged when t_s <= belief.t_s).
+  virtual BallEstimate Predict(const BallEstimate& belief, double t_s) = 0;
+  // Updates `belief` (already at m.t_s) with m unless its NIS exceeds max_nis; nullopt when the
+  // innovation covariance is not positive definite.
+  virtual std::optional<Innovation<3>> Update(BallEstimate& belief, const BallMeasurement& m, double max_nis) = 0;
+  // Covariance repairs so far (UKF only; see estimator/unscented_kalman_filter.h).
+  virtual int repairs() const { return 0; }
+};
+
+// `name` is ukf | ekf | kf (checked by TrackerOptions::IsValid); the EKF takes its update iterations
+// from ukf.update_iterations, the KF (linear) needs none.
+std::unique_ptr<BallFilter> MakeBallFilter(const std::string& name, const UkfOptions& ukf, const BallisticParams& model,
+                                           double accel_noise_psd);
+
+}  // namespace eyecatch::estimator::internal

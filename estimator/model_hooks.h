@@ -1,0 +1,40 @@
+#pragma once
+// How the filters ask a measurement model for differences and means, so that angles can wrap.
+//
+// A measurement model may define
+//   Measurement Residual(const Measurement& a, const Measurement& b) const;   // a - b, wrapped
+//   Measurement Mean(const Eigen::Matrix<double, M, K>& Z, const Eigen::Matrix<double, K, 1>& w) const;
+// Without Residual the difference is a - b. Without Mean the weighted mean is taken about the first
+// column through the residual, Z_0 + sum_i w_i Residual(Z_i, Z_0), which is the plain weighted sum
+// when Residual is a - b (the weights sum to one) and the circular-safe mean for angles closer than pi
+// to Z_0. Filters call only these two functions, never a - b on measurements.
+
+#include <Eigen/Core>
+
+namespace eyecatch::estimator {
+
+template <typename Model, typename Vector>
+Vector ModelResidual(const Model& model, const Vector& a, const Vector& b) {
+  if constexpr (requires { model.Residual(a, b); }) {
+    return model.Residual(a, b);
+  } else {
+    return a - b;
+  }
+}
+
+template <typename Model, int M, int K>
+Eigen::Matrix<double, M, 1> ModelMean(const Model& model, const Eigen::Matrix<double, M, K>& Z,
+                                      const Eigen::Matrix<double, K, 1>& w) {
+  if constexpr (requires { model.Mean(Z, w); }) {
+    return model.Mean(Z, w);
+  } else if constexpr (requires { model.Residual(Eigen::Matrix<double, M, 1>(), Eigen::Matrix<double, M, 1>()); }) {
+    const Eigen::Matrix<double, M, 1> ref = Z.col(0);
+    Eigen::Matrix<double, M, 1> offset = Eigen::Matrix<double, M, 1>::Zero();
+    for (int i = 0; i < K; ++i) offset += w[i] * model.Residual(Eigen::Matrix<double, M, 1>(Z.col(i)), ref);
+    return ref + offset;
+  } else {
+    return Z * w;
+  }
+}
+
+}  // namespace eyecatch::estimator
