@@ -43,9 +43,17 @@ struct BallisticProcessModel {
 
   template <typename T>
   Eigen::Matrix<T, 6, 1> operator()(const Eigen::Matrix<T, 6, 1>& x, double dt) const {
+    Eigen::Matrix<T, 6, 1> out;
+    if (params.drag_k == 0.0) {
+      // PropagateBallistic's closed form, in place: splitting the state into two 3-vectors and
+      // back costs more than the arithmetic (store-forwarding stalls), 13 times per UKF step.
+      const Eigen::Matrix<T, 3, 1> g = params.g_W.template cast<T>();
+      out.template head<3>() = x.template head<3>() + (x.template tail<3>() * T(dt) + T(0.5 * dt * dt) * g);
+      out.template tail<3>() = x.template tail<3>() + g * T(dt);
+      return out;
+    }
     Eigen::Matrix<T, 3, 1> p = x.template head<3>(), v = x.template tail<3>();
     PropagateBallistic(params, dt, p, v);
-    Eigen::Matrix<T, 6, 1> out;
     out << p, v;
     return out;
   }
@@ -90,11 +98,16 @@ struct EyeMeasurementModel {
   Matrix36d Jacobian(const Vector6d& x) const;
 
   Eigen::Vector3d Residual(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
     Eigen::Vector3d r = a - b;
-    r[0] = std::remainder(r[0], kTwoPi);
-    r[1] = std::remainder(r[1], kTwoPi);
+    r[0] = WrapAngle(r[0]);
+    r[1] = WrapAngle(r[1]);
     return r;
+  }
+
+  // a to [-pi, pi]; the common case (already there) costs two comparisons, not a std::remainder.
+  static double WrapAngle(double a) {
+    constexpr double kPi = 3.14159265358979323846;
+    return a >= -kPi && a <= kPi ? a : std::remainder(a, 2.0 * kPi);
   }
 };
 

@@ -95,7 +95,9 @@ class UnscentedKalmanFilter {
     for (int i = 0; i < kSigmaPoints; ++i) chi.col(i) = f(State(chi.col(i)), dt);
     x_ = chi * wm_;
     const SigmaPoints d = chi.colwise() - x_;
-    const StateCov P = d * wc_.asDiagonal() * d.transpose() + Q;
+    // Small fixed sizes: coefficient-wise products (lazyProduct) beat Eigen's blocked GEMM here.
+    const SigmaPoints d_w = d * wc_.asDiagonal();
+    const StateCov P = d_w.lazyProduct(d.transpose()) + Q;
     P_ = 0.5 * (P + P.transpose());
   }
 
@@ -109,7 +111,7 @@ class UnscentedKalmanFilter {
     *mean = ModelMean(g, Y, wm_);
     Eigen::Matrix<double, K, kSigmaPoints> d;
     for (int i = 0; i < kSigmaPoints; ++i) d.col(i) = ModelResidual(g, Eigen::Matrix<double, K, 1>(Y.col(i)), *mean);
-    *cov = d * wc_.asDiagonal() * d.transpose();
+    *cov = (d * wc_.asDiagonal()).lazyProduct(d.transpose());
   }
 
   // Updates with measurement z of covariance R unless its NIS exceeds max_nis. nullopt when the
@@ -124,14 +126,16 @@ class UnscentedKalmanFilter {
     S = 0.5 * (S + S.transpose());
     Eigen::LLT<MeasurementCov> llt(S);
     if (llt.info() != Eigen::Success) return std::nullopt;
+    // S is positive definite (checked) and small: its closed-form inverse once beats repeated solves.
+    const MeasurementCov S_inv = S.inverse();
     Innovation<M> inn;
     inn.residual = ModelResidual(h, z, reg.z);
     inn.S = S;
-    inn.nis = inn.residual.dot(llt.solve(inn.residual));
+    inn.nis = inn.residual.dot(S_inv * inn.residual);
     if (!(inn.nis <= max_nis)) return inn;
-    Eigen::Matrix<double, N, M> K = llt.solve(reg.Pxz.transpose()).transpose();
+    Eigen::Matrix<double, N, M> K = reg.Pxz.lazyProduct(S_inv);
     State x = x_ + K * inn.residual;
-    StateCov P = P_ - K * reg.Pxz.transpose();  // = P - K S K^T, as K S = Pxz
+    StateCov P = P_ - K.lazyProduct(reg.Pxz.transpose());  // = P - K S K^T, as K S = Pxz
     // Iterated posterior linearisation (Garcia-Fernandez et al. 2015): the statistical linear
     // regression z ~ A x + b + e, e ~ N(0, Omega), of h over the current posterior, then the prior's
     // Kalman update with it. Iteration 0 above is the standard update.
@@ -175,8 +179,8 @@ class UnscentedKalmanFilter {
     Eigen::Matrix<double, M, kSigmaPoints> dz;
     for (int i = 0; i < kSigmaPoints; ++i) dz.col(i) = ModelResidual(h, Measurement(Z.col(i)), r.z);
     const Eigen::Matrix<double, M, kSigmaPoints> dz_w = dz * wc_.asDiagonal();
-    r.Pzz = dz_w * dz.transpose();
-    r.Pxz = (chi.colwise() - x) * dz_w.transpose();
+    r.Pzz = dz_w.lazyProduct(dz.transpose());
+    r.Pxz = (chi.colwise() - x).lazyProduct(dz_w.transpose());
     return r;
   }
 
