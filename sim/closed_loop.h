@@ -7,7 +7,9 @@
 //                perception.occlusions);
 //   3. detect:   perception on that image with the camera model, X_WE(t) and the gate predicted
 //                from the estimate -> a measurement, or a reason for none (the loop goes on);
-//   4. estimate: predict to t; update when there is a measurement (predict only otherwise);
+//   4. estimate: predict to t; the frame's measurement joins the visual delay line
+//                (perception.latency_s) and those due reach the tracker, which applies each at its
+//                own time unless its NIS fails the gate (predict only when none arrives);
 //   5. plan:     gaze (pursuit, and motor programs on the visuomotor cycle once the estimate is
 //                certain enough), head and hand respond to each program; the hand's decision
 //                variable is evaluated every tick (nothing to plan before the first estimate);

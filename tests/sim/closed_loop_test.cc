@@ -158,5 +158,55 @@ TEST(ClosedLoop, SameOutputWithAnyThreadCount) {
   EXPECT_GE(h1.size(), 15u);
 }
 
+// The estimator's summary: statistics over the flight, and the offline reference (a ballistic fit to
+// all the trial's measurements, which sees the future too) well below the causal filter's error.
+TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
+  const TrialResult& r = Default();
+  EXPECT_EQ(r.filter, "ukf");
+  EXPECT_TRUE(std::isfinite(r.nees_mean));
+  EXPECT_TRUE(std::isfinite(r.nis_mean));
+  EXPECT_GE(r.rejected_measurements, 0);
+  EXPECT_GT(r.reference_measurements, r.measurements / 2);
+  EXPECT_LT(r.reference_position_rmse_m, 0.5 * r.position_rmse_m);
+  int gated = 0;
+  for (const auto& rec : r.timeline) {
+    if (rec.meas_reason == "nis_gate") {
+      ++gated;
+      EXPECT_TRUE(std::isfinite(rec.nis)) << rec.t_s;  // a rejected measurement's NIS is logged
+    }
+    if (rec.meas) {
+      EXPECT_NEAR(rec.meas_t_s, rec.t_s, 1e-9);  // no latency: measured and used at once
+    }
+  }
+  const std::string json = TrialJson(r);
+  for (const char* key : {"\"nis_mean\"", "\"rejected_measurements\"", "\"reference_position_rmse_m\"",
+                          "\"covariance_repairs\"", "\"filter\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+}
+
+// Visual latency: each measurement reaches the estimator at the first tick at least latency_s after
+// its frame, stamped with the frame's time; nothing is estimated before the first one arrives.
+TEST(ClosedLoop, VisualLatencyDeliversMeasurementsLateStampedWithTheirOwnTime) {
+  const double latency = 0.05;
+  const TrialResult& r = Trial({"perception.latency_s=0.05"});
+  int delivered = 0;
+  double first_estimate = NAN;
+  for (std::size_t i = 0; i < r.timeline.size(); ++i) {
+    const TickRecord& rec = r.timeline[i];
+    if (rec.has_estimate && std::isnan(first_estimate)) first_estimate = rec.t_s;
+    if (!std::isfinite(rec.meas_t_s)) continue;
+    ++delivered;
+    EXPECT_GE(rec.t_s - rec.meas_t_s, latency - 1e-9) << rec.t_s;
+    // ... and not a tick later than it had to be.
+    if (i > 0) {
+      EXPECT_LT(r.timeline[i - 1].t_s - rec.meas_t_s, latency - 1e-9) << rec.t_s;
+    }
+  }
+  EXPECT_NEAR(first_estimate, latency, 1e-9);
+  EXPECT_GT(delivered, static_cast<int>(r.timeline.size()) / 2);
+  EXPECT_LT(r.position_rmse_m, 0.15);
+}
+
 }  // namespace
 }  // namespace eyecatch::sim
