@@ -58,6 +58,18 @@ struct BallisticProcessModel {
     return out;
   }
 
+  // Every column of X advanced by dt, the same values as operator() (the gravity model vectorised).
+  template <int K>
+  void PropagateColumns(Eigen::Matrix<double, 6, K>& X, double dt) const {
+    if (params.drag_k == 0.0) {
+      const Eigen::Vector3d c = 0.5 * dt * dt * params.g_W, gdt = params.g_W * dt;
+      X.template topRows<3>() = X.template topRows<3>() + ((X.template bottomRows<3>() * dt).colwise() + c);
+      X.template bottomRows<3>().colwise() += gdt;
+      return;
+    }
+    for (int i = 0; i < K; ++i) X.col(i) = (*this)(Vector6d(X.col(i)), dt);
+  }
+
   // F = df/dx at x, by autodiff.
   Matrix6d Jacobian(const Vector6d& x, double dt) const;
 };
@@ -97,17 +109,17 @@ struct EyeMeasurementModel {
   // H = dh/dx at x, by autodiff.
   Matrix36d Jacobian(const Vector6d& x) const;
 
+  // The components are written only when an angle actually wraps: in the common case the vector
+  // stays in registers (scalar writes followed by a vector read stall store forwarding, and the UKF
+  // takes 26 residuals per update).
   Eigen::Vector3d Residual(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    Eigen::Vector3d r = a - b;
-    r[0] = WrapAngle(r[0]);
-    r[1] = WrapAngle(r[1]);
-    return r;
-  }
-
-  // a to [-pi, pi]; the common case (already there) costs two comparisons, not a std::remainder.
-  static double WrapAngle(double a) {
     constexpr double kPi = 3.14159265358979323846;
-    return a >= -kPi && a <= kPi ? a : std::remainder(a, 2.0 * kPi);
+    Eigen::Vector3d r = a - b;
+    if (!(std::abs(r[0]) <= kPi && std::abs(r[1]) <= kPi)) [[unlikely]] {
+      r[0] = std::remainder(r[0], 2.0 * kPi);
+      r[1] = std::remainder(r[1], 2.0 * kPi);
+    }
+    return r;
   }
 };
 

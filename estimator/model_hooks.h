@@ -1,5 +1,6 @@
 #pragma once
-// How the filters ask a measurement model for differences and means, so that angles can wrap.
+// How the filters ask their models for differences, means and batches, so that angles can wrap and
+// cheap models can run on all sigma points at once.
 //
 // A measurement model may define
 //   Measurement Residual(const Measurement& a, const Measurement& b) const;   // a - b, wrapped
@@ -8,6 +9,11 @@
 // column through the residual, Z_0 + sum_i w_i Residual(Z_i, Z_0), which is the plain weighted sum
 // when Residual is a - b (the weights sum to one) and the circular-safe mean for angles closer than pi
 // to Z_0. Filters call only these two functions, never a - b on measurements.
+//
+// A process model may define
+//   template <int K> void PropagateColumns(Eigen::Matrix<double, N, K>& X, double dt) const;
+// advancing every column of X in place (the same values as calling it on each column); without it the
+// filter calls the model column by column.
 
 #include <Eigen/Core>
 
@@ -34,6 +40,15 @@ Eigen::Matrix<double, M, 1> ModelMean(const Model& model, const Eigen::Matrix<do
     return ref + offset;
   } else {
     return Z * w;
+  }
+}
+
+template <typename Model, int N, int K>
+void ModelPropagate(const Model& f, Eigen::Matrix<double, N, K>& X, double dt) {
+  if constexpr (requires { f.PropagateColumns(X, dt); }) {
+    f.PropagateColumns(X, dt);
+  } else {
+    for (int i = 0; i < K; ++i) X.col(i) = f(Eigen::Matrix<double, N, 1>(X.col(i)), dt);
   }
 }
 

@@ -9,9 +9,15 @@
 //   Update:   sigma points redrawn from the predicted (x, P); Z_i = h(chi_i); z = mean(Z, Wm);
 //             S = sum Wc_i (Z_i - z)(Z_i - z)^T + R;  Pxz = sum Wc_i (chi_i - x)(Z_i - z)^T;
 //             K = Pxz S^-1;  x += K nu;  P -= K S K^T,   nu = z_meas - z.
+//   Iterated update (update_iterations > 1; the iterated posterior linearisation filter of
+//   Garcia-Fernandez et al. 2015): redraw sigma points from the posterior (x_j, P_j), regress h on them
+//   (A = Pxz_j^T P_j^-1, Omega = Pzz_j - A P_j A^T) and redo the update of the prior with the linear
+//   model z = A x + b + e, e ~ N(0, Omega): S = A P A^T + Omega + R, K = P A^T S^-1. It matters when
+//   the prediction is far from the measurement compared with how curved h is there.
 // Differences and means of measurements go through the model's hooks (estimator/model_hooks.h), so
 // angles wrap. The update takes the measurement's own covariance R and a gate: when the NIS
-// nu^T S^-1 nu exceeds max_nis the state is left alone and the innovation says so.
+// nu^T S^-1 nu of the first linearisation exceeds max_nis the state is left alone and the
+// innovation says so.
 //
 // Models are types: a process model has `State operator()(const State&, double dt) const`, a
 // measurement model `Measurement operator()(const State&) const` (plus the optional hooks).
@@ -92,7 +98,7 @@ class UnscentedKalmanFilter {
   template <typename ProcessModel>
   void Predict(const ProcessModel& f, double dt, const StateCov& Q) {
     SigmaPoints chi = MakeSigmaPoints();
-    for (int i = 0; i < kSigmaPoints; ++i) chi.col(i) = f(State(chi.col(i)), dt);
+    ModelPropagate(f, chi, dt);
     x_ = chi * wm_;
     const SigmaPoints d = chi.colwise() - x_;
     // Small fixed sizes: coefficient-wise products (lazyProduct) beat Eigen's blocked GEMM here.

@@ -173,8 +173,9 @@ TEST(UnscentedKalmanFilter, RepairsALostCovarianceInsteadOfAborting) {
   EXPECT_TRUE(ukf.P().allFinite());
 }
 
-// No process noise and measurements a million times finer than the prior: P collapses towards
-// singular over a long run. The filter must neither abort nor lose the state.
+// No process noise and measurements at the double precision of the position (1e-12 m at 100 m):
+// P collapses towards singular and round-off breaks its positive definiteness now and then over a long
+// run. The filter repairs it and neither aborts nor loses the state.
 TEST(UnscentedKalmanFilter, LongIllConditionedRunNeverAborts) {
   UnscentedKalmanFilter<6, 3> ukf;
   Vector6d x;
@@ -184,15 +185,16 @@ TEST(UnscentedKalmanFilter, LongIllConditionedRunNeverAborts) {
   ukf.Reset(x + Vector6d::Constant(0.5), P);
   const BallisticProcessModel f{BallisticParams{}};
   RandomStream rng(21, StreamPurpose::kTest, {});
-  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * 1e-12;
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * 1e-24;
   Vector6d truth = x;
   for (int k = 0; k < 20000; ++k) {
     truth = f(truth, 0.001);
     ukf.Predict(f, 0.001, Matrix6d::Zero());
-    const Eigen::Vector3d z = truth.head<3>() + 1e-6 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    const Eigen::Vector3d z = truth.head<3>() + 1e-12 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
     ukf.Update(PositionMeasurement{}, z, R);
     ASSERT_TRUE(ukf.x().allFinite() && ukf.P().allFinite()) << k;
   }
+  EXPECT_GT(ukf.repairs(), 0);  // the repair was needed, and worked
   EXPECT_LT((ukf.x().head<3>() - truth.head<3>()).norm(), 1e-5);
   EXPECT_LT((ukf.x().tail<3>() - truth.tail<3>()).norm(), 1e-2);
 }
