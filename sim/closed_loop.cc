@@ -132,6 +132,8 @@ class ClosedLoop::Impl {
   std::deque<BallMeasurement> in_flight_;
   std::vector<BallMeasurement> measured_;
   std::optional<estimator::TrajectoryFit> reference_;
+  int flight_rejected_ = 0, flight_nis_n_ = 0;  // over the flight (until the catch)
+  double flight_nis_sum_ = 0.0;
 };
 
 ClosedLoop::Impl::Impl(const scenes::Scene& scene)
@@ -267,12 +269,13 @@ bool ClosedLoop::Impl::Step() {
     const estimator::UpdateReport report = tracker_.Update(m);
     rec.meas_t_s = m.t_s;
     rec.nis = report.nis;
-    rec.meas_outcome = estimator::OutcomeName(report.outcome);
     if (report.used()) {
       rec.meas = true;
       ++measurements_;
     }
     rec.meas_reason = rec.meas ? "" : estimator::OutcomeName(report.outcome);
+    if (!caught_ && report.outcome == estimator::MeasurementOutcome::kRejected) ++flight_rejected_;
+    if (!caught_ && report.outcome == estimator::MeasurementOutcome::kApplied) flight_nis_sum_ += report.nis, ++flight_nis_n_;
   }
   auto t3 = Clock::now();
   timing_.estimator_s += Seconds(t2, t3);
@@ -419,14 +422,11 @@ TrialResult ClosedLoop::Impl::Result() const {
   for (const auto& s : head_.log) r.head_submovements.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
   for (const auto& s : hand_.log) r.hand_submovements.push_back({s.onset_s, s.end_s, kNaN, s.final});
   // Estimator statistics over the flight (until the catch); the reference is scored on the same ticks.
-  double sq = 0, nees = 0, nis = 0, sq_ref = 0;
-  int n = 0, n_nees = 0, n_nis = 0, rejected = 0;
+  double sq = 0, nees = 0, sq_ref = 0;
+  int n = 0, n_nees = 0;
   const bool have_reference = reference_ && reference_->ok;
   for (const auto& rec : timeline_) {
-    if (caught_ && rec.t_s >= catch_t_) continue;
-    if (rec.meas_outcome == "nis_gate") ++rejected;
-    if (rec.meas_outcome == "applied") nis += rec.nis, ++n_nis;
-    if (!rec.has_estimate) continue;
+    if (!rec.has_estimate || (caught_ && rec.t_s >= catch_t_)) continue;
     sq += rec.est_error_m * rec.est_error_m;
     ++n;
     if (std::isfinite(rec.nees)) nees += rec.nees, ++n_nees;
@@ -435,8 +435,8 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.filter = scene_.estimator.filter;
   r.position_rmse_m = n > 0 ? std::sqrt(sq / n) : kNaN;
   r.nees_mean = n_nees > 0 ? nees / n_nees : kNaN;
-  r.nis_mean = n_nis > 0 ? nis / n_nis : kNaN;
-  r.rejected_measurements = rejected;
+  r.nis_mean = flight_nis_n_ > 0 ? flight_nis_sum_ / flight_nis_n_ : kNaN;
+  r.rejected_measurements = flight_rejected_;
   r.covariance_repairs = tracker_.covariance_repairs();
   r.reference_position_rmse_m = have_reference && n > 0 ? std::sqrt(sq_ref / n) : kNaN;
   r.reference_measurements = have_reference ? reference_->measurements : 0;

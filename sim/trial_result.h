@@ -27,7 +27,6 @@ struct TickRecord {
   std::string meas_reason;   // why not, else empty
   double nis = kNaN;         // of the measurement that reached the estimator (used or gated)
   double meas_t_s = kNaN;    // when that measurement's frame was taken (t_s - latency)
-  std::string meas_outcome;  // what the estimator did with it (estimator::OutcomeName), else empty
   double ball_ecc_deg = kNaN;   // true eccentricity of the ball in the eye image
   double ball_az_deg = kNaN, ball_el_deg = kNaN;  // true direction of the ball from the eye, world
   bool ball_visible = true;     // false inside perception.occlusions
