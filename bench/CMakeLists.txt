@@ -8,3 +8,4 @@ endfunction()
 
 eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)
 eyecatch_bench(batch_bench SOURCES batch_bench.cc DEPS eyecatch::sim)
+eyecatch_bench(filter_bench SOURCES filter_bench.cc DEPS eyecatch::estimator)
