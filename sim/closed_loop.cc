@@ -1,4 +1,5 @@
 #include "sim/closed_loop.h"
+#include "sim/stage_options.h"
 
 #include <chrono>
 #include <cmath>
@@ -30,39 +31,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
-  if (eye.camera == "pinhole") {
-    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
-  }
-  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
-}
-
-perception::DetectorOptions DetectorOptionsFrom(const scenes::Scene& s) {
-  perception::DetectorOptions o;
-  o.ball_color = s.ball.color;
-  o.ball_radius_m = s.ball.radius_m;
-  o.min_blob_px = s.perception.min_blob_px;
-  o.angular_noise_px = s.perception.angular_noise_px;
-  o.depth_weber = s.perception.depth_weber;
-  return o;
-}
-
-estimator::TrackerOptions TrackerOptionsFrom(const scenes::Scene& s) {
-  estimator::TrackerOptions o;
-  o.filter = s.estimator.filter;
-  o.model = scenes::BallFlight::Model(s.ball);
-  o.accel_noise_psd = s.estimator.accel_noise_psd;
-  o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
-  o.ukf_alpha = s.estimator.ukf_alpha;
-  o.ukf_beta = s.estimator.ukf_beta;
-  o.ukf_kappa = s.estimator.ukf_kappa;
-  o.update_iterations = s.estimator.update_iterations;
-  o.gate_probability = s.estimator.gate_probability;
-  o.reacquire_after = s.estimator.reacquire_after;
-  o.history_s = s.estimator.history_s;
-  return o;
-}
 
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   const Eigen::Vector3d x = (to - from).normalized();
@@ -144,8 +112,8 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       model_(scenes::BallFlight::Model(scene.ball)),
       camera_(MakeEyeCamera(scene.eye)),
       renderer_(scene_, body_),
-      detector_(*camera_, DetectorOptionsFrom(scene)),
-      tracker_(TrackerOptionsFrom(scene)),
+      detector_(*camera_, DetectorOptionsFor(scene)),
+      tracker_(TrackerOptionsFor(scene)),
       gaze_ctl_(motor::GazeOptions::FromScene(scene.motor)),
       head_ctl_(motor::HeadOptions::FromScene(scene.motor)),
       hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == "right")),

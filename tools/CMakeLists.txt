@@ -1,6 +1,6 @@
 add_executable(eyecatch
   eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_keys.cc eyecatch/plots.cc eyecatch/progress.cc
-  eyecatch/scene_args.cc eyecatch/cmd_batch.cc eyecatch/cmd_dataset.cc eyecatch/cmd_sweep.cc)
+  eyecatch/scene_args.cc eyecatch/cmd_batch.cc eyecatch/cmd_dataset.cc eyecatch/cmd_regress.cc eyecatch/cmd_sweep.cc)
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
 

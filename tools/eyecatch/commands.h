@@ -16,5 +16,6 @@ void AddKeysCommand(CLI::App& app, ExitCode& exit_code);
 void AddBatchCommands(CLI::App& app, ExitCode& exit_code);  // batch, verify, merge
 void AddSweepCommand(CLI::App& app, ExitCode& exit_code);
 void AddDatasetCommand(CLI::App& app, ExitCode& exit_code);
+void AddRegressCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools

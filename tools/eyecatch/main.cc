@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   eyecatch::tools::AddBatchCommands(app, exit_code);
   eyecatch::tools::AddSweepCommand(app, exit_code);
   eyecatch::tools::AddDatasetCommand(app, exit_code);
+  eyecatch::tools::AddRegressCommand(app, exit_code);
 
   std::unique_ptr<tbb::global_control> limit;
   app.parse_complete_callback([&] {

@@ -1,0 +1,362 @@
+#include "sim/regression.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/eye_coordinates.h"
+#include "core/foveated_camera.h"
+#include "core/pinhole_camera.h"
+#include "core/rotation.h"
+#include "core/units.h"
+#include "motor/body_ik.h"
+#include "perception/ball_detector.h"
+#include "render/eye_renderer.h"
+#include "render/image_io.h"
+#include "scenes/humanoid.h"
+#include "sim/atomic_file.h"
+#include "sim/stage_options.h"
+#include "sim/trial_runner.h"
+#include "sim/trial_writer.h"
+
+namespace eyecatch::sim {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace {
+
+// One reference frame: a camera, an eye pose at shutter open and close, a ball at open and close, and
+// the body's posture.
+struct ReferenceFrame {
+  std::string name;
+  std::string description;
+  std::unique_ptr<CameraModel> camera;
+  render::Exposure exposure;
+};
+
+Eigen::Isometry3d EyeLooking(const Eigen::Vector3d& p_WE, const Eigen::Vector3d& target) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p_WE;
+  const Eigen::Vector2d d = AzElFromDirection(target - p_WE);
+  X.linear() = RotationFromAzEl(d.x(), d.y());
+  return X;
+}
+
+std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const scenes::Humanoid& body) {
+  const scenes::HumanoidPose rest = body.ForwardKinematics(body.rest());
+  const Eigen::Vector3d eye = rest.X_WL[scenes::kHead] * body.X_HE0().translation();
+  const double e2 = DegToRad(scene.eye.e2_deg);
+  auto foveated = [&] { return std::make_unique<FoveatedCamera>(FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), e2)); };
+  auto pinhole = [&] { return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(160, 120, DegToRad(60))); };
+  const Eigen::Vector3d ball = eye + 3.0 * DirectionFromAzEl(0.05, 0.1);
+  auto still = [&](const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball, const scenes::HumanoidPose& pose) {
+    render::Exposure e;
+    e.X_WC_open = e.X_WC_close = X_WE;
+    e.open.p_WBall = p_ball;
+    e.open.X_WL = pose.X_WL;
+    e.close = e.open;
+    return e;
+  };
+  auto off_axis = [&](double ecc_deg) {  // the gaze turned away from the ball by ecc_deg
+    const Eigen::Vector2d d = AzElFromDirection(ball - eye);
+    return EyeLooking(eye, eye + DirectionFromAzEl(d.x() - DegToRad(ecc_deg), d.y()));
+  };
+  std::vector<ReferenceFrame> f;
+  f.push_back({"foveated_fovea", "foveated, ball at the fovea, 3 m", foveated(), still(EyeLooking(eye, ball), ball, rest)});
+  f.push_back({"foveated_ecc10", "foveated, ball 10 degrees out", foveated(), still(off_axis(10), ball, rest)});
+  f.push_back({"foveated_ecc30", "foveated, ball 30 degrees out", foveated(), still(off_axis(30), ball, rest)});
+  f.push_back({"pinhole_centre", "pinhole, ball near the centre", pinhole(), still(off_axis(3), ball, rest)});
+  {
+    // A saccade during a 10 ms exposure: the eye turns 8 degrees while the shutter is open.
+    render::Exposure e = still(off_axis(4), ball, rest);
+    e.X_WC_close = off_axis(-4);
+    f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(), e});
+  }
+  {
+    // A fast ball: 6 m/s across 10 ms.
+    render::Exposure e = still(EyeLooking(eye, ball), ball - Eigen::Vector3d(0, 0.03, 0), rest);
+    e.close.p_WBall = ball + Eigen::Vector3d(0, 0.03, 0);
+    f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(), e});
+  }
+  {
+    // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
+    const Eigen::Vector3d near_ball = eye + 1.2 * DirectionFromAzEl(-0.25, -0.35);
+    const Eigen::Vector3d palm = eye + 0.5 * DirectionFromAzEl(-0.25 + 0.05, -0.35);
+    const motor::IkResult ik = motor::SolvePalmIk(body, body.rest(), scenes::Side::kRight, palm, motor::IkOptions{});
+    const scenes::HumanoidPose pose = body.ForwardKinematics(ik.q);
+    f.push_back({"foveated_hand_occlusion", "foveated, the hand partly in front of the ball", foveated(),
+                 still(EyeLooking(eye, near_ball), near_ball, pose)});
+  }
+  return f;
+}
+
+ordered_json DetectionJson(const perception::Detection& d) {
+  ordered_json j;
+  j["reason"] = perception::ReasonName(d.reason);
+  j["area_px"] = d.area_px;
+  j["centre_px"] = {d.centre_px.x(), d.centre_px.y()};
+  if (d.measurement) {
+    j["z"] = {d.measurement->z[0], d.measurement->z[1], d.measurement->z[2]};
+  }
+  return j;
+}
+
+// Differences between two detections beyond the tolerances, in words.
+std::string CompareDetections(const ordered_json& now, const ordered_json& ref, const RegressOptions& o) {
+  char buf[200];
+  if (now["reason"] != ref["reason"]) return "detector outcome '" + now["reason"].get<std::string>() + "', was '" +
+                                            ref["reason"].get<std::string>() + "'";
+  const double du = now["centre_px"][0].get<double>() - ref["centre_px"][0].get<double>();
+  const double dv = now["centre_px"][1].get<double>() - ref["centre_px"][1].get<double>();
+  if (std::hypot(du, dv) > o.detection_px) {
+    std::snprintf(buf, sizeof buf, "detected centre moved %.3f px", std::hypot(du, dv));
+    return buf;
+  }
+  const double a = now["area_px"], b = ref["area_px"];
+  if (std::abs(a - b) > o.detection_rel * std::max(1.0, b)) {
+    std::snprintf(buf, sizeof buf, "blob area %.2f px, was %.2f", a, b);
+    return buf;
+  }
+  if (now.contains("z") != ref.contains("z")) return "measurement appeared or vanished";
+  if (now.contains("z")) {
+    const double r = now["z"][2], r0 = ref["z"][2];
+    if (std::abs(r - r0) > o.detection_rel * r0) {
+      std::snprintf(buf, sizeof buf, "measured range %.4f m, was %.4f", r, r0);
+      return buf;
+    }
+  }
+  return "";
+}
+
+// The timeline columns regression compares, with their tolerance kinds.
+struct Column {
+  const char* name;
+  char kind;  // 'x' exact, 'm' metres, 'd' degrees
+};
+constexpr Column kColumns[] = {{"t_s", 'x'},        {"phase", 'x'},       {"hand_phase", 'x'},  {"meas", 'x'},
+                               {"est_x", 'm'},      {"est_y", 'm'},       {"est_z", 'm'},       {"gaze_az_deg", 'd'},
+                               {"gaze_el_deg", 'd'}, {"hand_x", 'm'},     {"hand_y", 'm'},      {"hand_z", 'm'}};
+
+std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::string cell;
+    std::istringstream cells(line);
+    while (std::getline(cells, cell, ',')) row.push_back(cell);
+    if (!line.empty() && line.back() == ',') row.push_back("");
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The compared subset of a full timeline CSV.
+std::string TimelineSubset(const std::string& full) {
+  const auto rows = ParseCsv(full);
+  std::vector<int> index;
+  for (const auto& c : kColumns) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), c.name);
+    index.push_back(it == rows[0].end() ? -1 : static_cast<int>(it - rows[0].begin()));
+  }
+  std::string out;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      if (k) out += ",";
+      out += r == 0 ? kColumns[k].name : index[k] >= 0 && index[k] < static_cast<int>(rows[r].size()) ? rows[r][index[k]] : "";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string CompareTimelines(const std::string& now, const std::string& ref, const RegressOptions& o) {
+  const auto a = ParseCsv(now), b = ParseCsv(ref);
+  if (a.size() != b.size()) return "ticks: " + std::to_string(a.size() - 1) + ", was " + std::to_string(b.size() - 1);
+  char buf[200];
+  for (std::size_t r = 1; r < a.size(); ++r) {
+    for (std::size_t k = 0; k < std::size(kColumns); ++k) {
+      const std::string& x = k < a[r].size() ? a[r][k] : "";
+      const std::string& y = k < b[r].size() ? b[r][k] : "";
+      if (kColumns[k].kind == 'x' || x.empty() || y.empty()) {
+        if (x != y) {
+          std::snprintf(buf, sizeof buf, "t = %s s: %s is '%s', was '%s'", a[r][0].c_str(), kColumns[k].name, x.c_str(), y.c_str());
+          return buf;
+        }
+        continue;
+      }
+      const double tol = kColumns[k].kind == 'm' ? o.trial_m : o.trial_deg;
+      if (std::abs(std::stod(x) - std::stod(y)) > tol) {
+        std::snprintf(buf, sizeof buf, "t = %s s: %s is %s, was %s (tolerance %g)", a[r][0].c_str(), kColumns[k].name,
+                      x.c_str(), y.c_str(), tol);
+        return buf;
+      }
+    }
+  }
+  return "";
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string(), "", "no reference here (run eyecatch regress --update to create it)");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct FrameReport {
+  std::string name, description, status, detail;
+};
+
+void WriteHtml(const fs::path& dir, const std::vector<FrameReport>& frames, const std::vector<FrameReport>& trials) {
+  std::string h =
+      "<!doctype html><meta charset=utf-8><title>eyecatch regress</title><style>body{font-family:sans-serif}"
+      "img{width:256px;image-rendering:pixelated;border:1px solid #888}td{padding:4px;vertical-align:top}"
+      ".fail{color:#b00}.ok{color:#070}</style><h1>eyecatch regress</h1><h2>Frames</h2><table>"
+      "<tr><th>frame</th><th>new</th><th>reference</th><th>difference (amplified)</th></tr>";
+  for (const auto& f : frames) {
+    h += "<tr><td><b>" + f.name + "</b><br>" + f.description + "<br><span class=" + (f.status == "ok" ? "ok" : "fail") +
+         ">" + f.status + "</span><br>" + f.detail + "</td>";
+    if (f.status != "ok") {
+      h += "<td><img src=\"new/" + f.name + ".png\"></td><td><img src=\"reference/" + f.name +
+           ".png\"></td><td><img src=\"diff/" + f.name + ".png\"></td>";
+    }
+    h += "</tr>";
+  }
+  h += "</table><h2>Trials</h2><table><tr><th>trial</th><th>result</th></tr>";
+  for (const auto& t : trials) {
+    h += "<tr><td>" + t.name + "</td><td class=" + (t.status == "ok" ? "ok" : "fail") + ">" + t.status + " " + t.detail +
+         "</td></tr>";
+  }
+  h += "</table>\n";
+  WriteFileAtomic((dir / "index.html").string(), h);
+}
+
+}  // namespace
+
+RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) {
+  const fs::path golden(o.golden_dir), report(o.report_dir);
+  RegressResult result;
+  if (o.update) EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
+  ordered_json ref_json;
+  if (!o.update) ref_json = ordered_json::parse(ReadText(golden / "regress.json"));
+  ordered_json out_json;
+  out_json["tolerances"] = {{"image_fail", o.image.fail},     {"image_fail_percent", o.image.fail_percent},
+                            {"image_hard_fail", o.image.hard_fail}, {"detection_px", o.detection_px},
+                            {"detection_rel", o.detection_rel}, {"trial_m", o.trial_m},
+                            {"trial_deg", o.trial_deg},         {"trial_s", o.trial_s}};
+  std::vector<FrameReport> frame_reports, trial_reports;
+  bool report_ready = false;
+  auto ensure_report = [&] {
+    if (report_ready || o.report_dir.empty()) return;
+    for (const char* d : {"new", "reference", "diff"}) EnsureDirectory((report / d).string());
+    report_ready = true;
+  };
+
+  // Frames.
+  const scenes::Humanoid body(base.character);
+  render::Renderer renderer(base, body);
+  std::uint64_t index = 0;
+  for (const ReferenceFrame& f : ReferenceFrames(base, body)) {
+    render::FrameRequest request;
+    request.samples_per_pixel = 4;
+    request.frame_index = index++;
+    const render::Frame frame = renderer.Render(*f.camera, f.exposure, request);
+    const perception::BallDetector detector(*f.camera, DetectorOptionsFor(base));
+    const ordered_json detection = DetectionJson(detector.Detect(frame.rgb.view(), f.exposure.X_WC_close, 0.0, std::nullopt));
+    out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
+    const fs::path ref_png = golden / "frames" / (f.name + ".png");
+    ++result.frames;
+    FrameReport fr{f.name, f.description, "ok", ""};
+    if (o.update) {
+      render::WritePng(ref_png.string(), frame.rgb, {{"eyecatch:camera", f.camera->Describe().ToString()}});
+    } else {
+      if (!fs::exists(ref_png)) throw InputError(ref_png.string(), "", "no reference image (run with --update)");
+      const ImageRgb8 ref = render::ReadRgb8(ref_png.string(), nullptr);
+      const render::CompareResult c = render::CompareImages(frame.rgb, ref, o.image);
+      char metrics[160];
+      std::snprintf(metrics, sizeof metrics, "max %.3f, rms %.4f, %.2f%% pixels over %.3f", c.max_error, c.rms_error,
+                    c.failing_percent, o.image.fail);
+      fr.detail = metrics;
+      std::string why = c.ok ? "" : "image: " + c.why;
+      if (why.empty() && ref_json["frames"].contains(f.name)) {
+        const std::string d = CompareDetections(detection, ref_json["frames"][f.name]["detection"], o);
+        if (!d.empty()) why = "detection: " + d;
+      }
+      if (!why.empty()) {
+        fr.status = "FAILED";
+        fr.detail = why + "<br>" + fr.detail;
+        result.failures.push_back("frame " + f.name + ": " + why);
+      }
+      if (!why.empty() || o.write_report_always) {
+        ensure_report();
+        if (report_ready && ref.width() == frame.rgb.width() && ref.height() == frame.rgb.height()) {
+          render::WritePng((report / "new" / (f.name + ".png")).string(), frame.rgb, {});
+          render::WritePng((report / "reference" / (f.name + ".png")).string(), ref, {});
+          render::WritePng((report / "diff" / (f.name + ".png")).string(), render::DifferenceImage(frame.rgb, ref, 10.0), {});
+        }
+      }
+    }
+    frame_reports.push_back(fr);
+  }
+
+  // Trials.
+  const std::vector<std::pair<std::string, std::function<void(scenes::Scene&)>>> trials = {
+      {"default", [](scenes::Scene&) {}},
+      {"occluded", [](scenes::Scene& s) { s.perception.occlusions = {{0.3, 0.6}}; }}};
+  for (const auto& [name, variant] : trials) {
+    scenes::Scene s = base;
+    variant(s);
+    const TrialResult r = RunTrial(s, RunOptions{});
+    const std::string subset = TimelineSubset(TimelineCsv(r));
+    ordered_json summary = {{"outcome", r.outcome}, {"saccades", r.saccades.size()},
+                            {"catch_time_s", std::isfinite(r.catch_time_s) ? ordered_json(r.catch_time_s) : ordered_json()},
+                            {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
+    out_json["trials"][name] = summary;
+    ++result.trials;
+    FrameReport tr{name, "", "ok", ""};
+    const fs::path ref_csv = golden / "trials" / (name + ".csv");
+    if (o.update) {
+      WriteFileAtomic(ref_csv.string(), subset);
+    } else {
+      std::string why;
+      const auto& ref = ref_json["trials"][name];
+      if (ref["outcome"] != summary["outcome"] || ref["saccades"] != summary["saccades"]) {
+        why = "outcome " + r.outcome + " with " + std::to_string(r.saccades.size()) + " saccades, was " +
+              ref["outcome"].get<std::string>() + " with " + std::to_string(ref["saccades"].get<int>());
+      }
+      for (const char* k : {"catch_time_s", "decision_time_s"}) {
+        if (!why.empty()) break;
+        if (ref[k].is_null() != summary[k].is_null() ||
+            (!ref[k].is_null() && std::abs(ref[k].get<double>() - summary[k].get<double>()) > o.trial_s)) {
+          why = std::string(k) + " " + summary[k].dump() + ", was " + ref[k].dump();
+        }
+      }
+      if (why.empty()) why = CompareTimelines(subset, ReadText(ref_csv), o);
+      if (!why.empty()) {
+        tr.status = "FAILED";
+        tr.detail = why;
+        result.failures.push_back("trial " + name + ": " + why);
+        ensure_report();
+        if (report_ready) WriteFileAtomic((report / ("trial_" + name + ".csv")).string(), subset);
+      }
+    }
+    trial_reports.push_back(tr);
+  }
+  if (o.update) WriteFileAtomic((golden / "regress.json").string(), out_json.dump(2) + "\n");
+  if (!o.update && (!result.ok() || o.write_report_always)) {
+    ensure_report();
+    if (report_ready) WriteHtml(report, frame_reports, trial_reports);
+  }
+  return result;
+}
+
+}  // namespace eyecatch::sim

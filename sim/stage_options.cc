@@ -1,0 +1,43 @@
+#include "sim/stage_options.h"
+
+#include "core/foveated_camera.h"
+#include "core/pinhole_camera.h"
+#include "core/units.h"
+#include "scenes/ball_flight.h"
+
+namespace eyecatch::sim {
+
+std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
+  if (eye.camera == "pinhole") {
+    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+  }
+  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
+}
+
+perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
+  perception::DetectorOptions o;
+  o.ball_color = s.ball.color;
+  o.ball_radius_m = s.ball.radius_m;
+  o.min_blob_px = s.perception.min_blob_px;
+  o.angular_noise_px = s.perception.angular_noise_px;
+  o.depth_weber = s.perception.depth_weber;
+  return o;
+}
+
+estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& s) {
+  estimator::TrackerOptions o;
+  o.filter = s.estimator.filter;
+  o.model = scenes::BallFlight::Model(s.ball);
+  o.accel_noise_psd = s.estimator.accel_noise_psd;
+  o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
+  o.ukf_alpha = s.estimator.ukf_alpha;
+  o.ukf_beta = s.estimator.ukf_beta;
+  o.ukf_kappa = s.estimator.ukf_kappa;
+  o.update_iterations = s.estimator.update_iterations;
+  o.gate_probability = s.estimator.gate_probability;
+  o.reacquire_after = s.estimator.reacquire_after;
+  o.history_s = s.estimator.history_s;
+  return o;
+}
+
+}  // namespace eyecatch::sim

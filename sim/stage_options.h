@@ -1,0 +1,18 @@
+#pragma once
+// How a scene configures each stage: the eye camera model, the detector's and the tracker's options.
+// One place, used by the closed loop and by everything that runs a stage on its own (regress, detect).
+
+#include <memory>
+
+#include "core/camera_model.h"
+#include "estimator/ball_tracker.h"
+#include "perception/ball_detector.h"
+#include "scenes/scene.h"
+
+namespace eyecatch::sim {
+
+std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye);
+perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& scene);
+estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& scene);
+
+}  // namespace eyecatch::sim
