@@ -86,6 +86,9 @@ scenes::Scene TrialScene(const scenes::Scene& base, int i, bool eye_frames) {
 BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
   if (o.trials < 1) throw InputError("argument --trials", "", "must be at least 1");
   if (o.jobs < 1) throw InputError("argument --jobs", "", "must be at least 1");
+  const int begin = o.shard.Begin(o.trials), end = o.shard.End(o.trials), total = end - begin;
+  // Every trial's scene is checked before anything is written (a drawn throw may be impossible).
+  for (int i = begin; i < end; ++i) TrialScene(base, i, o.eye_frames);
   const fs::path dir(o.out_dir), trials_dir = dir / "trials";
   EnsureDirectory(trials_dir.string());
   const ordered_json identity = Identity(base, o.trials, o.shard);
@@ -102,7 +105,6 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
     if (e.path().filename().string().find(".partial") != std::string::npos) fs::remove_all(e.path());
   }
 
-  const int begin = o.shard.Begin(o.trials), end = o.shard.End(o.trials), total = end - begin;
   std::vector<int> todo;
   BatchResult result;
   for (int i = begin; i < end; ++i) {
@@ -112,8 +114,6 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
       todo.push_back(i);
     }
   }
-  // Check every trial's scene before spending time on any (a drawn throw may be impossible).
-  for (int i : todo) TrialScene(base, i, o.eye_frames);
 
   std::atomic<int> next{0}, done{result.skipped};
   std::mutex mu;
