@@ -18,6 +18,7 @@ GazeOptions GazeOptions::FromScene(const scenes::MotorOptions& m) {
   o.s_per_rad = m.saccade_ms_per_deg * 1e-3 / kDegToRad;
   o.intercept_s = m.saccade_intercept_ms * 1e-3;
   o.pursuit_gain = m.pursuit_gain;
+  o.pursuit_position_gain = m.pursuit_position_gain;
   o.pursuit_max_speed_rad_s = DegToRad(m.pursuit_max_speed_deg_s);
   return o;
 }
@@ -59,8 +60,14 @@ std::optional<MotorProgram> GazeController::Step(GazeState& s, double t, const s
     s.pursuit_offset += s.pursuit_velocity * (t - s.pursuit_since_s);
     s.pursuit_since_s = t;
     const double h = options_.pursuit_update_s;
-    const Eigen::Vector2d omega = AngleDiff(TargetAt(e, t + h, p_WEye, model), TargetAt(e, t, p_WEye, model)) / h;
+    const Eigen::Vector2d target_now = TargetAt(e, t, p_WEye, model);
+    const Eigen::Vector2d omega = AngleDiff(TargetAt(e, t + h, p_WEye, model), target_now) / h;
     Eigen::Vector2d v = options_.pursuit_gain * omega;
+    if (options_.pursuit_position_gain != 0.0) {
+      // The error left once any saccade under way has landed.
+      const Eigen::Vector2d landed = s.saccades.destination() + s.pursuit_offset;
+      v += options_.pursuit_position_gain * AngleDiff(target_now, landed) / h;
+    }
     const double el = Gaze(s, t).y();
     const double speed = AngularNorm(v, el);
     if (speed > options_.pursuit_max_speed_rad_s) v *= options_.pursuit_max_speed_rad_s / speed;

@@ -8,10 +8,12 @@
 // - Saccades: at a motor program, if the gaze error to the predicted target exceeds `min_amplitude`,
 //   (and below `max_amplitude`), a minimum-jerk submovement (Eq. 2, 3) of amplitude A toward where the target will be at the
 //   saccade's end, lasting the main sequence D = slope A + intercept (~2.2 ms/deg + 21 ms).
-// - Pursuit: once the first saccade has landed, every `pursuit_update_s` (20 ms) the gaze velocity is
-//   set to `pursuit_gain` times the predicted target's angular velocity, capped at `pursuit_max_speed`.
-//   It is a velocity-limited eye movement with gain below 1, so position error builds up and the
-//   catch-up saccades have work to do.
+// - Pursuit: once the first saccade has landed, every `pursuit_update_s` (Delta t = 20 ms) the gaze
+//   velocity is set toward the internal model's prediction p^ of the target at the next update,
+//     v = k_v (p^(t + Dt) - p^(t)) / Dt + k_p (p^(t) - g(t)) / Dt,
+//   capped at `pursuit_max_speed`. The report's v = (p^(t + Dt) - g(t)) / Dt is k_v = k_p = 1; the
+//   default is velocity matching with gain below 1 (k_v = 0.9, k_p = 0), the physiological pursuit
+//   whose growing position error the catch-up saccades correct.
 // gaze(t) = gaze_0 + sum of saccade submovements (t) + integral of the pursuit velocity.
 
 #include <limits>
@@ -36,7 +38,8 @@ struct GazeOptions {
   double max_amplitude_rad = 1.047;
   double s_per_rad = 2.2e-3 * 57.29577951308232;  // main sequence slope
   double intercept_s = 0.021;
-  double pursuit_gain = 0.9;
+  double pursuit_gain = 0.9;           // k_v
+  double pursuit_position_gain = 0.0;  // k_p
   double pursuit_max_speed_rad_s = 1.396;
   double pursuit_update_s = 0.02;
 

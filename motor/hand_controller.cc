@@ -5,6 +5,7 @@
 
 #include "core/units.h"
 #include "motor/interception.h"
+#include "motor/min_jerk.h"
 
 namespace eyecatch::motor {
 
@@ -14,9 +15,11 @@ HandOptions HandOptions::FromScene(const scenes::MotorOptions& m, bool right_han
   o.ready_depression_rad = DegToRad(m.ready_depression_deg);
   o.ready_distance_m = m.ready_distance_m;
   o.ready_lateral_m = right_hand ? -0.12 : 0.12;
+  o.ready_palm_elevation_rad = DegToRad(m.ready_palm_elevation_deg);
   o.catch_distance_m = m.catch_distance_m;
   o.decision_sigma_m = m.decision_sigma_m;
   o.min_final_duration_s = m.min_final_duration_s;
+  o.grasp_duration_s = m.grasp_duration_s;
   return o;
 }
 
@@ -29,15 +32,37 @@ const char* HandPhaseName(HandPhase phase) {
   return "?";
 }
 
-HandState HandController::Initial(const Eigen::Vector3d& palm_W) const {
+HandState HandController::Initial(const Eigen::Vector3d& palm_W, const Eigen::Matrix3d& R_WH) const {
   HandState s;
   s.target = SubmovementSequence<3>(palm_W);
+  s.R_WH = RotationSubmovementSequence(R_WH);
   return s;
 }
 
+double HandController::Grasp(const HandState& s, double t) const {
+  if (!std::isfinite(s.grasp_closed_s)) return 0.0;
+  return MinJerkPosition(s.grasp_closed_s - options_.grasp_duration_s, s.grasp_closed_s, t);
+}
+
 void HandController::MoveToward(HandState& s, double t, double duration, const Eigen::Vector3d& p, bool final) const {
-  s.target.MoveTo(t, duration, p);
-  s.log.push_back({t, t + duration, final});
+  const Submovement<3>& sub = s.target.MoveTo(t, duration, p);
+  s.log.push_back({t, t + duration, final, sub.b});
+}
+
+void HandController::TurnPalmTo(HandState& s, double t, double duration, const Eigen::Vector3d& normal_W,
+                                Profile profile) const {
+  const Eigen::Matrix3d& R_prev = s.R_WH.destination();
+  s.R_WH.MoveTo(t, duration, MinimalRotation(R_prev * Eigen::Vector3d::UnitX(), normal_W) * R_prev, profile);
+}
+
+void HandController::Final(HandState& s, double t, const Interception& hit) const {
+  const double duration = std::max(options_.min_final_duration_s, hit.t_s - t);
+  s.intercept_t_s = hit.t_s;
+  s.intercept_W = hit.p_W;
+  MoveToward(s, t, duration, hit.p_W, true);
+  // Palm against the ball's velocity: a 90 degree angle of attack.
+  if (hit.v_W.norm() > 1e-6) TurnPalmTo(s, t, duration, -hit.v_W.normalized(), Profile::kMinJerk);
+  s.grasp_closed_s = t + duration;
 }
 
 void HandController::Step(HandState& s, const HandContext& c) const {
@@ -49,9 +74,7 @@ void HandController::Step(HandState& s, const HandContext& c) const {
   // Decision: the final submovement, arriving when the ball does.
   s.phase = HandPhase::kProactive;
   s.decision_s = c.t_s;
-  s.intercept_t_s = hit->t_s;
-  s.intercept_W = hit->p_W;
-  MoveToward(s, c.t_s, std::max(options_.min_final_duration_s, hit->t_s - c.t_s), hit->p_W, true);
+  Final(s, c.t_s, *hit);
 }
 
 void HandController::ApproachPath(HandState& s, const HandContext& c) const {
@@ -63,6 +86,9 @@ void HandController::ApproachPath(HandState& s, const HandContext& c) const {
   // Minimum-jerk peak speed is 1.875 D / T: keep it under the limit.
   const double duration = std::max(options_.duration_s, 1.875 * (goal - now).norm() / options_.max_speed_mps);
   MoveToward(s, c.t_s, duration, goal, false);
+  if (near.v_W.norm() > 1e-6) TurnPalmTo(s, c.t_s, duration, -near.v_W.normalized(), Profile::kMinJerk);
+  // A last attempt: the grasp closes when the ball should pass nearest.
+  s.grasp_closed_s = std::max(near.t_s, c.t_s + options_.grasp_duration_s);
 }
 
 void HandController::OnProgram(HandState& s, const HandContext& c) const {
@@ -71,9 +97,7 @@ void HandController::OnProgram(HandState& s, const HandContext& c) const {
     const auto hit = FindInterception(**c.estimate, c.head_centre_W, options_.catch_distance_m, options_.horizon_s, c.model);
     if (!hit) return;  // the ball is already inside the sphere: the last plan stands
     s.decision_variable_m = hit->sigma_m;
-    s.intercept_t_s = hit->t_s;
-    s.intercept_W = hit->p_W;
-    MoveToward(s, c.t_s, std::max(options_.min_final_duration_s, hit->t_s - c.t_s), hit->p_W, true);
+    Final(s, c.t_s, *hit);
     return;
   }
   s.phase = HandPhase::kReactive;
@@ -84,10 +108,13 @@ void HandController::OnProgram(HandState& s, const HandContext& c) const {
     ApproachPath(s, c);
     return;
   }
-  // Eq. (6): the ready pose in the eye frame, carried to the world.
+  // Eq. (6): the ready pose in the eye frame, carried to the world; the palm toward where the eye looks.
   const double d = options_.ready_distance_m, a = options_.ready_depression_rad;
   const Eigen::Vector3d p_ready_E(d * std::cos(a), options_.ready_lateral_m, -d * std::sin(a));
   MoveToward(s, c.t_s, options_.duration_s, c.X_WE * p_ready_E, false);
+  const double e = options_.ready_palm_elevation_rad;
+  TurnPalmTo(s, c.t_s, options_.duration_s, c.X_WE.linear() * Eigen::Vector3d(std::cos(e), 0.0, std::sin(e)),
+             Profile::kLatePeak);
 }
 
 }  // namespace eyecatch::motor

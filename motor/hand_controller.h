@@ -1,16 +1,24 @@
 #pragma once
-// Hand: the palm's target position as a superposition of minimum-jerk submovements (Eq. 3), planned in
-// two phases.
+// Hand: the palm's target position as a superposition of minimum-jerk submovements (Eq. 3), its
+// orientation as rotation submovements (motor/rotation_submovement.h), and the grasp, planned in two
+// phases.
 // - Reactive: with each motor program (shared with the saccades) a submovement toward the ready pose,
 //   a point `ready_distance` from the eye, `ready_depression` below the gaze and a little toward the
-//   catching hand's side (Eq. 6: b = R_E p_ready + p_E - p~_m).
+//   catching hand's side (Eq. 6: b = R_E p_ready + p_E - p~_m). The hand turns with the same program
+//   toward its ready orientation, the palm facing the way the eye looks, tilted `ready_palm_elevation`
+//   up from the visual axis (a ball is caught from above and in front), by the smallest rotation from
+//   the previous destination, with the late-peaked bell of motor/submovement.h (slow in the first half,
+//   faster in the second, as the report has it).
 // - Proactive: every tick the predicted trajectory is intersected with the sphere of preferred catch
 //   distance around the head; the decision variable is the uncertainty (root trace of the predicted
 //   position covariance) of that interception point. When it falls below the criterion, a final
 //   submovement to the interception point, arriving at the predicted time; later programs correct it
-//   (new destination minus previous destination) keeping the arrival on the predicted time. When the
-//   path does not pierce the sphere, the hand moves toward the path's closest point within reach at no
-//   more than 2 m/s.
+//   (new destination minus previous destination) keeping the arrival on the predicted time. With each
+//   of them the palm turns by the smallest rotation onto -v, v the ball's predicted velocity there (a
+//   90 degree angle of attack), and the grasp closes over the last `grasp_duration` of the last
+//   submovement (a minimum-jerk closure ending at the predicted arrival).
+// - When the path does not pierce the sphere (past the apex), the hand moves toward the path's closest
+//   point within reach at no more than 2 m/s (minimum-jerk peak speed 1.875 D / T).
 
 #include <limits>
 #include <optional>
@@ -21,22 +29,27 @@
 
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
+#include "motor/rotation_submovement.h"
 #include "motor/submovement.h"
 #include "scenes/scene.h"
 
 namespace eyecatch::motor {
+
+struct Interception;  // motor/interception.h
 
 struct HandOptions {
   double duration_s = 0.4;
   double ready_depression_rad = 0.5236;
   double ready_distance_m = 0.45;
   double ready_lateral_m = -0.12;        // along the eye's y (left): negative for the right hand
+  double ready_palm_elevation_rad = 0.785;  // the ready palm normal, above the visual axis
   double catch_distance_m = 0.6;
   double decision_sigma_m = 0.06;
   double min_final_duration_s = 0.15;
   double max_speed_mps = 2.0;
   double reach_m = 0.72;                 // from the shoulder, torso lean included
   double horizon_s = 1.5;
+  double grasp_duration_s = 0.15;        // the closure at the end of the last submovement
 
   static HandOptions FromScene(const scenes::MotorOptions& motor, bool right_hand);
 };
@@ -48,15 +61,18 @@ struct HandSubmovementRecord {
   double onset_s = 0.0;
   double end_s = 0.0;
   bool final = false;  // part of the proactive catch
+  Eigen::Vector3d b_W = Eigen::Vector3d::Zero();  // Eq. (3)'s vector: new minus previous destination
 };
 
 struct HandState {
-  SubmovementSequence<3> target;  // palm position, world
+  SubmovementSequence<3> target;     // palm position, world
+  RotationSubmovementSequence R_WH;  // hand orientation, world (palm normal = R_WH x)
   HandPhase phase = HandPhase::kRest;
   double decision_s = std::numeric_limits<double>::quiet_NaN();
   double decision_variable_m = std::numeric_limits<double>::quiet_NaN();  // last evaluated
   std::optional<double> intercept_t_s;
   Eigen::Vector3d intercept_W = Eigen::Vector3d::Zero();
+  double grasp_closed_s = std::numeric_limits<double>::infinity();  // the grasp is shut from then on
   std::vector<HandSubmovementRecord> log;
 };
 
@@ -73,15 +89,24 @@ class HandController {
  public:
   explicit HandController(const HandOptions& options) : options_(options) {}
 
-  HandState Initial(const Eigen::Vector3d& palm_W) const;
+  HandState Initial(const Eigen::Vector3d& palm_W, const Eigen::Matrix3d& R_WH) const;
   // Every tick: evaluates the decision variable; may issue the final submovement.
   void Step(HandState& state, const HandContext& context) const;
   // At a motor program: reactive submovement, or a proactive correction.
   void OnProgram(HandState& state, const HandContext& context) const;
+
   Eigen::Vector3d Target(const HandState& state, double t) const { return state.target.Position(t); }
+  Eigen::Vector3d PalmNormal(const HandState& state, double t) const {
+    return state.R_WH.Orientation(t) * Eigen::Vector3d::UnitX();
+  }
+  // 0 open .. 1 closed.
+  double Grasp(const HandState& state, double t) const;
+  const HandOptions& options() const { return options_; }
 
  private:
   void MoveToward(HandState& state, double t, double duration, const Eigen::Vector3d& p, bool final) const;
+  void TurnPalmTo(HandState& state, double t, double duration, const Eigen::Vector3d& normal_W, Profile profile) const;
+  void Final(HandState& state, double t, const Interception& hit) const;
   void ApproachPath(HandState& state, const HandContext& c) const;
   HandOptions options_;
 };

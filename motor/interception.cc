@@ -8,7 +8,7 @@ constexpr double kStep = 0.005;
 
 Interception At(const BallEstimate& e, double t, const BallisticParams& model) {
   const BallEstimate p = PredictEstimate(e, t, model);
-  return {t, p.p_W(), p.PositionSigma()};
+  return {t, p.p_W(), p.v_W(), p.PositionSigma()};
 }
 }  // namespace
 

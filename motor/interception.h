@@ -14,6 +14,7 @@ namespace eyecatch::motor {
 struct Interception {
   double t_s = 0.0;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // predicted ball velocity there
   double sigma_m = 0.0;  // root of the trace of the predicted position covariance at t_s
 };
 

@@ -35,11 +35,11 @@ const std::vector<LinkDef>& Links() {
       {kHead, kTorso, {0, 0, kNeckHeight}, {{kNeckYaw, Axis::kZ, 1}, {kNeckPitch, Axis::kY, 1}}},
       {kRUpperArm, kTorso, {0, -kShoulderY, kShoulderZ},
        {{kRShoulderFlex, Axis::kY, -1}, {kRShoulderAbd, Axis::kX, -1}, {kRShoulderRot, Axis::kZ, 1}}},
-      {kRForearm, kRUpperArm, {0, 0, -kUpperArm}, {{kRElbow, Axis::kY, -1}}},
+      {kRForearm, kRUpperArm, {0, 0, -kUpperArm}, {{kRElbow, Axis::kY, -1}, {kRPronation, Axis::kZ, 1}}},
       {kRHand, kRForearm, {0, 0, -kForearm}, {{kRWristFlex, Axis::kY, -1}, {kRWristDev, Axis::kX, -1}}},
       {kLUpperArm, kTorso, {0, kShoulderY, kShoulderZ},
        {{kLShoulderFlex, Axis::kY, -1}, {kLShoulderAbd, Axis::kX, 1}, {kLShoulderRot, Axis::kZ, -1}}},
-      {kLForearm, kLUpperArm, {0, 0, -kUpperArm}, {{kLElbow, Axis::kY, -1}}},
+      {kLForearm, kLUpperArm, {0, 0, -kUpperArm}, {{kLElbow, Axis::kY, -1}, {kLPronation, Axis::kZ, -1}}},
       {kLHand, kLForearm, {0, 0, -kForearm}, {{kLWristFlex, Axis::kY, -1}, {kLWristDev, Axis::kX, 1}}},
   };
   return links;
@@ -81,14 +81,16 @@ Humanoid::Humanoid(const CharacterOptions& c) {
     limit(Joint(o + 1), -20, 150);   // abduction
     limit(Joint(o + 2), -90, 90);    // axial rotation
     limit(Joint(o + 3), 0, 145);     // elbow
-    limit(Joint(o + 4), -70, 70);    // wrist flexion
-    limit(Joint(o + 5), -30, 30);    // wrist deviation
+    limit(Joint(o + 4), -10, 160);   // pronation, from the palm-forward anatomical position
+    limit(Joint(o + 5), -70, 70);    // wrist flexion
+    limit(Joint(o + 6), -30, 30);    // wrist deviation
   }
   rest_.setZero();
   for (int o : {kRShoulderFlex, kLShoulderFlex}) {
     rest_[o + 0] = deg(35);  // upper arm somewhat forward
     rest_[o + 1] = deg(15);
     rest_[o + 3] = deg(70);  // elbow bent
+    rest_[o + 4] = deg(30);  // forearm a little pronated
   }
 
   const Eigen::Vector3d z(0, 0, 1);
@@ -154,7 +156,15 @@ Eigen::Matrix<double, 3, kNumJoints> Humanoid::PalmJacobian(const HumanoidPose& 
   const int first_arm = side == Side::kRight ? kRShoulderFlex : kLShoulderFlex;
   auto column = [&](int j) { J.col(j) = pose.axis_W[j].cross(p - pose.origin_W[j]); };
   for (int j = kTorsoYaw; j <= kTorsoRoll; ++j) column(j);
-  for (int j = first_arm; j < first_arm + 6; ++j) column(j);
+  for (int j = first_arm; j < first_arm + kArmJoints; ++j) column(j);
+  return J;
+}
+
+Eigen::Matrix<double, 3, kNumJoints> Humanoid::PalmAngularJacobian(const HumanoidPose& pose, Side side) const {
+  Eigen::Matrix<double, 3, kNumJoints> J = Eigen::Matrix<double, 3, kNumJoints>::Zero();
+  const int first_arm = side == Side::kRight ? kRShoulderFlex : kLShoulderFlex;
+  for (int j = kTorsoYaw; j <= kTorsoRoll; ++j) J.col(j) = pose.axis_W[j];
+  for (int j = first_arm; j < first_arm + kArmJoints; ++j) J.col(j) = pose.axis_W[j];
   return J;
 }
 

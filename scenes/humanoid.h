@@ -1,7 +1,8 @@
 #pragma once
 // The kinematic humanoid: pelvis fixed over the feet, a torso on a 3-DoF hip joint, a head on a 2-DoF
 // neck obeying Donders' law (R_TH = Rz(qz) Ry(qy), no torsion), and two arms with 3-DoF shoulders, an
-// elbow and a 2-DoF wrist. Each link frame has x forward, y left, z up in the rest pose (standing, arms
+// elbow, forearm rotation (pronation: the palm turns toward the body's midline; 0 is the anatomical
+// position, palm forward) and a 2-DoF wrist. Each link frame has x forward, y left, z up in the rest pose (standing, arms
 // hanging, palms forward). Forward kinematics gives every link pose and every joint's world axis, from
 // which palm Jacobians follow exactly (J_i = a_i x (p - o_i) for revolute joint i).
 //
@@ -22,10 +23,12 @@ namespace eyecatch::scenes {
 enum Joint : int {
   kTorsoYaw, kTorsoPitch, kTorsoRoll,  // pitch > 0 leans forward
   kNeckYaw, kNeckPitch,                // pitch > 0 looks down
-  kRShoulderFlex, kRShoulderAbd, kRShoulderRot, kRElbow, kRWristFlex, kRWristDev,
-  kLShoulderFlex, kLShoulderAbd, kLShoulderRot, kLElbow, kLWristFlex, kLWristDev,
+  kRShoulderFlex, kRShoulderAbd, kRShoulderRot, kRElbow, kRPronation, kRWristFlex, kRWristDev,
+  kLShoulderFlex, kLShoulderAbd, kLShoulderRot, kLElbow, kLPronation, kLWristFlex, kLWristDev,
   kNumJoints
 };
+
+inline constexpr int kArmJoints = 7;  // per arm, from the shoulder's flexion on
 
 enum Link : int { kPelvis, kTorso, kHead, kRUpperArm, kRForearm, kRHand, kLUpperArm, kLForearm, kLHand, kNumLinks };
 
@@ -66,6 +69,8 @@ class Humanoid {
   Eigen::Vector3d PalmNormal_W(const HumanoidPose& pose, Side side) const;
   // d p_palm / d q (3 x kNumJoints): non-zero only for the torso and that arm.
   Eigen::Matrix<double, 3, kNumJoints> PalmJacobian(const HumanoidPose& pose, Side side) const;
+  // The hand's angular velocity per joint rate (3 x kNumJoints): the joint axes of the torso and that arm.
+  Eigen::Matrix<double, 3, kNumJoints> PalmAngularJacobian(const HumanoidPose& pose, Side side) const;
   Eigen::Vector3d ShoulderPosition_W(const HumanoidPose& pose, Side side) const;
   double ArmReach() const;  // shoulder to palm, arm straight
 

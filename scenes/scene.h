@@ -81,6 +81,7 @@ struct MotorOptions {
   double saccade_ms_per_deg = 2.2;          // main sequence: duration = slope * A + intercept
   double saccade_intercept_ms = 21.0;
   double pursuit_gain = 0.9;                // fraction of the predicted target velocity
+  double pursuit_position_gain = 0.0;       // share of the position error removed per update (report: 1)
   double pursuit_max_speed_deg_s = 80.0;
   double oculomotor_range_deg = 45.0;       // eye-in-head limit
   double head_dead_zone_deg = 20.0;         // Eq. (4)
@@ -88,11 +89,17 @@ struct MotorOptions {
   double hand_duration_s = 0.4;             // reactive hand submovements
   double ready_depression_deg = 30.0;       // the ready pose lies this far below the gaze (Eq. 6)
   double ready_distance_m = 0.45;           // ... at this distance from the eye
+  double ready_palm_elevation_deg = 45.0;   // the ready palm faces the way the eye looks, tilted up this much
   double catch_distance_m = 0.6;            // radius of the preferred interception sphere (head centred)
   double decision_sigma_m = 0.06;           // criterion on the interception point's uncertainty
   double min_final_duration_s = 0.15;       // the final submovement lasts at least this long
-  double capture_radius_m = 0.07;           // ball centre within this of the palm centre: caught
+  double capture_radius_m = 0.07;           // ball centre within this of the palm centre: in the hand
+  double touch_radius_m = 0.11;             // ball centre within this of the palm centre: it touches the hand
+  double grasp_duration_s = 0.15;           // the grasp closes over this, ending with the last submovement
+  double grasp_tolerance_s = 0.05;          // a ball arriving this long after the grasp shut is still held
+  double palm_attack_tolerance_deg = 60.0;  // the palm normal within this of the incoming ball: it faces it
   double ik_damping = 0.02;
+  double ik_blend = 0.5;                    // share of the new IK solution against the previous posture
 };
 
 struct SimOptions {

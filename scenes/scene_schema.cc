@@ -391,6 +391,9 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.motor.saccade_intercept_ms; }));
   m.push_back(Number("motor.pursuit_gain", Closed(0.0, 1.5), "pursuit velocity / predicted target velocity",
                      [](Scene& s) -> double& { return s.motor.pursuit_gain; }));
+  m.push_back(Number("motor.pursuit_position_gain", Closed(0.0, 1.0),
+                     "share of the gaze error pursuit removes per update (report: 1)",
+                     [](Scene& s) -> double& { return s.motor.pursuit_position_gain; }));
   m.push_back(Number("motor.pursuit_max_speed_deg_s", Closed(1.0, 1000.0), "pursuit speed limit",
                      [](Scene& s) -> double& { return s.motor.pursuit_max_speed_deg_s; }));
   m.push_back(Number("motor.oculomotor_range_deg", Closed(5.0, 90.0), "eye-in-head limit",
@@ -405,16 +408,30 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.motor.ready_depression_deg; }));
   m.push_back(Number("motor.ready_distance_m", Closed(0.1, 1.0), "ready pose distance from the eye",
                      [](Scene& s) -> double& { return s.motor.ready_distance_m; }));
+  m.push_back(Number("motor.ready_palm_elevation_deg", Closed(-90.0, 90.0),
+                     "the ready palm faces the way the eye looks, tilted up this much",
+                     [](Scene& s) -> double& { return s.motor.ready_palm_elevation_deg; }));
   m.push_back(Number("motor.catch_distance_m", Closed(0.2, 1.2), "preferred interception distance from the head",
                      [](Scene& s) -> double& { return s.motor.catch_distance_m; }));
   m.push_back(Number("motor.decision_sigma_m", Positive(5.0), "criterion of the decision variable",
                      [](Scene& s) -> double& { return s.motor.decision_sigma_m; }));
   m.push_back(Number("motor.min_final_duration_s", Closed(0.02, 1.0), "shortest final hand submovement",
                      [](Scene& s) -> double& { return s.motor.min_final_duration_s; }));
-  m.push_back(Number("motor.capture_radius_m", Closed(0.005, 0.5), "ball centre this close to the palm: caught",
+  m.push_back(Number("motor.capture_radius_m", Closed(0.005, 0.5), "ball centre this close to the palm: in the hand",
                      [](Scene& s) -> double& { return s.motor.capture_radius_m; }));
+  m.push_back(Number("motor.touch_radius_m", Closed(0.005, 0.5), "ball centre this close to the palm: touches the hand",
+                     [](Scene& s) -> double& { return s.motor.touch_radius_m; }));
+  m.push_back(Number("motor.grasp_duration_s", Closed(0.02, 1.0), "the grasp closes over this, ending with the last submovement",
+                     [](Scene& s) -> double& { return s.motor.grasp_duration_s; }));
+  m.push_back(Number("motor.grasp_tolerance_s", Closed(0.0, 1.0), "a ball arriving this long after the grasp shut is still held",
+                     [](Scene& s) -> double& { return s.motor.grasp_tolerance_s; }));
+  m.push_back(Number("motor.palm_attack_tolerance_deg", Closed(1.0, 180.0),
+                     "palm normal within this of the incoming ball's direction: the palm faces it",
+                     [](Scene& s) -> double& { return s.motor.palm_attack_tolerance_deg; }));
   m.push_back(Number("motor.ik_damping", Closed(1e-6, 1.0), "damped least squares lambda",
                      [](Scene& s) -> double& { return s.motor.ik_damping; }));
+  m.push_back(Number("motor.ik_blend", Closed(0.0, 1.0), "share of the new IK solution against the previous posture",
+                     [](Scene& s) -> double& { return s.motor.ik_blend; }));
   // Sim.
   k.push_back(Number("sim.dt_before_pursuit_s", Closed(0.001, 0.1), "tick before pursuit begins",
                      [](Scene& s) -> double& { return s.sim.dt_before_pursuit_s; }));

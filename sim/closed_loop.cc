@@ -12,12 +12,14 @@
 #include "core/units.h"
 #include "estimator/ball_tracker.h"
 #include "motor/body_ik.h"
+#include "motor/eye_in_head.h"
 #include "motor/gaze_controller.h"
 #include "motor/hand_controller.h"
 #include "motor/head_controller.h"
 #include "perception/ball_detector.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
+#include "sim/trial_outcome.h"
 
 namespace eyecatch::sim {
 
@@ -107,8 +109,7 @@ class ClosedLoop::Impl {
   bool caught_ = false, done_ = false;
   double catch_t_ = kNaN;
   Eigen::Vector3d held_offset_ = Eigen::Vector3d::Zero();
-  std::string outcome_, reason_;
-  double closest_ = INFINITY;
+  ContactJudge judge_;
 
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
@@ -130,8 +131,10 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       gaze_ctl_(motor::GazeOptions::FromScene(scene.motor)),
       head_ctl_(motor::HeadOptions::FromScene(scene.motor)),
       hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == "right")),
-      side_(scene.character.hand == "right" ? scenes::Side::kRight : scenes::Side::kLeft) {
+      side_(scene.character.hand == "right" ? scenes::Side::kRight : scenes::Side::kLeft),
+      judge_(ContactOptions::FromScene(scene.motor, hand_ctl_.options().reach_m)) {
   ik_.damping = scene.motor.ik_damping;
+  ik_.blend = scene.motor.ik_blend;
   q_ = body_.rest();
   // Before the throw the character looks at the fixation point, head turned toward it.
   const Eigen::Vector3d fixation = scene.character.initial_fixation.value_or(scene.ball.launch.position);
@@ -147,7 +150,7 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
   const scenes::HumanoidPose pose = body_.ForwardKinematics(q_);
   const Eigen::Vector3d p_WE = pose.X_WL[scenes::kHead] * body_.X_HE0().translation();
   gaze_ = gaze_ctl_.Initial(AzElFromDirection(fixation - p_WE));
-  hand_ = hand_ctl_.Initial(body_.PalmPosition_W(pose, side_));
+  hand_ = hand_ctl_.Initial(body_.PalmPosition_W(pose, side_), pose.X_WL[scenes::Humanoid::HandLink(side_)].linear());
   q_prev_ = q_;
 }
 
@@ -163,16 +166,10 @@ ClosedLoop::Impl::BodyAt ClosedLoop::Impl::BodyAtTime(double t) const {
   // gaze controller's direction, within the oculomotor range.
   const Eigen::Isometry3d X_WS = b.pose.X_WL[scenes::kHead] * body_.X_HE0();
   const Eigen::Vector2d gaze = gaze_ctl_.Gaze(gaze_, t);
-  Eigen::Vector3d d_S = X_WS.linear().transpose() * DirectionFromAzEl(gaze.x(), gaze.y());
-  const double range = DegToRad(scene_.motor.oculomotor_range_deg);
-  const double ecc = AngleBetween(d_S, Eigen::Vector3d::UnitX());
-  if (ecc > range) {
-    const Eigen::Vector3d axis = Eigen::Vector3d::UnitX().cross(d_S).normalized();
-    d_S = Eigen::AngleAxisd(range, axis) * Eigen::Vector3d::UnitX();
-  }
-  const Eigen::Vector2d eye = AzElFromDirection(d_S);
+  const motor::EyeInHead eye = motor::EyeInHeadFor(X_WS.linear(), DirectionFromAzEl(gaze.x(), gaze.y()),
+                                                   DegToRad(scene_.motor.oculomotor_range_deg));
   b.X_WE = X_WS;
-  b.X_WE.linear() = X_WS.linear() * RotationFromAzEl(eye.x(), eye.y());
+  b.X_WE.linear() = X_WS.linear() * eye.R_SE;
   return b;
 }
 
@@ -258,8 +255,8 @@ bool ClosedLoop::Impl::Step() {
   ctx.head_centre_W = head_centre;
   ctx.shoulder_W = body_.ShoulderPosition_W(now.pose, side_);
   ctx.model = model_;
-  // Once the ball is in the hand there is nothing left to track or plan; the loop only holds.
-  if (!caught_) {
+  // Once the ball has met the hand (held or dropped) there is nothing left to plan; the loop only holds.
+  if (!judge_.decided()) {
     if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), p_WEye, model_)) {
       const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
       head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
@@ -276,27 +273,40 @@ bool ClosedLoop::Impl::Step() {
   const Eigen::Vector2d q_head = head_ctl_.Angles(head_, t_next);
   q_next[scenes::kNeckYaw] = q_head.x();
   q_next[scenes::kNeckPitch] = q_head.y();
-  const motor::IkResult ik = motor::SolvePalmIk(body_, q_next, side_, hand_ctl_.Target(hand_, t_next), ik_);
-  q_next = ik.q;
+  motor::PalmTarget palm_target;
+  palm_target.p_W = hand_ctl_.Target(hand_, t_next);
+  palm_target.normal_W = hand_ctl_.PalmNormal(hand_, t_next);
+  q_next = motor::SolveBodyIk(body_, q_next, side_, palm_target, ik_).q;
   auto t4 = Clock::now();
   timing_.motor_s += Seconds(t3, t4);
 
-  // 7. Contact over [t, t_next]: the palm moves linearly between the two postures.
+  // 7. Contact over [t, t_next]: the palm moves linearly between the two postures; the judge scores it
+  // against the true ball.
   const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
-  if (!caught_) {
-    const Eigen::Vector3d palm_next = body_.PalmPosition_W(body_.ForwardKinematics(q_next), side_);
+  if (!judge_.decided()) {
+    const scenes::HumanoidPose pose_next = body_.ForwardKinematics(q_next);
+    const Eigen::Vector3d palm_next = body_.PalmPosition_W(pose_next, side_);
+    const Eigen::Vector3d n_now = body_.PalmNormal_W(now.pose, side_), n_next = body_.PalmNormal_W(pose_next, side_);
+    const Eigen::Vector3d shoulder_now = body_.ShoulderPosition_W(now.pose, side_);
+    const Eigen::Vector3d shoulder_next = body_.ShoulderPosition_W(pose_next, side_);
     constexpr int kSub = 20;
     for (int k = 0; k <= kSub; ++k) {
       const double a = static_cast<double>(k) / kSub, tk = t + a * dt;
-      const Eigen::Vector3d palm = (1 - a) * palm_now + a * palm_next;
-      const Eigen::Vector3d ball = flight_.PositionAt(tk);
-      const double d = (ball - palm).norm();
-      closest_ = std::min(closest_, d);
-      if (d < scene_.motor.capture_radius_m) {
-        caught_ = true;
-        catch_t_ = tk;
-        held_offset_ = ball - palm;
-        outcome_ = "caught";
+      ContactSample c;
+      c.t_s = tk;
+      c.palm_W = (1 - a) * palm_now + a * palm_next;
+      c.palm_normal_W = ((1 - a) * n_now + a * n_next).normalized();
+      c.palm_v_W = (palm_next - palm_now) / dt;
+      c.ball_W = flight_.PositionAt(tk);
+      c.ball_v_W = flight_.VelocityAt(tk);
+      c.shoulder_W = (1 - a) * shoulder_now + a * shoulder_next;
+      c.grasp_closed_s = hand_.grasp_closed_s;
+      if (judge_.Observe(c)) {
+        if (judge_.outcome() == Outcome::kCaught) {
+          caught_ = true;
+          catch_t_ = tk;
+          held_offset_ = judge_.held_offset_W();
+        }
         break;
       }
     }
@@ -339,6 +349,8 @@ bool ClosedLoop::Impl::Step() {
   }
   rec.palm_ball_m = (rec.ball_W - palm_now).norm();
   rec.decision_sigma_m = hand_.decision_variable_m;
+  rec.grasp = hand_ctl_.Grasp(hand_, t);
+  rec.palm_normal_W = body_.PalmNormal_W(now.pose, side_);
   timeline_.push_back(rec);
   ++frame_index_;
 
@@ -348,17 +360,12 @@ bool ClosedLoop::Impl::Step() {
   t_prev_ = t;
   t_ = t_next;
   t_us_ = t_next_us;
-  if (caught_) {
-    if (t_ > catch_t_ + scene_.sim.after_catch_s) done_ = true;
-  } else if (flight_.PositionAt(t_).z() <= scene_.ball.radius_m) {
-    done_ = true;
-    outcome_ = "missed";
-    reason_ = "ball_hit_ground";
-  }
-  if (!done_ && t_ > scene_.duration_s + 1e-9) {
-    done_ = true;
-    if (!caught_) outcome_ = "missed", reason_ = "time_limit";
-  }
+  // The trial ends after_catch_s after the ball met the hand, when a free ball reaches the ground, or at
+  // duration_s; an untouched ball is then scored as missed, with its reason.
+  if (judge_.decided() && t_ > judge_.contact_time_s() + scene_.sim.after_catch_s) done_ = true;
+  if (!caught_ && flight_.PositionAt(t_).z() <= scene_.ball.radius_m) done_ = true;
+  if (t_ > scene_.duration_s + 1e-9) done_ = true;
+  if (done_) judge_.Finish();
   return !done_;
 }
 
@@ -367,15 +374,23 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.scene_name = scene_.name;
   r.seed = scene_.seed;
   r.caught = caught_;
-  r.outcome = outcome_.empty() ? "running" : outcome_;
-  r.outcome_reason = reason_;
+  r.outcome = OutcomeName(judge_.outcome());
+  r.outcome_reason = judge_.reason();
   r.catch_time_s = catch_t_;
+  r.contact_time_s = judge_.contact_time_s();
+  r.contact_distance_m = judge_.contact_distance_m();
+  r.contact_attack_error_deg = RadToDeg(judge_.contact_attack_error_rad());
   r.apex_time_s = flight_.ApexTime();
   r.decision_time_s = hand_.decision_s;
-  r.closest_palm_ball_m = closest_;
+  r.grasp_closed_s = std::isfinite(hand_.grasp_closed_s) ? hand_.grasp_closed_s : kNaN;
+  r.closest_palm_ball_m = judge_.closest_m();
   for (const auto& s : gaze_.saccade_log) r.saccades.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
   for (const auto& s : head_.log) r.head_submovements.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
-  for (const auto& s : hand_.log) r.hand_submovements.push_back({s.onset_s, s.end_s, kNaN, s.final});
+  for (const auto& s : hand_.log) {
+    Interval i{s.onset_s, s.end_s, kNaN, s.final};
+    i.b_W = s.b_W;
+    r.hand_submovements.push_back(i);
+  }
   double sq = 0, nees = 0;
   int n = 0, n_nees = 0;
   for (const auto& rec : timeline_) {

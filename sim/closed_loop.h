@@ -11,12 +11,15 @@
 //   5. plan:     gaze (pursuit, and motor programs on the visuomotor cycle once the estimate is
 //                certain enough), head and hand respond to each program; the hand's decision
 //                variable is evaluated every tick (nothing to plan before the first estimate);
-//   6. move:     the next step is 10 ms before pursuit begins and 20 ms after; the palm target at
-//                t + dt is solved by IK from the current posture, the head follows its submovements;
-//   7. contact:  the ball and the palm over [t, t + dt]: caught when the ball centre comes within
-//                the capture radius of the palm centre;
+//   6. move:     the next step is 10 ms before pursuit begins and 20 ms after; the palm target
+//                (position and normal) at t + dt is solved by IK from the current posture, the head
+//                follows its submovements, the eye turns in the head to hold the gaze;
+//   7. contact:  the true ball and the palm over [t, t + dt] (sim/trial_outcome.h): caught when the
+//                ball comes into the palm facing it while the grasp closes, else touched but dropped
+//                or, at the end, missed, each with its reason;
 //   8. log:      the tick's record (truth is read here for scoring only).
-// The trial ends after_catch_s after a catch, when the ball reaches the ground, or at duration_s.
+// The trial ends after_catch_s after the ball met the hand, when a free ball reaches the ground, or
+// at duration_s.
 
 #include <memory>
 #include <optional>

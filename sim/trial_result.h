@@ -38,6 +38,8 @@ struct TickRecord {
   double hand_speed_mps = 0.0;
   double palm_ball_m = 0.0;
   double decision_sigma_m = kNaN;
+  double grasp = 0.0;                                        // 0 open .. 1 closed
+  Eigen::Vector3d palm_normal_W = Eigen::Vector3d::UnitX();  // actual
 };
 
 struct Interval {
@@ -45,6 +47,7 @@ struct Interval {
   double end_s = 0.0;
   double amplitude_deg = kNaN;  // saccades and head movements
   bool final = false;           // hand: part of the proactive catch
+  Eigen::Vector3d b_W = Eigen::Vector3d::Constant(kNaN);  // hand: Eq. (3)'s vector (m)
 };
 
 struct StageTiming {
@@ -55,9 +58,13 @@ struct TrialResult {
   std::string scene_name;
   std::uint64_t seed = 0;
   bool caught = false;
-  std::string outcome;         // caught | missed
-  std::string outcome_reason;  // e.g. ball_hit_ground, time_limit
+  std::string outcome;         // caught | touched_but_dropped | missed (sim/trial_outcome.h)
+  std::string outcome_reason;  // late | early | wrong_place | palm_turned_away | out_of_reach; empty if caught
   double catch_time_s = kNaN;
+  double contact_time_s = kNaN;            // the ball met the hand (NaN: never touched)
+  double contact_distance_m = kNaN;        // palm centre to ball centre then
+  double contact_attack_error_deg = kNaN;  // palm normal vs the incoming ball then (0: 90 deg attack)
+  double grasp_closed_s = kNaN;            // when the planned grasp shut
   double apex_time_s = kNaN;
   double decision_time_s = kNaN;
   double closest_palm_ball_m = kNaN;

@@ -17,7 +17,11 @@ ordered_json Intervals(const std::vector<Interval>& v, bool amplitude, bool fina
   for (const auto& i : v) {
     ordered_json o = {{"onset_s", Num(i.onset_s)}, {"end_s", Num(i.end_s)}};
     if (amplitude) o["amplitude_deg"] = Num(i.amplitude_deg);
-    if (final) o["final"] = i.final;
+    if (final) {
+      o["final"] = i.final;
+      o["amplitude_m"] = Num(i.b_W.norm());
+      o["b_m"] = {Num(i.b_W.x()), Num(i.b_W.y()), Num(i.b_W.z())};
+    }
     a.push_back(o);
   }
   return a;
@@ -33,8 +37,12 @@ std::string TrialJson(const TrialResult& r) {
   j["outcome"] = r.outcome;
   j["outcome_reason"] = r.outcome_reason;
   j["catch_time_s"] = Num(r.catch_time_s);
+  j["contact_time_s"] = Num(r.contact_time_s);
+  j["contact_distance_m"] = Num(r.contact_distance_m);
+  j["contact_attack_error_deg"] = Num(r.contact_attack_error_deg);
   j["apex_time_s"] = Num(r.apex_time_s);
   j["decision_time_s"] = Num(r.decision_time_s);
+  j["grasp_closed_s"] = Num(r.grasp_closed_s);
   j["closest_palm_ball_m"] = Num(r.closest_palm_ball_m);
   j["saccades"] = Intervals(r.saccades, true, false);
   j["head_submovements"] = Intervals(r.head_submovements, true, false);
@@ -56,7 +64,7 @@ std::string TimelineCsv(const TrialResult& r) {
   std::string out =
       "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,nees,meas,meas_reason,nis,"
       "ball_visible,ball_ecc_deg,ball_az_deg,ball_el_deg,blob_area_px,blob_u,blob_v,gaze_az_deg,gaze_el_deg,head_qz_deg,head_qy_deg,"
-      "hand_x,hand_y,hand_z,hand_target_x,hand_target_y,hand_target_z,hand_speed,palm_ball_m,decision_sigma_m\n";
+      "hand_x,hand_y,hand_z,hand_target_x,hand_target_y,hand_target_z,hand_speed,palm_ball_m,decision_sigma_m,grasp,palm_nx,palm_ny,palm_nz\n";
   char buf[64];
   auto num = [&](double x) {
     if (!std::isfinite(x)) {
@@ -94,6 +102,8 @@ std::string TimelineCsv(const TrialResult& r) {
     num(t.hand_speed_mps);
     num(t.palm_ball_m);
     num(t.decision_sigma_m);
+    num(t.grasp);
+    for (int k = 0; k < 3; ++k) num(t.palm_normal_W[k]);
     out += "\n";
   }
   return out;

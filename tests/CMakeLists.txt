@@ -34,9 +34,10 @@ eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc e
   DEPS eyecatch::estimator)
 eyecatch_test(motor_test SOURCES
   motor/min_jerk_test.cc motor/submovement_test.cc motor/gaze_controller_test.cc motor/head_controller_test.cc
-  motor/body_ik_test.cc
-  DEPS eyecatch::motor)
-eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc DEPS eyecatch::sim TBB::tbb)
+  motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
+  motor/interception_test.cc motor/submovement_decomposition_test.cc
+  DEPS eyecatch::motor Ceres::ceres)
+eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core)
 add_dependencies(e2e_test eyecatch)
 target_compile_definitions(e2e_test PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")

@@ -63,5 +63,32 @@ TEST(GazeController, PursuitIsVelocityLimitedWithGainBelowOne) {
   EXPECT_NEAR(slow.pursuit_velocity.x(), o.pursuit_gain * 0.1, 1e-3);
 }
 
+TEST(GazeController, ReportPursuitLawRemovesTheErrorInOneUpdate) {
+  // v = (p^(t + Dt) - g(t)) / Dt: k_v = k_p = 1.
+  GazeOptions o;
+  o.saccades = false;
+  o.pursuit_gain = 1.0;
+  o.pursuit_position_gain = 1.0;
+  const GazeController c{o};
+  GazeState s = c.Initial({0, 0});
+  BallisticParams still;
+  still.g_W.setZero();
+  const Eigen::Vector3d target = 3.0 * DirectionFromAzEl(DegToRad(1.0), 0);
+  ASSERT_TRUE(c.Step(s, 0.0, Certain(target, {0, 0, 0}, 0.0), Eigen::Vector3d::Zero(), still));  // pursuit starts
+  c.Step(s, 0.02, Certain(target, {0, 0, 0}, 0.02), Eigen::Vector3d::Zero(), still);
+  EXPECT_NEAR(RadToDeg(s.pursuit_velocity.x()), 1.0 / 0.02, 1e-9);  // 50 deg/s, under the limit
+  EXPECT_NEAR(RadToDeg(c.Gaze(s, 0.04).x()), 1.0, 1e-9);
+  // The default is velocity matching: no position term, a steady error left to the saccades.
+  const GazeController matching{GazeOptions{}};
+  GazeState m = matching.Initial({0, 0});
+  GazeOptions no_saccades;
+  no_saccades.saccades = false;
+  const GazeController matching_only{no_saccades};
+  m = matching_only.Initial({0, 0});
+  matching_only.Step(m, 0.0, Certain(target, {0, 0, 0}, 0.0), Eigen::Vector3d::Zero(), still);
+  matching_only.Step(m, 0.02, Certain(target, {0, 0, 0}, 0.02), Eigen::Vector3d::Zero(), still);
+  EXPECT_NEAR(m.pursuit_velocity.norm(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace eyecatch::motor

@@ -44,6 +44,57 @@ TEST(Humanoid, PalmJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(Humanoid, PalmAngularJacobianMatchesFiniteDifferences) {
+  // dR/dq_j R^T = [J_w,j]x for every joint of the torso and that arm (pronation included).
+  const Humanoid body{CharacterOptions{}};
+  JointVector q = body.rest();
+  q[kTorsoYaw] = 0.1;
+  q[kRShoulderRot] = 0.3;
+  q[kRWristFlex] = -0.4;
+  q[kLPronation] = 1.0;
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const auto J = body.PalmAngularJacobian(body.ForwardKinematics(q), side);
+    const Link hand = Humanoid::HandLink(side);
+    for (int j = 0; j < kNumJoints; ++j) {
+      JointVector qp = q, qm = q;
+      qp[j] += 1e-6;
+      qm[j] -= 1e-6;
+      const Eigen::Matrix3d W = (body.ForwardKinematics(qp).X_WL[hand].linear() - body.ForwardKinematics(qm).X_WL[hand].linear()) /
+                                2e-6 * body.ForwardKinematics(q).X_WL[hand].linear().transpose();
+      EXPECT_NEAR((J.col(j) - Eigen::Vector3d(W(2, 1), W(0, 2), W(1, 0))).norm(), 0.0, 1e-8) << "joint " << j;
+    }
+  }
+}
+
+TEST(Humanoid, FeetStayOnTheGroundAndTheHeadOnTheTorso) {
+  CharacterOptions c;
+  c.position = {1.0, -2.0, 0.0};
+  c.yaw_deg = 30;
+  const Humanoid body{c};
+  const HumanoidPose rest = body.ForwardKinematics(JointVector::Zero());
+  JointVector q = body.rest();
+  q[kTorsoYaw] = 0.4, q[kTorsoPitch] = 0.3, q[kTorsoRoll] = -0.2, q[kNeckYaw] = 0.5, q[kNeckPitch] = -0.3;
+  const HumanoidPose pose = body.ForwardKinematics(q);
+  // The pelvis (and the legs and feet drawn on it) does not move.
+  EXPECT_TRUE(pose.X_WL[kPelvis].isApprox(rest.X_WL[kPelvis], 1e-15));
+  EXPECT_NEAR(pose.X_WL[kPelvis].translation().z(), 0.95, 1e-12);
+  // The neck's base is fixed in the torso: the head only turns about it.
+  const Eigen::Vector3d neck_T = pose.X_WL[kTorso].inverse() * pose.X_WL[kHead].translation();
+  EXPECT_NEAR((neck_T - Eigen::Vector3d(0, 0, 0.50)).norm(), 0.0, 1e-12);
+}
+
+TEST(Humanoid, PronationTurnsThePalmTowardTheMidline) {
+  const Humanoid body{CharacterOptions{}};
+  JointVector q = JointVector::Zero();
+  q[kRPronation] = 1.5707963267948966;
+  q[kLPronation] = 1.5707963267948966;
+  const HumanoidPose pose = body.ForwardKinematics(q);
+  EXPECT_NEAR(body.PalmNormal_W(pose, Side::kRight).y(), 1.0, 1e-12);   // right palm faces left
+  EXPECT_NEAR(body.PalmNormal_W(pose, Side::kLeft).y(), -1.0, 1e-12);   // left palm faces right
+  EXPECT_LE(body.lower_limits()[kRPronation], 0.0);
+  EXPECT_GE(body.upper_limits()[kRPronation], 2.5);
+}
+
 TEST(Humanoid, NeckFollowsDondersLaw) {
   // R = Rz(qz) Ry(qy): the head's lateral axis stays horizontal (no torsion) in any posture.
   const Humanoid body{CharacterOptions{}};

@@ -35,15 +35,7 @@ double Median(std::vector<double> v) {
   return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// The last tick before t and the first tick at or after t.
-const TickRecord& Before(const TrialResult& r, double t) {
-  const TickRecord* last = &r.timeline.front();
-  for (const auto& rec : r.timeline) {
-    if (rec.t_s >= t) break;
-    last = &rec;
-  }
-  return *last;
-}
+// The first tick at or after t.
 const TickRecord& AtOrAfter(const TrialResult& r, double t) {
   for (const auto& rec : r.timeline) {
     if (rec.t_s >= t - 1e-9) return rec;
@@ -67,7 +59,9 @@ TEST(ClosedLoop, SaccadesBringTheBallToTheFovea) {
   std::vector<double> ratios, area_gain;
   for (const auto& s : r.saccades) {
     if (r.caught && s.end_s >= r.catch_time_s) continue;
-    const TickRecord& before = Before(r, s.onset_s);
+    // The frame seen as the saccade was programmed (the eye moves only after it); the tick before can
+    // be the pre-launch fixation, where the ball sits on the fovea.
+    const TickRecord& before = AtOrAfter(r, s.onset_s);
     const TickRecord& after = AtOrAfter(r, s.end_s);
     ratios.push_back(after.ball_ecc_deg / before.ball_ecc_deg);
     area_gain.push_back(after.blob_area_px - before.blob_area_px);
@@ -134,6 +128,56 @@ TEST(ClosedLoop, OccludedBallIsPredictedOnlyAndGrowsUncertain) {
   EXPECT_GT(err_occ / n_occ, err_free / n_free);
   // After the window, measurements resume.
   EXPECT_TRUE(AtOrAfter(occ, 0.65).meas);
+}
+
+// The report's coordination claims, in the default trial: the hand's reactive submovements are the
+// saccades' motor programs, and the decision comes around the apex (its Fig. 4).
+TEST(ClosedLoop, ReactiveHandSubmovementsStartWithSaccadesAndTheDecisionFallsNearTheApex) {
+  const TrialResult& r = Default();
+  ASSERT_TRUE(std::isfinite(r.decision_time_s));
+  ASSERT_TRUE(std::isfinite(r.apex_time_s));
+  EXPECT_LE(std::abs(r.decision_time_s - r.apex_time_s), 0.150) << "decision " << r.decision_time_s << " apex " << r.apex_time_s;
+  int reactive = 0;
+  for (const auto& h : r.hand_submovements) {
+    if (h.final || h.onset_s >= r.decision_time_s) continue;  // the proactive phase
+    double nearest = INFINITY;
+    for (const auto& s : r.saccades) nearest = std::min(nearest, std::abs(h.onset_s - s.onset_s));
+    EXPECT_LE(nearest, 0.030) << "hand submovement at " << h.onset_s;
+    ++reactive;
+  }
+  EXPECT_GE(reactive, 2);
+  // Every submovement is recorded with its onset and end, and the final ones arrive with the ball.
+  for (const auto* list : {&r.saccades, &r.head_submovements, &r.hand_submovements}) {
+    for (const auto& i : *list) EXPECT_LT(i.onset_s, i.end_s);
+  }
+  EXPECT_FALSE(r.head_submovements.empty());
+  ASSERT_TRUE(r.caught);
+  const auto last = std::find_if(r.hand_submovements.rbegin(), r.hand_submovements.rend(), [](const Interval& i) { return i.final; });
+  ASSERT_NE(last, r.hand_submovements.rend());
+  EXPECT_NEAR(last->end_s, r.catch_time_s, 0.1);
+}
+
+TEST(ClosedLoop, DefaultCatchIsInThePalmFacingTheBallWithTheGraspClosing) {
+  const TrialResult& r = Default();
+  const scenes::MotorOptions m;
+  ASSERT_EQ(r.outcome, "caught") << r.outcome_reason;
+  EXPECT_EQ(r.contact_time_s, r.catch_time_s);
+  EXPECT_LT(r.contact_distance_m, m.capture_radius_m);
+  EXPECT_LT(r.contact_attack_error_deg, m.palm_attack_tolerance_deg);
+  EXPECT_GE(r.catch_time_s, r.grasp_closed_s - m.grasp_duration_s);
+  EXPECT_LE(r.catch_time_s, r.grasp_closed_s + m.grasp_tolerance_s);
+  // The timeline's grasp goes from open to shut.
+  EXPECT_EQ(r.timeline.front().grasp, 0.0);
+  EXPECT_EQ(r.timeline.back().grasp, 1.0);
+}
+
+TEST(ClosedLoop, ABallOutOfReachIsMissedAndSaysSo) {
+  const TrialResult& r = Trial({"ball.launch.target=[0.3,1.8,1.15]", "eye.samples_per_pixel=1"});
+  EXPECT_FALSE(r.caught);
+  EXPECT_EQ(r.outcome, "missed");
+  EXPECT_EQ(r.outcome_reason, "out_of_reach");
+  EXPECT_TRUE(std::isnan(r.contact_time_s));
+  EXPECT_GT(r.closest_palm_ball_m, 0.5);
 }
 
 std::uint64_t Fnv(const ImageRgb8& img) {
