@@ -5,7 +5,7 @@
 // whose integral is the position 10 s^3 - 15 s^4 + 6 s^5 with s = (t - t0) / (tf - t0). It peaks at
 // 1.875 / (tf - t0) at the midpoint and has zero velocity and acceleration at both ends.
 //
-// MinJerkVelocityT is the same bell templated on the scalar, so that the submovement decomposition
+// MinJerkVelocityT and MinJerkPositionT are the same bell and its integral templated on the scalar, so that the submovement decomposition
 // (motor/submovement_decomposition.h) differentiates Eq. (2) itself with Ceres' Jets. Outside [t0, tf]
 // it is zero; the bell and its first derivatives vanish at both ends, so the fit sees a C1 function
 // of onset and duration.
@@ -26,6 +26,16 @@ Scalar MinJerkVelocityT(const Scalar& t0, const Scalar& T, double t) {
   if (!(a > Scalar(0.0)) || !(b < Scalar(0.0))) return Scalar(0.0);
   const Scalar T2 = T * T;
   return Scalar(30.0) * a * a * b * b / (T2 * T2 * T);
+}
+
+// The position of Eq. (2)'s unit submovement (its integral) with onset and duration as the unknowns.
+template <typename Scalar>
+Scalar MinJerkPositionT(const Scalar& t0, const Scalar& T, double t) {
+  const Scalar a = Scalar(t) - t0;
+  if (!(a > Scalar(0.0))) return Scalar(0.0);
+  if (!(a < T)) return Scalar(1.0);
+  const Scalar s = a / T;
+  return s * s * s * (Scalar(10.0) + s * (Scalar(-15.0) + Scalar(6.0) * s));
 }
 
 }  // namespace eyecatch::motor

@@ -382,6 +382,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.contact_attack_error_deg = RadToDeg(judge_.contact_attack_error_rad());
   r.apex_time_s = flight_.ApexTime();
   r.decision_time_s = hand_.decision_s;
+  r.decision_criterion_m = scene_.motor.decision_sigma_m;
   r.grasp_closed_s = std::isfinite(hand_.grasp_closed_s) ? hand_.grasp_closed_s : kNaN;
   r.closest_palm_ball_m = judge_.closest_m();
   for (const auto& s : gaze_.saccade_log) r.saccades.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});

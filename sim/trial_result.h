@@ -67,6 +67,7 @@ struct TrialResult {
   double grasp_closed_s = kNaN;            // when the planned grasp shut
   double apex_time_s = kNaN;
   double decision_time_s = kNaN;
+  double decision_criterion_m = kNaN;      // motor.decision_sigma_m
   double closest_palm_ball_m = kNaN;
   std::vector<Interval> saccades, head_submovements, hand_submovements;
   double position_rmse_m = kNaN;

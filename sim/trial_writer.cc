@@ -42,6 +42,7 @@ std::string TrialJson(const TrialResult& r) {
   j["contact_attack_error_deg"] = Num(r.contact_attack_error_deg);
   j["apex_time_s"] = Num(r.apex_time_s);
   j["decision_time_s"] = Num(r.decision_time_s);
+  j["decision_criterion_m"] = Num(r.decision_criterion_m);
   j["grasp_closed_s"] = Num(r.grasp_closed_s);
   j["closest_palm_ball_m"] = Num(r.closest_palm_ball_m);
   j["saccades"] = Intervals(r.saccades, true, false);

@@ -61,7 +61,8 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   for (const char* key : {"\"caught\": true", "\"outcome\"", "\"catch_time_s\"", "\"apex_time_s\"", "\"decision_time_s\"",
                           "\"saccades\"", "\"onset_s\"", "\"amplitude_deg\"", "\"hand_submovements\"", "\"position_rmse_m\"",
                           "\"nees_mean\"", "\"frames\"", "\"sim_time_s\"", "\"wall_s\"", "\"render_s\"", "\"perception_s\"",
-                          "\"estimator_s\"", "\"motor_s\"", "\"output_s\""}) {
+                          "\"estimator_s\"", "\"motor_s\"", "\"output_s\"", "\"head_submovements\"", "\"contact_time_s\"",
+                          "\"contact_distance_m\"", "\"outcome_reason\"", "\"b_m\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   const std::string csv = Slurp(out / "timeline.csv");
@@ -76,6 +77,7 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   EXPECT_EQ(frames, rows);
   EXPECT_GT(fs::file_size(out / "view.mp4"), 10000u);
   EXPECT_TRUE(fs::exists(out / "scene.yaml"));
+  EXPECT_TRUE(fs::exists(out / "hand_decomposition.json"));  // the palm's fitted submovements, for the plot
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   }
@@ -120,6 +122,73 @@ TEST_F(Cli, BadArgumentsExitWithTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
   EXPECT_EQ(Eyecatch("--help").code, 0);
   EXPECT_EQ(Eyecatch("catch --help").code, 0);
+}
+
+// A CSV of three known minimum-jerk bells (onsets 0.1, 0.35, 0.6 s) as any recording would give it.
+std::string ThreeBells() {
+  std::string csv = "time,speed,other\n";
+  const double t0[3] = {0.10, 0.35, 0.60}, T[3] = {0.40, 0.30, 0.45}, a[3] = {0.30, 0.15, 0.25};
+  for (int k = 0; k <= 120; ++k) {
+    const double t = 0.01 * k;
+    double v = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double s = (t - t0[i]) / T[i];
+      if (s > 0 && s < 1) v += a[i] * 30 * s * s * (1 - s) * (1 - s) / T[i];
+    }
+    csv += std::to_string(t) + "," + std::to_string(v) + ",x\n";
+  }
+  return csv;
+}
+
+TEST_F(Cli, DecomposeFitsAnyCsvWithATimeColumn) {
+  const fs::path csv = Write("bells.csv", ThreeBells());
+  const fs::path out = dir_ / "dec";
+  const RunResult r = Eyecatch("decompose " + csv.string() + " --time time --signal speed --submovements 3 --no-plot --out " +
+                               out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("residual"), std::string::npos) << r.out;
+  const std::string json = Slurp(out / "decomposition.json");
+  for (const char* key : {"\"submovements\"", "\"onset_s\"", "\"duration_s\"", "\"amplitude\"", "\"residual\"", "\"rms\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  // The onsets, in order (the JSON lists them by onset).
+  std::vector<double> onsets;
+  for (std::size_t at = json.find("\"onset_s\": "); at != std::string::npos; at = json.find("\"onset_s\": ", at + 1)) {
+    onsets.push_back(std::stod(json.substr(at + 11)));
+  }
+  ASSERT_EQ(onsets.size(), 3u) << json;
+  EXPECT_NEAR(onsets[0], 0.10, 0.01);
+  EXPECT_NEAR(onsets[1], 0.35, 0.01);
+  EXPECT_NEAR(onsets[2], 0.60, 0.01);
+  const std::string fit = Slurp(out / "decomposition.csv");
+  EXPECT_EQ(fit.substr(0, fit.find('\n')), "time,speed,fit_speed,recorded_speed,fit_total_speed,sub_1_speed,sub_2_speed,sub_3_speed");
+}
+
+TEST_F(Cli, DecomposeBadCsvExitsWithTwoNamingFileLineAndColumn) {
+  struct Case {
+    std::string csv, args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"t_s,hand_speed\n0,0\n0.01,fast\n", "--signal hand_speed --submovements 1", ":3:6: key 'hand_speed'"},
+      {"t_s,hand_speed\n0,0\n0.01,0.1\n", "--signal palm_speed --submovements 1", ":1:1: key 'palm_speed'"},
+      {"t_s,hand_speed\n0,0\n0.01,0.1\n0.005,0.2\n", "--signal hand_speed --submovements 1", ":4:1: key 't_s'"},
+      {"t_s,hand_speed\n0,0\n0.01\n", "--signal hand_speed --submovements 1", ":3:5: key 'hand_speed'"},
+      {"", "--signal hand_speed --submovements 1", "empty"},
+      {"t_s,hand_speed\n0,0\n0.01,0.1\n0.02,0.2\n", "--signal hand_speed --submovements 2", "--submovements"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path csv = Write("bad" + std::to_string(i) + ".csv", cases[i].csv);
+    const fs::path out = dir_ / ("out" + std::to_string(i));
+    const RunResult r = Eyecatch("decompose " + csv.string() + " " + cases[i].args + " --no-plot --out " + out.string());
+    EXPECT_EQ(r.code, 2) << cases[i].csv;
+    EXPECT_NE(r.err.find(cases[i].expect), std::string::npos) << r.err;
+    if (cases[i].expect.front() == ':') {
+      EXPECT_NE(r.err.find(csv.string() + cases[i].expect), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(out)) << "output written for bad input";
+  }
+  EXPECT_EQ(Eyecatch("decompose " + (dir_ / "missing.csv").string() + " --signal v --submovements 1").code, 2);
+  EXPECT_EQ(Eyecatch("decompose --help").code, 0);
 }
 
 }  // namespace

@@ -76,9 +76,37 @@ TEST(SubmovementDecomposition, RecoversVectorSubmovementsFromAVelocityProfile) {
     EXPECT_NEAR(d.submovements[i].onset_s, truth[i].onset, 0.010) << i;
     EXPECT_LT((d.submovements[i].b - truth[i].b).norm(), 0.05 * truth[i].b.norm()) << i;
   }
-  // Evaluate composes what the parts say.
-  const Eigen::MatrixXd sum = d.EvaluateOne(0, t) + d.EvaluateOne(1, t);
-  EXPECT_NEAR((sum - d.Evaluate(t)).norm(), 0.0, 1e-12);
+  // The velocity composes what the parts say.
+  const Eigen::MatrixXd sum = d.VelocityOne(0, t) + d.VelocityOne(1, t);
+  EXPECT_NEAR((sum - d.Velocity(t)).norm(), 0.0, 1e-12);
+}
+
+TEST(SubmovementDecomposition, RecoversSubmovementsFromAPositionTrajectory) {
+  // A reach and a correction, recorded as positions with 1 mm of noise (motion capture): fitted as
+  // positions, with the starting point unknown.
+  const std::vector<Truth> truth = {{0.10, 0.45, V({0.30, -0.10, 0.20})}, {0.40, 0.30, V({0.05, 0.08, -0.04})}};
+  const Eigen::Vector3d start(0.4, -0.3, 1.1);
+  std::vector<double> t(121);
+  Eigen::MatrixXd x(121, 3);
+  RandomStream rng(3, StreamPurpose::kTest, {});
+  for (int k = 0; k < 121; ++k) {
+    t[k] = 0.01 * k;
+    x.row(k) = start.transpose();
+    for (const Truth& s : truth) x.row(k) += s.b.transpose() * MinJerkPosition(s.onset, s.onset + s.duration, t[k]);
+    for (int d = 0; d < 3; ++d) x(k, d) += 0.001 * rng.Normal();
+  }
+  DecompositionOptions o;
+  o.submovements = 2;
+  o.position = true;
+  const Decomposition d = DecomposeSubmovements(t, x, o);
+  ASSERT_EQ(d.submovements.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(d.submovements[i].onset_s, truth[i].onset, 0.010) << i;
+    EXPECT_LT((d.submovements[i].b - truth[i].b).norm(), 0.05 * truth[i].b.norm()) << i;
+  }
+  EXPECT_LT((d.x0 - start).norm(), 0.003);
+  EXPECT_NEAR(d.rms_residual, 0.001, 0.0003);  // the noise
+  EXPECT_NEAR((d.Position({5.0}).row(0).transpose() - (start + truth[0].b + truth[1].b)).norm(), 0.0, 0.005);
 }
 
 TEST(SubmovementDecomposition, NoiselessProfileIsFittedExactlyAndTheResultIsDeterministic) {

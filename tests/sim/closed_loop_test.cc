@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "motor/submovement_decomposition.h"
 #include "scenes/scene_loader.h"
 #include "sim/closed_loop.h"
 #include "sim/trial_runner.h"
@@ -155,6 +156,34 @@ TEST(ClosedLoop, ReactiveHandSubmovementsStartWithSaccadesAndTheDecisionFallsNea
   const auto last = std::find_if(r.hand_submovements.rbegin(), r.hand_submovements.rend(), [](const Interval& i) { return i.final; });
   ASSERT_NE(last, r.hand_submovements.rend());
   EXPECT_NEAR(last->end_s, r.catch_time_s, 0.1);
+}
+
+// The same claim as the paper makes it, from the recorded movement alone: minimum-jerk submovements
+// fitted (Ceres) to the palm's trajectory over the reactive phase begin with the saccades.
+TEST(ClosedLoop, DecomposedReactivePalmSubmovementsBeginWithSaccades) {
+  const TrialResult& r = Default();
+  ASSERT_TRUE(std::isfinite(r.decision_time_s));
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& rec : r.timeline) {
+    if (rec.t_s > r.decision_time_s + 1e-9) break;
+    t.push_back(rec.t_s);
+    p.push_back(rec.hand_W);
+  }
+  Eigen::MatrixXd x(static_cast<Eigen::Index>(p.size()), 3);
+  for (std::size_t k = 0; k < p.size(); ++k) x.row(k) = p[k].transpose();
+  motor::DecompositionOptions o;
+  o.position = true;
+  o.submovements = 0;
+  for (const auto& h : r.hand_submovements) o.submovements += h.onset_s < r.decision_time_s - 1e-9 ? 1 : 0;
+  ASSERT_GE(o.submovements, 2);
+  const motor::Decomposition d = motor::DecomposeSubmovements(t, x, o);
+  EXPECT_LT(d.rms_residual, 0.5e-3);  // the palm follows its plan to a fraction of a millimetre
+  for (const auto& s : d.submovements) {
+    double nearest = INFINITY;
+    for (const auto& sac : r.saccades) nearest = std::min(nearest, std::abs(s.onset_s - sac.onset_s));
+    EXPECT_LE(nearest, 0.030) << "fitted submovement at " << s.onset_s;
+  }
 }
 
 TEST(ClosedLoop, DefaultCatchIsInThePalmFacingTheBallWithTheGraspClosing) {

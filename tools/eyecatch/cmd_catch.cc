@@ -5,6 +5,7 @@
 
 #include "sim/trial_runner.h"
 #include "tools/eyecatch/commands.h"
+#include "tools/eyecatch/decomposition_output.h"
 #include "tools/eyecatch/plots.h"
 #include "tools/eyecatch/progress.h"
 #include "tools/eyecatch/scene_args.h"
@@ -30,10 +31,13 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
     if (!args->quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
     const sim::TrialResult r = sim::RunTrial(scene, options);
     progress.Finish();
-    if (scene.output.plots) RunPlotScript("plot_trial.py", "'" + args->out + "'");
-    std::printf("%s", r.caught ? "caught" : "missed");
-    if (r.caught) std::printf(" at %.3f s", r.catch_time_s);
-    else std::printf(" (%s, closest %.3f m)", r.outcome_reason.c_str(), r.closest_palm_ball_m);
+    if (scene.output.plots) {
+      WriteHandDecomposition(r, args->out);
+      RunPlotScript("plot_trial.py", "'" + args->out + "'");
+    }
+    if (r.caught) std::printf("caught at %.3f s", r.catch_time_s);
+    else if (r.outcome == "touched_but_dropped") std::printf("dropped at %.3f s (%s)", r.contact_time_s, r.outcome_reason.c_str());
+    else std::printf("missed (%s, closest %.3f m)", r.outcome_reason.c_str(), r.closest_palm_ball_m);
     std::printf(" | %zu saccades", r.saccades.size());
     if (std::isfinite(r.decision_time_s)) std::printf(" | decision %.3f s (apex %.3f s)", r.decision_time_s, r.apex_time_s);
     std::printf(" | est. RMSE %.3f m | %d frames | %.2f s wall (render %.2f s) -> %s\n", r.position_rmse_m, r.frames,
