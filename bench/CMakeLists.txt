@@ -7,3 +7,4 @@ function(eyecatch_bench name)
 endfunction()
 
 eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)
+eyecatch_bench(motor_bench SOURCES motor_bench.cc DEPS eyecatch::motor)

@@ -19,9 +19,9 @@ using DofVector = Eigen::Matrix<double, kDof, 1>;
 using DofMatrix = Eigen::Matrix<double, kDof, kDof>;
 using TaskJacobian = Eigen::Matrix<double, 3, kDof>;
 
-// Per iteration: at most 5 cm of palm travel, 0.1 rad of palm turn and 0.2 rad of any joint (near
+// Per iteration: at most 5 cm of palm travel, 0.05 rad of palm turn and 0.2 rad of any joint (near
 // singular postures a damped step can still be large).
-constexpr double kMaxTravel = 0.05, kMaxTurn = 0.1, kMaxJointStep = 0.2;
+constexpr double kMaxTravel = 0.05, kMaxTurn = 0.05, kMaxJointStep = 0.2;
 // The torso helps the position step when the arm alone leaves more than this share of it undone.
 constexpr double kArmShortfall = 0.2;
 // Within this share of its range from a limit, a joint is pushed back by kLimitPush of the intrusion
@@ -199,7 +199,7 @@ IkResult SolvePalmIk(const scenes::Humanoid& body, const JointVector& q_start, s
     solver.Errors(r.q, r);
     if (r.error_m < o.tolerance_m && r.normal_error_rad < o.normal_tolerance_rad) break;
     // A normal the arm cannot meet (joint limits): stop pushing once it no longer improves.
-    if (r.error_m < o.tolerance_m && r.normal_error_rad > last_normal_error - 1e-4) break;
+    if (target.normal_W && r.normal_error_rad > last_normal_error - 1e-3) break;
     last_normal_error = r.normal_error_rad;
   }
   // The lower tasks may have held the palm off its target (a normal it cannot meet): position only.

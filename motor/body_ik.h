@@ -31,7 +31,7 @@ namespace eyecatch::motor {
 
 struct IkOptions {
   double damping = 0.02;                 // lambda of the position task (m)
-  double normal_damping = 0.15;          // lambda of the palm normal task (rad): it yields when it can't be met
+  double normal_damping = 0.3;          // lambda of the palm normal task (rad): it yields when it can't be met
   int max_iterations = 40;
   double tolerance_m = 1e-4;
   double normal_tolerance_rad = 0.01;
