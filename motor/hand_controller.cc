@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/units.h"
 #include "motor/interception.h"
@@ -112,6 +113,7 @@ void HandController::OnProgram(HandState& s, const HandContext& c) const {
   const double d = options_.ready_distance_m, a = options_.ready_depression_rad;
   const Eigen::Vector3d p_ready_E(d * std::cos(a), options_.ready_lateral_m, -d * std::sin(a));
   MoveToward(s, c.t_s, options_.duration_s, c.X_WE * p_ready_E, false);
+  s.grasp_closed_s = std::numeric_limits<double>::infinity();  // ready means open
   const double e = options_.ready_palm_elevation_rad;
   TurnPalmTo(s, c.t_s, options_.duration_s, c.X_WE.linear() * Eigen::Vector3d(std::cos(e), 0.0, std::sin(e)),
              Profile::kLatePeak);

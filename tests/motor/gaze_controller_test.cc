@@ -78,16 +78,14 @@ TEST(GazeController, ReportPursuitLawRemovesTheErrorInOneUpdate) {
   c.Step(s, 0.02, Certain(target, {0, 0, 0}, 0.02), Eigen::Vector3d::Zero(), still);
   EXPECT_NEAR(RadToDeg(s.pursuit_velocity.x()), 1.0 / 0.02, 1e-9);  // 50 deg/s, under the limit
   EXPECT_NEAR(RadToDeg(c.Gaze(s, 0.04).x()), 1.0, 1e-9);
-  // The default is velocity matching: no position term, a steady error left to the saccades.
-  const GazeController matching{GazeOptions{}};
-  GazeState m = matching.Initial({0, 0});
-  GazeOptions no_saccades;
-  no_saccades.saccades = false;
-  const GazeController matching_only{no_saccades};
-  m = matching_only.Initial({0, 0});
-  matching_only.Step(m, 0.0, Certain(target, {0, 0, 0}, 0.0), Eigen::Vector3d::Zero(), still);
-  matching_only.Step(m, 0.02, Certain(target, {0, 0, 0}, 0.02), Eigen::Vector3d::Zero(), still);
-  EXPECT_NEAR(m.pursuit_velocity.norm(), 0.0, 1e-12);
+  // The default is velocity matching: no position term, the error is left to the saccades.
+  GazeOptions matching;
+  matching.saccades = false;
+  const GazeController m{matching};
+  GazeState ms = m.Initial({0, 0});
+  m.Step(ms, 0.0, Certain(target, {0, 0, 0}, 0.0), Eigen::Vector3d::Zero(), still);
+  m.Step(ms, 0.02, Certain(target, {0, 0, 0}, 0.02), Eigen::Vector3d::Zero(), still);
+  EXPECT_NEAR(ms.pursuit_velocity.norm(), 0.0, 1e-12);
 }
 
 }  // namespace
