@@ -90,7 +90,8 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
     // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
     const Eigen::Vector3d near_ball = eye + 1.2 * DirectionFromAzEl(-0.25, -0.35);
     const Eigen::Vector3d palm = eye + 0.5 * DirectionFromAzEl(-0.25 + 0.05, -0.35);
-    const motor::IkResult ik = motor::SolvePalmIk(body, body.rest(), scenes::Side::kRight, palm, motor::IkOptions{});
+    const motor::IkResult ik =
+        motor::SolvePalmIk(body, body.rest(), scenes::Side::kRight, motor::PalmTarget{palm, std::nullopt}, motor::IkOptions{});
     const scenes::HumanoidPose pose = body.ForwardKinematics(ik.q);
     f.push_back({"foveated_hand_occlusion", "foveated, the hand partly in front of the ball", foveated(),
                  still(EyeLooking(eye, near_ball), near_ball, pose)});

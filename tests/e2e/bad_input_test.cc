@@ -22,6 +22,9 @@ struct Case {
   std::vector<std::string> expect;   // substrings of stderr ({scene} replaced)
 };
 
+// Test names in ctest show the case's name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
   return s;

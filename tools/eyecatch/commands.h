@@ -17,5 +17,6 @@ void AddBatchCommands(CLI::App& app, ExitCode& exit_code);  // batch, verify, me
 void AddSweepCommand(CLI::App& app, ExitCode& exit_code);
 void AddDatasetCommand(CLI::App& app, ExitCode& exit_code);
 void AddRegressCommand(CLI::App& app, ExitCode& exit_code);
+void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools
