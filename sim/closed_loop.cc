@@ -3,11 +3,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
 #include "core/check.h"
+#include "core/error.h"
 #include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
@@ -91,6 +94,11 @@ class ClosedLoop::Impl {
   ContactJudge judge_;
 
   bool eye_aovs_ = false;
+  std::string numerical_failure_;                      // why the trial stopped, when it did
+  std::optional<std::pair<std::string, double>> fault_;  // InjectFault: (stage, time)
+  bool failed() const { return !numerical_failure_.empty(); }
+  void Fail(double t, const std::string& what);
+  void InjectFaults(double t, motor::PalmTarget* target);
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
   std::uint64_t frame_index_ = 0;
@@ -246,6 +254,9 @@ bool ClosedLoop::Impl::Step() {
   }
   auto t3 = Clock::now();
   timing_.estimator_s += Seconds(t2, t3);
+  if (const auto& e = tracker_.estimate(); e && !(e->x.allFinite() && e->P.allFinite())) {
+    Fail(t, "the estimate is not finite");
+  }
 
   // 5. Plan.
   const Eigen::Vector3d p_WEye = now.X_WE.translation();
@@ -258,7 +269,7 @@ bool ClosedLoop::Impl::Step() {
   ctx.shoulder_W = body_.ShoulderPosition_W(now.pose, side_);
   ctx.model = model_;
   // Once the ball has met the hand (held or dropped) there is nothing left to plan; the loop only holds.
-  if (!judge_.decided()) {
+  if (!judge_.decided() && !failed()) {
     if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), p_WEye, model_)) {
       const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
       head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
@@ -278,14 +289,24 @@ bool ClosedLoop::Impl::Step() {
   motor::PalmTarget palm_target;
   palm_target.p_W = hand_ctl_.Target(hand_, t_next);
   palm_target.normal_W = hand_ctl_.PalmNormal(hand_, t_next);
-  q_next = motor::SolveBodyIk(body_, q_next, side_, palm_target, ik_).q;
+  InjectFaults(t, &palm_target);
+  // Numerical guards: nothing non-finite moves the body; the trial ends instead.
+  if (!palm_target.p_W.allFinite() || (palm_target.normal_W && !palm_target.normal_W->allFinite())) {
+    Fail(t, "the hand target is not finite");
+  }
+  if (!gaze_ctl_.Gaze(gaze_, t_next).allFinite() || !q_head.allFinite()) Fail(t, "the gaze or head is not finite");
+  if (!failed()) {
+    q_next = motor::SolveBodyIk(body_, q_next, side_, palm_target, ik_).q;
+    if (!q_next.allFinite()) Fail(t, "the posture (IK) is not finite");
+  }
+  if (failed()) q_next = q_;
   auto t4 = Clock::now();
   timing_.motor_s += Seconds(t3, t4);
 
   // 7. Contact over [t, t_next]: the palm moves linearly between the two postures; the judge scores it
   // against the true ball.
   const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
-  if (!judge_.decided()) {
+  if (!judge_.decided() && !failed()) {
     const scenes::HumanoidPose pose_next = body_.ForwardKinematics(q_next);
     const Eigen::Vector3d palm_next = body_.PalmPosition_W(pose_next, side_);
     const Eigen::Vector3d n_now = body_.PalmNormal_W(now.pose, side_), n_next = body_.PalmNormal_W(pose_next, side_);
@@ -367,11 +388,27 @@ bool ClosedLoop::Impl::Step() {
   if (judge_.decided() && t_ > judge_.contact_time_s() + scene_.sim.after_catch_s) done_ = true;
   if (!caught_ && flight_.PositionAt(t_).z() <= scene_.ball.radius_m) done_ = true;
   if (t_ > scene_.duration_s + 1e-9) done_ = true;
+  if (failed()) done_ = true;
   if (done_) {
     judge_.Finish();
     FitReference();
   }
   return !done_;
+}
+
+void ClosedLoop::Impl::Fail(double t, const std::string& what) {
+  if (!numerical_failure_.empty()) return;
+  char when[48];
+  std::snprintf(when, sizeof when, " at t = %.3f s", t);
+  numerical_failure_ = what + when;
+}
+
+void ClosedLoop::Impl::InjectFaults(double t, motor::PalmTarget* target) {
+  if (!fault_ || t < fault_->second - 1e-9) return;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (fault_->first == "hand_target") target->p_W.x() = nan;
+  if (fault_->first == "gaze") gaze_.pursuit_velocity.x() = nan;
+  fault_.reset();
 }
 
 void ClosedLoop::Impl::FitReference() {
@@ -397,8 +434,8 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.throw_.ball_color = scene_.ball.color;
   r.throw_.sun_intensity = scene_.light.sun_intensity;
   r.caught = caught_;
-  r.outcome = OutcomeName(judge_.outcome());
-  r.outcome_reason = judge_.reason();
+  r.outcome = failed() ? "numerical_failure" : OutcomeName(judge_.outcome());
+  r.outcome_reason = failed() ? numerical_failure_ : judge_.reason();
   r.catch_time_s = catch_t_;
   r.contact_time_s = judge_.contact_time_s();
   r.contact_distance_m = judge_.contact_distance_m();
@@ -451,6 +488,12 @@ bool ClosedLoop::done() const { return impl_->done_; }
 double ClosedLoop::t_s() const { return impl_->t_; }
 const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
 void ClosedLoop::set_eye_aovs(bool on) { impl_->eye_aovs_ = on; }
+void ClosedLoop::InjectFault(const std::string& stage, double t_s) {
+  if (stage != "hand_target" && stage != "gaze") {
+    throw InputError("argument --inject-fault", "", "unknown stage '" + stage + "' (hand_target | gaze)");
+  }
+  impl_->fault_ = std::make_pair(stage, t_s);
+}
 const TickRecord& ClosedLoop::last_tick() const { return impl_->timeline_.back(); }
 const StageTiming& ClosedLoop::timing() const { return impl_->timing_; }
 TrialResult ClosedLoop::Result() const { return impl_->Result(); }

@@ -20,11 +20,14 @@
 //                ball comes into the palm facing it while the grasp closes, else touched but dropped
 //                or, at the end, missed, each with its reason;
 //   8. log:      the tick's record (truth is read here for scoring only).
+// Numerical guards: a non-finite estimate, gaze, hand target or posture ends the trial with outcome
+// numerical_failure and a reason naming the stage and the time; nothing moves on garbage.
 // The trial ends after_catch_s after the ball met the hand, when a free ball reaches the ground, or
 // at duration_s.
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "core/frame_metadata.h"
 #include "render/eye_renderer.h"
@@ -45,6 +48,10 @@ class ClosedLoop {
 
   // Eye frames also carry depth and object-id AOVs (datasets).
   void set_eye_aovs(bool on);
+  // For tests of the numerical guards: from time t_s on, `stage` (hand_target | gaze) turns NaN once.
+  // The loop must then end the trial with outcome numerical_failure and a reason, never move on
+  // garbage. Throws InputError for an unknown stage.
+  void InjectFault(const std::string& stage, double t_s);
   // The last tick's eye frame, its metadata, and its record (truth included: for labels and scores).
   const render::Frame& eye_frame() const;
   const TickRecord& last_tick() const;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "core/error.h"
 #include "render/image_io.h"
 #include "render/video_writer.h"
 #include "scenes/scene_loader.h"
@@ -20,13 +21,22 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   const auto start = Clock::now();
   const bool write = !options.out_dir.empty();
   const std::string dir = options.out_dir;
+  ClosedLoop loop(scene);
+  loop.set_eye_aovs(options.dataset);
+  if (!options.inject_fault.empty()) {
+    const auto at = options.inject_fault.find('@');
+    char* end = nullptr;
+    const double t = at == std::string::npos ? 0.0 : std::strtod(options.inject_fault.c_str() + at + 1, &end);
+    if (at == std::string::npos || end == nullptr || *end != '\0') {
+      throw InputError("argument --inject-fault", "", "expected STAGE@T, e.g. gaze@0.5");
+    }
+    loop.InjectFault(options.inject_fault.substr(0, at), t);
+  }
   if (write) {
     EnsureDirectory(dir);
     if (scene.output.eye_frames) EnsureDirectory(dir + "/eye");
   }
 
-  ClosedLoop loop(scene);
-  loop.set_eye_aovs(options.dataset);
   std::unique_ptr<CameraModel> camera;
   std::string labels;
   if (write && options.dataset) EnsureDirectory(dir + "/eye");

@@ -22,6 +22,8 @@ struct RunOptions {
   // (sim/frame_label.h) in DIR/labels.jsonl.
   bool dataset = false;
   int dataset_every = 1;
+  // For tests of the numerical guards: "STAGE@T" (ClosedLoop::InjectFault); empty: none.
+  std::string inject_fault;
 };
 
 TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options);

@@ -103,6 +103,7 @@ const std::vector<Case>& Cases() {
       {"jobs_zero", "", "batch {default} --trials 2 --jobs 0 --out {out}", {"--jobs"}},
       {"threads_negative", "", "catch --threads -2 --out {out}", {"--threads"}},
       {"unknown_option", "", "catch --speed 3 --out {out}", {"--speed"}},
+      {"fault_stage", "", "catch --inject-fault brain@0.5 --out {out}", {"--inject-fault", "unknown stage"}},
       {"sweep_without_axis", "", "sweep {default} --set motor.head=false --trials 2 --out {out}", {"--set", "several values"}},
       {"sweep_bad_value", "", "sweep {default} --set motor.head=true,maybe --trials 2 --out {out}", {"--set motor.head=maybe", "'motor.head'"}},
       {"dataset_bad_format", "", "dataset {default} --trials 2 --format voc --out {out}", {"--format"}},

@@ -83,6 +83,20 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   }
 }
 
+TEST_F(Cli, NonFiniteStateEndsTheTrialAsANumericalFailure) {
+  for (const char* fault : {"gaze@0.4", "hand_target@0.3"}) {
+    const fs::path out = dir_ / (std::string("nan_") + fault);
+    const RunResult r = Eyecatch(std::string("catch --quiet --set output.video=false --set output.plots=false --out ") +
+                                 out.string() + " --inject-fault " + fault);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;  // a failed run, not a crash
+    EXPECT_NE(r.out.find("numerical failure"), std::string::npos) << r.out;
+    const std::string json = Slurp(out / "trial.json");
+    EXPECT_NE(json.find("\"outcome\": \"numerical_failure\""), std::string::npos) << json;
+    EXPECT_NE(json.find("not finite at t = "), std::string::npos) << json;
+    EXPECT_NE(json.find("\"caught\": false"), std::string::npos);
+  }
+}
+
 TEST_F(Cli, BadSceneExitsWithTwoNamingFileLineAndKey) {
   struct Case {
     std::string yaml, expect_where, expect_key;

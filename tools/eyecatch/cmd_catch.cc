@@ -17,23 +17,32 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
     SceneArgs scene;
     std::string out = "out/catch";
     bool quiet = false;
+    std::string inject_fault;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("catch", "run one closed-loop trial and write its outputs");
   args->scene.Register(*cmd, false);
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress");
+  cmd->add_option("--inject-fault", args->inject_fault, "testing: STAGE@T turns a stage NaN (hand_target | gaze)")
+      ->group("Testing");
   cmd->callback([args, &exit_code] {
     const scenes::Scene scene = args->scene.Load();
     Progress progress("catch " + scene.name);
     sim::RunOptions options;
     options.out_dir = args->out;
+    options.inject_fault = args->inject_fault;
     if (!args->quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
     const sim::TrialResult r = sim::RunTrial(scene, options);
     progress.Finish();
     if (scene.output.plots) {
       WriteHandDecomposition(r, args->out);
       RunPlotScript("plot_trial.py", "'" + args->out + "'");
+    }
+    if (r.outcome == "numerical_failure") {
+      std::printf("numerical failure: %s -> %s\n", r.outcome_reason.c_str(), args->out.c_str());
+      exit_code = 1;  // a failed run
+      return;
     }
     if (r.caught) std::printf("caught at %.3f s", r.catch_time_s);
     else if (r.outcome == "touched_but_dropped") std::printf("dropped at %.3f s (%s)", r.contact_time_s, r.outcome_reason.c_str());
