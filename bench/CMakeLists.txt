@@ -7,3 +7,4 @@ function(eyecatch_bench name)
 endfunction()
 
 eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)
+eyecatch_bench(render_bench SOURCES render_bench.cc DEPS eyecatch::render)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 
@@ -52,6 +53,14 @@ void CameraModel::PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Ei
   for (std::size_t i = 0; i < uv.size(); ++i) dir_E[i] = PixelToRay(uv[i]);
 }
 
+void CameraModel::PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
+                                  std::span<float> y_E, std::span<float> z_E) const {
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const Eigen::Vector3d d = PixelToRay({u[i], v[i]});
+    x_E[i] = static_cast<float>(d.x()), y_E[i] = static_cast<float>(d.y()), z_E[i] = static_cast<float>(d.z());
+  }
+}
+
 namespace {
 int AsSize(const CameraDescription& d, const char* name) {
   const double x = d.Get(name);
@@ -76,7 +85,12 @@ std::unique_ptr<CameraModel> MakeCamera(const CameraDescription& d) {
     return std::make_unique<PinholeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
                                            AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
   }
-  throw InputError("camera description", "model", "unknown camera model '" + d.model + "' (foveated | pinhole)");
+  if (d.model == "fisheye") {
+    return std::make_unique<FisheyeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
+                                           AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
+  }
+  throw InputError("camera description", "model",
+                   "unknown camera model '" + d.model + "' (foveated | pinhole | fisheye)");
 }
 
 }  // namespace eyecatch

@@ -21,7 +21,7 @@ namespace eyecatch {
 // A camera model's kind and parameters as name/value pairs: what image metadata carries so anyone can
 // rebuild the model (MakeCamera) and turn pixels back into rays.
 struct CameraDescription {
-  std::string model;                                  // "foveated" | "pinhole"
+  std::string model;                                  // "foveated" | "pinhole" | "fisheye"
   std::vector<std::pair<std::string, double>> params; // model-specific, SI units, radians
 
   double Get(const std::string& name) const;          // throws InputError when absent
@@ -52,8 +52,17 @@ class CameraModel {
 
   virtual CameraDescription Describe() const = 0;
 
-  // Many pixels at once: the renderer's entry point, which models may vectorise.
+  // Many pixels at once, in double.
   virtual void PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const;
+
+  // The renderer's entry point: the same map in single precision, structure of arrays (what a ray
+  // packet holds), for n = u.size() pixel coordinates. Models evaluate it with core/float_math.h, so
+  // it vectorises and gives the same bits on every machine; the rays agree with PixelToRay to float
+  // precision (tests/core/camera_test.cc bounds the angle). The default calls PixelToRay.
+  virtual void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
+                               std::span<float> y_E, std::span<float> z_E) const;
+  // True when IsValidPixel holds for every pixel centre, so callers can skip the per-pixel test.
+  virtual bool AllPixelsValid() const { return true; }
 };
 
 // Rebuilds a camera model from its description; throws InputError on an unknown model or bad params.

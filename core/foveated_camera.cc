@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/float_math.h"
 #include "core/units.h"
 
 namespace eyecatch {
@@ -38,6 +39,38 @@ Eigen::Vector3d FoveatedCamera::PixelToRay(const Eigen::Vector2d& uv) const {
 
 void FoveatedCamera::PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const {
   for (std::size_t i = 0; i < uv.size(); ++i) dir_E[i] = FoveatedCamera::PixelToRay(uv[i]);
+}
+
+namespace {
+EYECATCH_SIMD_CLONES
+void FoveatedRays(std::size_t n, const float* __restrict u, const float* __restrict v, float cu, float cv, float k,
+                  float e2, float mar0, float* __restrict x, float* __restrict y, float* __restrict z) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float du = u[i] - cu, dv = v[i] - cv;
+    const float r = std::sqrt(du * du + dv * dv);
+    // e2 (exp(k r) - 1): exp's absolute error (not expm1's relative one) is what a direction needs.
+    const float e = e2 * (fmath::Exp(k * r) - 1.0f);
+    float s, c;
+    fmath::SinCos(e, &s, &c);
+    const float scale = fmath::Select(r > 0.0f, s / r, mar0);  // sin(e) / r -> MAR0 at the centre
+    x[i] = c;
+    y[i] = -scale * du;
+    z[i] = -scale * dv;
+  }
+}
+}  // namespace
+
+void FoveatedCamera::PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
+                                     std::span<float> y_E, std::span<float> z_E) const {
+  EYECATCH_CHECK(v.size() == u.size() && x_E.size() >= u.size() && y_E.size() >= u.size() && z_E.size() >= u.size(),
+                 "ray batch sizes");
+  FoveatedRays(u.size(), u.data(), v.data(), static_cast<float>(cu_), static_cast<float>(cv_), static_cast<float>(k_),
+               static_cast<float>(e2_), static_cast<float>(mar0_), x_E.data(), y_E.data(), z_E.data());
+}
+
+bool FoveatedCamera::AllPixelsValid() const {
+  // The corner pixel centres are the furthest from the centre.
+  return IsValidPixel({0.0, 0.0}) && IsValidPixel({width_ - 1.0, height_ - 1.0});
 }
 
 std::optional<Eigen::Vector2d> FoveatedCamera::RayToPixel(const Eigen::Vector3d& dir_E) const {

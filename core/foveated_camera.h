@@ -5,7 +5,12 @@
 //   e(r) = E2 (exp(r MAR0 / E2) - 1),          r(e) = (E2 / MAR0) log(1 + e / E2),
 // around the visual axis, at the polar angle of the pixel. de/dr = MAR0 exp(r MAR0/E2) = MAR(e):
 // the radial size of a pixel is exactly the minimum angle of resolution at its eccentricity.
-// The horizontal field of view is 2 e(W / 2): the image edge midpoints. Corners see further out.
+// The horizontal field of view is 2 e(W / 2): the image edge midpoints. Corners see further out; a
+// pixel is valid while e(r) < pi (beyond, the ray would wrap round the back).
+//
+// Two of image size, MAR0 and field of view fix the third: the constructor takes size and MAR0,
+// FromFieldOfView size and field of view, SizeForFieldOfView gives the size for MAR0 and field of view
+// (the scene loader derives the missing one and reports it).
 
 #include "core/camera_model.h"
 
@@ -30,6 +35,9 @@ class FoveatedCamera final : public CameraModel {
   double HalfFieldOfView() const override { return EccentricityAtRadius(0.5 * width_); }
   CameraDescription Describe() const override;
   void PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const override;
+  void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E, std::span<float> y_E,
+                       std::span<float> z_E) const override;
+  bool AllPixelsValid() const override;
 
   double mar0_rad() const { return mar0_; }
   double e2_rad() const { return e2_; }

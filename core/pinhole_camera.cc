@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/float_math.h"
 
 namespace eyecatch {
 
@@ -19,6 +20,28 @@ PinholeCamera PinholeCamera::FromFieldOfView(int width, int height, double fov_r
 Eigen::Vector3d PinholeCamera::PixelToRay(const Eigen::Vector2d& uv) const {
   const double x_C = (uv.x() - cx_) / fx_, y_C = (uv.y() - cy_) / fy_;
   return Eigen::Vector3d(1.0, -x_C, -y_C).normalized();
+}
+
+namespace {
+EYECATCH_SIMD_CLONES
+void PinholeRays(std::size_t n, const float* __restrict u, const float* __restrict v, float cx, float cy, float inv_fx,
+                 float inv_fy, float* __restrict x, float* __restrict y, float* __restrict z) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float a = (u[i] - cx) * inv_fx, b = (v[i] - cy) * inv_fy;
+    const float inv = 1.0f / std::sqrt(1.0f + a * a + b * b);
+    x[i] = inv;
+    y[i] = -a * inv;
+    z[i] = -b * inv;
+  }
+}
+}  // namespace
+
+void PinholeCamera::PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
+                                    std::span<float> y_E, std::span<float> z_E) const {
+  EYECATCH_CHECK(v.size() == u.size() && x_E.size() >= u.size() && y_E.size() >= u.size() && z_E.size() >= u.size(),
+                 "ray batch sizes");
+  PinholeRays(u.size(), u.data(), v.data(), static_cast<float>(cx_), static_cast<float>(cy_),
+              static_cast<float>(1.0 / fx_), static_cast<float>(1.0 / fy_), x_E.data(), y_E.data(), z_E.data());
 }
 
 std::optional<Eigen::Vector2d> PinholeCamera::RayToPixel(const Eigen::Vector3d& dir_E) const {

@@ -16,6 +16,8 @@ class PinholeCamera final : public CameraModel {
   int width() const override { return width_; }
   int height() const override { return height_; }
   Eigen::Vector3d PixelToRay(const Eigen::Vector2d& uv) const override;
+  void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E, std::span<float> y_E,
+                       std::span<float> z_E) const override;
   std::optional<Eigen::Vector2d> RayToPixel(const Eigen::Vector3d& dir_E) const override;
   double PixelAngularSize(const Eigen::Vector2d& uv) const override;
   double HalfFieldOfView() const override;

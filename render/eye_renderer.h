@@ -1,19 +1,32 @@
 #pragma once
-// The renderer: an Embree ray tracer that draws what a camera model sees from a pose, over an exposure.
-// It is built once per trial from the scene (static geometry committed once) and the humanoid's
-// shapes; each frame sets the moving instances (ball, body links) at shutter open and close and
-// traces. Pixels are independent and their random numbers depend only on (seed, frame, pixel,
-// sample), so any thread count gives the same bytes.
+// The renderer: an Embree ray tracer that draws what a camera model sees from a pose, over an
+// exposure, for the eye (foveated, pinhole or fisheye: any core CameraModel) and for the third-person
+// video. Built once per trial from the scene (static geometry committed once) and the humanoid's
+// shapes; each frame places the moving instances (ball, body links) over the exposure and traces.
 //
-// Per sample: a jittered position in the pixel and a time in the exposure; the camera pose and every
-// moving part are linear between open and close at that time (Embree motion blur for the instances,
-// the same interpolation for the camera), so a saccade or a fast ball smears the image by itself.
-// Shading: Lambert albedo x (ambient + sun x cos x shadow ray), then sRGB encoding.
+// Per pixel and sample (pbrt's "the sampler, the camera and the scene meet in one place"):
+//   1. sample:  jitter (x, y) in the pixel and a time tau in [0, 1) of the exposure, stratified, from a
+//               stream keyed by (seed, frame, pixel, sample) only (render/internal/pixel_sampler.h);
+//   2. camera:  the model's ray through the jittered pixel (CameraModel::PixelsToRaysSoA), carried to
+//               the world by the camera pose at tau (slerp between keyframes);
+//   3. trace:   16-wide packets (rtcIntersect16) over fixed tiles, so a ray's packet never depends on
+//               the thread count; the moving instances are at tau too (Embree motion blur);
+//   4. shade:   albedo x (ambient + sun x cos x shadow ray), with the exact normal of the analytic shape
+//               the triangles tessellate, shadow rays in packets (rtcOccluded16); misses see the sky;
+//   5. pixel:   the mean over samples (linear), optional sensor noise (shot noise at the scene's light
+//               level plus read noise, seeded by (seed, frame, pixel)), then sRGB 8 bit.
+// A saccade or a fast ball therefore smears the image by itself: blur is sampled, not a filter.
+//
+// Determinism: Embree is pinned to one ISA ("avx512" by default: this machine and the CI machine run
+// native 16-wide packets; EYECATCH_EMBREE_ISA overrides, and a CPU without the pinned ISA is an error
+// rather than a silent change of results); our own batch loops use no libm (core/float_math.h) and no
+// FMA contraction, so the same seed gives the same bytes with any thread count.
 
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -32,11 +45,17 @@ struct SceneState {
   std::array<Eigen::Isometry3d, scenes::kNumLinks> X_WL;
 };
 
-// One exposure: camera pose and scene state at shutter open and close. Equal states: no blur.
+// One exposure: camera pose and scene state at shutter open and close, and optionally between them.
+// Equal states: no blur. With n inner keyframes, keyframe i (0-based) is at exposure fraction
+// (i + 1) / (n + 1); motion is piecewise between consecutive keyframes (camera rotation by slerp,
+// positions and instance transforms linear), so a saccade, whose speed changes within one frame,
+// smears as it moved. X_WC_inner and inner have the same length (at most 127).
 struct Exposure {
   Eigen::Isometry3d X_WC_open = Eigen::Isometry3d::Identity();  // camera frame: x forward, y left, z up
   Eigen::Isometry3d X_WC_close = Eigen::Isometry3d::Identity();
   SceneState open, close;
+  std::vector<Eigen::Isometry3d> X_WC_inner;
+  std::vector<SceneState> inner;
 };
 
 enum class View {
@@ -52,16 +71,32 @@ struct FrameRequest {
   int samples_per_pixel = 4;
   std::uint64_t frame_index = 0;  // keys the per-pixel random streams
   bool aovs = false;              // also depth and object id (from one ray through each pixel centre)
+  bool sensor_noise = true;       // eye views get the scene's sensor noise (eye.light_level > 0)
 };
 
 struct Frame {
   ImageRgb8 rgb;              // sRGB, 3 channels
-  ImageF depth;               // metres along the centre ray; +inf where nothing is hit (with aovs)
+  ImageF depth;               // metres along the centre ray at shutter close; +inf where nothing is hit (with aovs)
   Image<std::uint32_t> ids;   // ObjectId of the centre ray (with aovs)
+};
+
+// The rays one frame traced, packet by packet in tile order (see Renderer::RecordRays).
+class RecordedRays {
+ public:
+  RecordedRays();
+  ~RecordedRays();
+  RecordedRays(RecordedRays&&) noexcept;
+  RecordedRays& operator=(RecordedRays&&) noexcept;
+  std::int64_t primary_rays() const;
+  std::int64_t shadow_rays() const;
+
+  struct Data;
+  std::unique_ptr<Data> data;
 };
 
 class Renderer {
  public:
+  // Throws InputError when EYECATCH_EMBREE_ISA names an unknown ISA or the CPU lacks the pinned one.
   Renderer(const scenes::Scene& scene, const scenes::Humanoid& body);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -72,6 +107,17 @@ class Renderer {
 
   // The Embree instruction set the device is pinned to (recorded in image metadata).
   const std::string& isa() const;
+  // Triangles in the scene (static world, ball and body), for reports.
+  int num_triangles() const;
+
+  // For the bench's baseline (bench/render_bench.cc): RecordRays renders like Render and also keeps
+  // every primary and shadow packet it traced; TraceBare then traces exactly those packets again with
+  // nothing but rtcIntersect16 and rtcOccluded16 over the same tiles and threads (no sampling, no
+  // camera, no shading), in the state the last Render or RecordRays left the scene in. It returns a
+  // checksum of the hits so that the work cannot be optimised away.
+  Frame RecordRays(const CameraModel& camera, const Exposure& exposure, const FrameRequest& request,
+                   RecordedRays* rays);
+  std::uint64_t TraceBare(const RecordedRays& rays) const;
 
  private:
   class Impl;

@@ -47,13 +47,16 @@ struct CharacterOptions {
 };
 
 struct EyeOptions {
-  std::string camera = "foveated";  // foveated | pinhole
+  std::string camera = "foveated";  // foveated | pinhole | fisheye
   int width = 256, height = 256;    // eye.image_size
   int samples_per_pixel = 4;
   double fov_deg = 90.0;            // horizontal field of view
   double e2_deg = 2.5;              // foveated: eccentricity at which the pixel size doubles
   double mar0_arcmin = 0.0;         // foveated: central pixel size; 0 = derived from size and fov
   double exposure_s = 0.0;          // shutter time ending at the frame instant; 0 = no motion blur
+  int exposure_steps = 5;           // poses sampled over the exposure; motion is piecewise between them
+  double light_level = 0.0;         // sensor: photo-electrons at white per frame; 0 = no sensor noise
+  double read_noise_e = 2.0;        // sensor: read noise, electrons RMS (with light_level > 0)
 };
 
 struct PerceptionOptions {

@@ -336,7 +336,7 @@ std::vector<KeyEntry> BuildKeys() {
   k.push_back(Vec3("character.skin_color", Closed(0.0, 1.0), "linear RGB of head, forearms and hands",
                    [](Scene& s) -> Eigen::Vector3d& { return s.character.skin_color; }));
   // Eye.
-  k.push_back(Choice("eye.camera", {"foveated", "pinhole"}, "eye camera model",
+  k.push_back(Choice("eye.camera", {"foveated", "pinhole", "fisheye"}, "eye camera model (fisheye: equidistant)",
                      [](Scene& s) -> std::string& { return s.eye.camera; }));
   {
     KeyEntry e = Size2("eye.image_size", 8, 4096, "eye image size in pixels (with mar0_arcmin: derived)",
@@ -354,6 +354,13 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.eye.mar0_arcmin; }));
   k.push_back(Number("eye.exposure_s", Closed(0.0, 0.1), "shutter time ending at the frame; 0 = no blur",
                      [](Scene& s) -> double& { return s.eye.exposure_s; }));
+  k.push_back(Integer("eye.exposure_steps", 2, 129, "poses sampled over the exposure (motion piecewise between)",
+                      [](Scene& s) -> int& { return s.eye.exposure_steps; }));
+  k.push_back(Number("eye.light_level", Closed(0.0, 1e7),
+                     "sensor: photo-electrons a white pixel collects per frame; 0 = no sensor noise",
+                     [](Scene& s) -> double& { return s.eye.light_level; }));
+  k.push_back(Number("eye.read_noise_e", Closed(0.0, 1000.0), "sensor: read noise, electrons RMS (with light_level)",
+                     [](Scene& s) -> double& { return s.eye.read_noise_e; }));
   // Perception.
   k.push_back(Number("perception.acuity_arcmin", Closed(0.1, 60.0), "MAR0 of the modelled observer",
                      [](Scene& s) -> double& { return s.perception.acuity_arcmin; }));

@@ -6,7 +6,6 @@
 #include <Eigen/Cholesky>
 
 #include "core/check.h"
-#include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
 #include "core/units.h"
@@ -16,6 +15,7 @@
 #include "motor/hand_controller.h"
 #include "motor/head_controller.h"
 #include "perception/ball_detector.h"
+#include "render/eye_camera.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
 
@@ -28,13 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
-  if (eye.camera == "pinhole") {
-    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
-  }
-  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
-}
 
 perception::DetectorOptions DetectorOptionsFrom(const scenes::Scene& s) {
   perception::DetectorOptions o;
@@ -53,16 +46,6 @@ estimator::TrackerOptions TrackerOptionsFrom(const scenes::Scene& s) {
   o.accel_noise_psd = s.estimator.accel_noise_psd;
   o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
   return o;
-}
-
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
-  const Eigen::Vector3d x = (to - from).normalized();
-  Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(x);
-  y = y.norm() < 1e-9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d(y.normalized());
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() << x, y, x.cross(y);
-  X.translation() = from;
-  return X;
 }
 
 }  // namespace
@@ -123,7 +106,7 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       body_(scene.character),
       flight_(scene.ball, scene.duration_s + 1.0),
       model_(scenes::BallFlight::Model(scene.ball)),
-      camera_(MakeEyeCamera(scene.eye)),
+      camera_(render::MakeEyeCamera(scene.eye)),
       renderer_(scene_, body_),
       detector_(*camera_, DetectorOptionsFrom(scene)),
       tracker_(TrackerOptionsFrom(scene)),
@@ -214,6 +197,13 @@ bool ClosedLoop::Impl::Step() {
   if (scene_.eye.exposure_s > 0) {
     exposure.X_WC_open = BodyAtTime(t_open).X_WE;
     exposure.open = SceneStateAt(t_open);
+    // Poses between open and close: a saccade's speed changes within one exposure.
+    const int steps = scene_.eye.exposure_steps;
+    for (int k = 1; k + 1 < steps; ++k) {
+      const double tk = t_open + scene_.eye.exposure_s * k / (steps - 1);
+      exposure.X_WC_inner.push_back(BodyAtTime(tk).X_WE);
+      exposure.inner.push_back(SceneStateAt(tk));
+    }
   } else {
     exposure.X_WC_open = exposure.X_WC_close;
     exposure.open = exposure.close;
@@ -419,9 +409,9 @@ FrameMetadata ClosedLoop::eye_metadata() const {
 
 render::Frame ClosedLoop::RenderThirdPerson() {
   const auto& tp = impl_->scene_.third_person;
-  const PinholeCamera camera = PinholeCamera::FromFieldOfView(tp.width, tp.height, DegToRad(tp.fov_deg));
+  const PinholeCamera camera = render::ThirdPersonCamera(tp);
   render::Exposure e;
-  e.X_WC_open = e.X_WC_close = LookAt(tp.position, tp.look_at);
+  e.X_WC_open = e.X_WC_close = render::ThirdPersonPose(tp);
   // The state of the last tick (t_prev_), which is what eye_frame() shows.
   const double t = impl_->t_prev_;
   const double saved_t = impl_->t_;

@@ -20,13 +20,16 @@ function(eyecatch_test name)
   endif()
 endfunction()
 
+# The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye).
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 eyecatch_test(core_test SOURCES
   core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
-  DEPS eyecatch::core)
+  DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
   DEPS eyecatch::scenes)
-eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc
+eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
+  render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   DEPS eyecatch::render TBB::tbb)
 eyecatch_test(perception_test SOURCES perception/ball_detector_test.cc
   DEPS eyecatch::perception eyecatch::render)
@@ -37,6 +40,6 @@ eyecatch_test(motor_test SOURCES
   motor/body_ik_test.cc
   DEPS eyecatch::motor)
 eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core)
+eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core eyecatch::render)
 add_dependencies(e2e_test eyecatch)
 target_compile_definitions(e2e_test PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")

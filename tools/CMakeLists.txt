@@ -1,5 +1,6 @@
 add_executable(eyecatch
-  eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_keys.cc eyecatch/plots.cc eyecatch/progress.cc
+  eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_keys.cc eyecatch/cmd_render.cc eyecatch/plots.cc
+  eyecatch/progress.cc
   eyecatch/scene_args.cc)
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")

@@ -1,35 +1,37 @@
 #include "render/internal/srgb.h"
 
-#include <array>
 #include <cmath>
+#include <limits>
 
 namespace eyecatch::render::internal {
 namespace {
-constexpr int kTableSize = 1 << 16;
+double Decode(double s) { return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4); }
+}  // namespace
 
-double Encode(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055; }
-
-const std::array<std::uint8_t, kTableSize + 1>& Table() {
-  static const auto table = [] {
-    std::array<std::uint8_t, kTableSize + 1> t{};
-    for (int i = 0; i <= kTableSize; ++i) {
-      t[i] = static_cast<std::uint8_t>(std::lround(255.0 * Encode(static_cast<double>(i) / kTableSize)));
+const SrgbTables& Srgb() {
+  static const SrgbTables tables = [] {
+    SrgbTables t{};
+    // 255 Encode(x) >= c - 1/2  <=>  x >= Decode((c - 1/2) / 255); the least float at or above it.
+    double exact[257];
+    for (int c = 1; c <= 255; ++c) {
+      exact[c] = Decode((c - 0.5) / 255.0);
+      float f = static_cast<float>(exact[c]);
+      if (static_cast<double>(f) < exact[c]) f = std::nextafter(f, 2.0f);
+      t.threshold[c] = f;
+    }
+    t.threshold[0] = -std::numeric_limits<float>::infinity();
+    t.threshold[256] = std::numeric_limits<float>::infinity();
+    int c = 0;
+    for (int i = 0; i <= SrgbTables::kBins; ++i) {
+      const float x = static_cast<float>(i) / SrgbTables::kBins;
+      while (c < 255 && x >= t.threshold[c + 1]) ++c;
+      t.code[i] = static_cast<std::uint8_t>(c);
     }
     return t;
   }();
-  return table;
-}
-}  // namespace
-
-std::uint8_t LinearToSrgb8(float linear) {
-  if (!(linear > 0.0f)) return 0;
-  if (linear >= 1.0f) return 255;
-  return Table()[static_cast<int>(linear * kTableSize + 0.5f)];
+  return tables;
 }
 
-float Srgb8ToLinear(std::uint8_t code) {
-  const double s = code / 255.0;
-  return static_cast<float>(s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4));
-}
+float Srgb8ToLinear(std::uint8_t code) { return static_cast<float>(Decode(code / 255.0)); }
 
 }  // namespace eyecatch::render::internal

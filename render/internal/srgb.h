@@ -1,12 +1,27 @@
 #pragma once
-// Linear -> sRGB 8-bit encoding through a table (exact to the 8-bit output for inputs on a 1/65536
-// grid; values are clamped to [0, 1]), and the inverse for readers.
+// Linear -> sRGB 8-bit encoding, exactly round(255 Encode(x)) for every float x (clamped to [0, 1]):
+// a 4096-bin table gives the code at the bin's start and the 8-bit thresholds (the least float that
+// rounds up to each code) correct it within the bin, which holds at most one threshold (sRGB's
+// steepest slope is 12.92, 0.8 codes per bin). Both tables fit in L1, which a 64k-entry one did not.
 
 #include <cstdint>
 
 namespace eyecatch::render::internal {
 
-std::uint8_t LinearToSrgb8(float linear);
+struct SrgbTables {
+  static constexpr int kBins = 4096;
+  std::uint8_t code[kBins + 1];
+  float threshold[257];  // threshold[c]: least float encoded as c (c = 1..255); threshold[256] = +inf
+};
+const SrgbTables& Srgb();
+
+inline std::uint8_t LinearToSrgb8(const SrgbTables& t, float linear) {
+  // Branch-free: NaN and values <= 0 give 0, values >= 1 give 255 (threshold[256] is +inf).
+  const float x = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f;
+  const int c = t.code[static_cast<int>(x * SrgbTables::kBins)];
+  return static_cast<std::uint8_t>(c + (x >= t.threshold[c + 1]));
+}
+inline std::uint8_t LinearToSrgb8(float linear) { return LinearToSrgb8(Srgb(), linear); }
 float Srgb8ToLinear(std::uint8_t code);
 
 }  // namespace eyecatch::render::internal

@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/frame_metadata.h"
+#include "render/image_io.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -120,6 +123,50 @@ TEST_F(Cli, BadArgumentsExitWithTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "o"));
   EXPECT_EQ(Eyecatch("--help").code, 0);
   EXPECT_EQ(Eyecatch("catch --help").code, 0);
+}
+
+TEST_F(Cli, RenderWritesAFrameAndItsAovsWithMetadata) {
+  const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/scenes/default.yaml";
+  const fs::path png = dir_ / "frames" / "eye.png", third = dir_ / "frames" / "view.png";
+  RunResult r = Eyecatch("--threads 2 render " + scene + " --time 0.4 --out " + png.string() + " --third-person " +
+                         third.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ball at (127."), std::string::npos) << r.out;  // looking at the ball: the fovea
+  for (const fs::path& p : {png, dir_ / "frames" / "eye.depth.exr", dir_ / "frames" / "eye.ids.exr", third}) {
+    EXPECT_TRUE(fs::exists(p)) << p;
+  }
+  eyecatch::Attributes attributes;
+  const eyecatch::ImageRgb8 image = eyecatch::render::ReadRgb8(png.string(), &attributes);
+  const eyecatch::FrameMetadata md = eyecatch::FrameMetadata::FromAttributes(attributes, png.string());
+  EXPECT_EQ(md.camera.model, "foveated");
+  EXPECT_EQ(md.embree_isa, "avx512");
+  EXPECT_DOUBLE_EQ(md.t_s, 0.4);
+  // The fovea sees the orange ball.
+  const std::uint8_t* c = &image.at(image.width() / 2, image.height() / 2, 0);
+  EXPECT_GT(c[0], c[1]);
+  EXPECT_GT(c[1], c[2]);
+  // The same frame again: the same bytes, with another thread count.
+  const fs::path again = dir_ / "again.png";
+  r = Eyecatch("--threads 1 render " + scene + " --time 0.4 --out " + again.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(again), Slurp(png));
+  // A gaze by angles, and one by a point.
+  EXPECT_EQ(Eyecatch("render " + scene + " --time 0.4 --gaze 10,5 --out " + (dir_ / "g1.png").string()).code, 0);
+  EXPECT_EQ(Eyecatch("render " + scene + " --time 0.4 --gaze 8,0,1.5 --out " + (dir_ / "g2.png").string()).code, 0);
+}
+
+TEST_F(Cli, RenderRejectsBadArgumentsAndWritesNothing) {
+  const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/scenes/default.yaml";
+  const fs::path png = dir_ / "bad.png";
+  for (const std::string args : {"--time 0.4 --gaze 1,2,3,4", "--time 0.4 --gaze up", "--time 99", "--time 0.4 --gaze 0,100",
+                                  "--time 0.4 --saccade-from 1,2,3"}) {
+    const RunResult r = Eyecatch("render " + scene + " " + args + " --out " + png.string());
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find("argument --"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(png)) << args;
+  }
+  EXPECT_EQ(Eyecatch("render " + scene + " --time 0.4 --out " + (dir_ / "x.jpg").string()).code, 2);
+  EXPECT_EQ(Eyecatch("render --time 0.4 --out " + png.string()).code, 2);  // SCENE is required
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 #include <tbb/global_control.h>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
+#include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 #include "core/units.h"
+#include "render/internal/srgb.h"
 #include "tests/render/render_fixture.h"
 
 namespace eyecatch::render {
@@ -24,6 +28,47 @@ Eigen::Vector2d IdCentroid(const Frame& f, ObjectId id, int* count) {
   return *count > 0 ? Eigen::Vector2d(sum / *count) : sum;
 }
 
+Eigen::Vector3d Linear(const ImageRgb8& im, int x, int y) {
+  return {internal::Srgb8ToLinear(im.at(x, y, 0)), internal::Srgb8ToLinear(im.at(x, y, 1)),
+          internal::Srgb8ToLinear(im.at(x, y, 2))};
+}
+
+// The ball's coverage of each pixel, from the colour image: with the sun off and ambient 1 the ball
+// is flat (its albedo), so a pixel is alpha ball + (1 - alpha) background, with the background from
+// the same frame rendered without the ball.
+struct Coverage {
+  double mass = 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+};
+Coverage BallCoverage(const ImageRgb8& with, const ImageRgb8& without, const Eigen::Vector3d& ball_colour) {
+  Coverage c;
+  Eigen::Vector2d s1 = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d s2 = Eigen::Matrix2d::Zero();
+  for (int y = 0; y < with.height(); ++y) {
+    for (int x = 0; x < with.width(); ++x) {
+      const Eigen::Vector3d b = Linear(without, x, y), d = ball_colour - b;
+      const double alpha = std::clamp((Linear(with, x, y) - b).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      if (alpha < 0.01) continue;
+      const Eigen::Vector2d p(x, y);
+      c.mass += alpha;
+      s1 += alpha * p;
+      s2 += alpha * p * p.transpose();
+    }
+  }
+  c.mean = s1 / c.mass;
+  c.cov = s2 / c.mass - c.mean * c.mean.transpose();
+  return c;
+}
+
+// A scene whose light makes every surface its flat albedo.
+scenes::Scene FlatLight() {
+  scenes::Scene s = scenes::DefaultScene();
+  s.light.sun_intensity = 0.0;
+  s.light.ambient = 1.0;
+  return s;
+}
+
 TEST(Renderer, BallAppearsWhereThePinholeProjectsIt) {
   RenderFixture fx;
   const PinholeCamera camera = PinholeCamera::FromFieldOfView(320, 240, DegToRad(60));
@@ -41,6 +86,42 @@ TEST(Renderer, BallAppearsWhereThePinholeProjectsIt) {
   EXPECT_NEAR(f.depth.at(u, v), (ball - X_WE.translation()).norm() - fx.scene.ball.radius_m, 0.01);
 }
 
+// The coverage-weighted centroid of the rendered ball against the projection of its true centre.
+// In the foveated image the ball is drawn where the model maps it: at the fovea (centred, or half a
+// pixel off), the centroid is the projection. Further out the image of a disc is not centred on its
+// centre's projection (the mapping compresses outwards), which perception must model.
+TEST(Renderer, BallCentroidIsTheProjectionOfItsCentre) {
+  RenderFixture fx(FlatLight());
+  const Eigen::Vector3d eye = fx.EyePosition();
+  const Eigen::Vector3d colour = fx.scene.ball.color;
+  const auto foveated = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
+  // Against the sky: the eye looks up 25 degrees.
+  const Eigen::Vector3d axis = DirectionFromAzEl(0.2, DegToRad(25));
+  const Eigen::Isometry3d X_WE = fx.EyeLookingAt(eye + axis);
+  struct Case {
+    double distance_m, off_u_px, off_v_px;
+  };
+  for (const Case& k : {Case{3.0, 0.0, 0.0}, Case{3.0, 0.2, -0.3}, Case{6.0, 0.5, 0.0}, Case{6.0, -0.35, 0.4}}) {
+    const Eigen::Vector2d uv0 = foveated.centre() + Eigen::Vector2d(k.off_u_px, k.off_v_px);
+    const Eigen::Vector3d ball = eye + k.distance_m * (X_WE.linear() * foveated.PixelToRay(uv0));
+    const Frame with = fx.Render(foveated, X_WE, ball, View::kEye, true, 16);
+    const Frame without = fx.Render(foveated, X_WE, ball, View::kEye, false, 16);
+    const Coverage c = BallCoverage(with.rgb, without.rgb, colour);
+    const auto expected = foveated.RayToPixel(X_WE.inverse() * ball);
+    ASSERT_TRUE(expected);
+    EXPECT_LT((c.mean - *expected).norm(), 0.25) << k.distance_m << " " << k.off_u_px << " " << c.mean.transpose();
+  }
+  // The pinhole, across its field.
+  const PinholeCamera pinhole = PinholeCamera::FromFieldOfView(320, 240, DegToRad(50));
+  for (const Eigen::Vector2d& uv0 : {Eigen::Vector2d(160.2, 120.4), Eigen::Vector2d(60.7, 50.1), Eigen::Vector2d(270.3, 190.8)}) {
+    const Eigen::Vector3d ball = eye + 3.0 * (X_WE.linear() * pinhole.PixelToRay(uv0));
+    const Frame with = fx.Render(pinhole, X_WE, ball, View::kEye, true, 16);
+    const Frame without = fx.Render(pinhole, X_WE, ball, View::kEye, false, 16);
+    const Coverage c = BallCoverage(with.rgb, without.rgb, colour);
+    EXPECT_LT((c.mean - uv0).norm(), 0.25) << uv0.transpose() << " -> " << c.mean.transpose();
+  }
+}
+
 TEST(Renderer, FoveatedBallAtTheCentre) {
   RenderFixture fx;
   const auto camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
@@ -52,21 +133,43 @@ TEST(Renderer, FoveatedBallAtTheCentre) {
   EXPECT_LT((c - camera.centre()).norm(), 0.5);
 }
 
+// One exposure with the ball moving, the eye turning, sensor noise, AOVs: the same bytes with one
+// thread or two, for every camera model.
 TEST(Renderer, SameBytesWithOneOrTwoThreads) {
   RenderFixture fx;
-  const auto camera = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
+  fx.scene.eye.light_level = 200.0;
+  fx.scene.eye.read_noise_e = 3.0;
+  Renderer renderer(fx.scene, fx.body);
   const Eigen::Vector3d ball(3.0, 0.1, 1.8);
-  Frame one, two;
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-    one = fx.Render(camera, fx.EyeLookingAt(ball), ball);
+  Exposure e;
+  e.X_WC_open = fx.EyeLookingAt(ball + Eigen::Vector3d(0, 0.3, 0));
+  e.X_WC_close = fx.EyeLookingAt(ball);
+  e.X_WC_inner = {fx.EyeLookingAt(ball + Eigen::Vector3d(0, 0.1, 0))};
+  e.open.p_WBall = ball - Eigen::Vector3d(0.05, 0.1, 0);
+  e.close.p_WBall = ball;
+  e.open.X_WL = e.close.X_WL = fx.pose.X_WL;
+  e.inner = {e.close};
+  e.inner[0].p_WBall = ball - Eigen::Vector3d(0.01, 0.02, 0);
+  FrameRequest r;
+  r.aovs = true;
+  r.frame_index = 17;
+  const auto foveated = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
+  const auto pinhole = PinholeCamera::FromFieldOfView(100, 60, DegToRad(50));
+  const auto fisheye = FisheyeCamera::FromFieldOfView(90, 90, DegToRad(200));
+  for (const CameraModel* camera : std::initializer_list<const CameraModel*>{&foveated, &pinhole, &fisheye}) {
+    Frame one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = renderer.Render(*camera, e, r);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = renderer.Render(*camera, e, r);
+    }
+    EXPECT_TRUE(one.rgb == two.rgb) << camera->Describe().model;
+    EXPECT_TRUE(one.depth == two.depth);
+    EXPECT_TRUE(one.ids == two.ids);
   }
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    two = fx.Render(camera, fx.EyeLookingAt(ball), ball);
-  }
-  EXPECT_TRUE(one.rgb == two.rgb);
-  EXPECT_TRUE(one.depth == two.depth);
 }
 
 TEST(Renderer, TheEyeDoesNotSeeInsideItsHead) {
@@ -81,6 +184,24 @@ TEST(Renderer, TheEyeDoesNotSeeInsideItsHead) {
   // The same ray in the third-person view hits the head from inside.
   const Frame third = fx.Render(camera, X_WE, Eigen::Vector3d(50, 0, 1), View::kThirdPerson);
   EXPECT_EQ(third.ids.at(32, 32), static_cast<std::uint32_t>(ObjectId::kBody));
+}
+
+TEST(Renderer, TheHandCanHideTheBallFromTheEye) {
+  RenderFixture fx;
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(96, 96, DegToRad(30));
+  const Eigen::Vector3d eye = fx.EyePosition();
+  const Eigen::Vector3d hand = fx.pose.X_WL[scenes::kRHand] * Eigen::Vector3d(0, 0, -0.07);  // mid hand
+  const Eigen::Isometry3d X_WE = fx.EyeLookingAt(hand);
+  // The ball straight behind the hand, further away: hidden; beside it: seen.
+  const Eigen::Vector3d behind = eye + 1.8 * (hand - eye);
+  const Frame hidden = fx.Render(camera, X_WE, behind);
+  int balls = 0;
+  IdCentroid(hidden, ObjectId::kBall, &balls);
+  EXPECT_EQ(balls, 0);
+  EXPECT_EQ(hidden.ids.at(48, 48), static_cast<std::uint32_t>(ObjectId::kBody));
+  const Frame seen = fx.Render(camera, X_WE, behind + 0.15 * X_WE.linear().col(1));
+  IdCentroid(seen, ObjectId::kBall, &balls);
+  EXPECT_GT(balls, 10);
 }
 
 TEST(Renderer, AnOccludedBallIsNotDrawnForTheEye) {
@@ -100,7 +221,7 @@ TEST(Renderer, AnOccludedBallIsNotDrawnForTheEye) {
 TEST(Renderer, DistractorsAreDrawnWithTheirOwnId) {
   RenderFixture fx;
   fx.scene.world.distractors.push_back({Eigen::Vector3d(3.0, -0.3, 1.6), 0.05, Eigen::Vector3d(1, 0.45, 0.05)});
-  render::Renderer renderer(fx.scene, fx.body);
+  Renderer renderer(fx.scene, fx.body);
   const PinholeCamera camera = PinholeCamera::FromFieldOfView(96, 96, DegToRad(40));
   Exposure e;
   e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(Eigen::Vector3d(3.0, 0.0, 1.6));
@@ -130,6 +251,169 @@ TEST(Renderer, ShadowDarkensTheGround) {
   const Frame without = fx.Render(camera, X_WE, Eigen::Vector3d(50, 50, 1));
   const int u = 32, v = 32;
   EXPECT_LT(with.rgb.at(u, v, 1) + 20, without.rgb.at(u, v, 1));
+}
+
+// Lambert: a lit plane's radiance is albedo (ambient + sun cos). The ground's albedo is textured, so
+// compare two lights on the same pixels: the ratio is (a + s cos) / a exactly.
+TEST(Renderer, GroundShadingIsLambert) {
+  RenderFixture fx;
+  fx.scene.light.sun_intensity = 0.0;
+  fx.scene.light.ambient = 0.3;
+  Renderer ambient_only(fx.scene, fx.body);
+  fx.scene.light.sun_intensity = 0.5;
+  Renderer with_sun(fx.scene, fx.body);
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(32, 32, DegToRad(10));
+  Exposure e;
+  // Open ground over the left hand, out of every shadow (walls and body: the sun is behind, left).
+  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(Eigen::Vector3d(3.5, 1.0, 0.0));
+  e.open.p_WBall = Eigen::Vector3d(50, 50, 50);
+  e.open.X_WL = fx.pose.X_WL;
+  e.close = e.open;
+  FrameRequest r;
+  const Frame a = ambient_only.Render(camera, e, r), b = with_sun.Render(camera, e, r);
+  const double expected = (0.3 + 0.5 * fx.scene.light.sun_direction.normalized().z()) / 0.3;
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 32; ++x) sum += Linear(b.rgb, x, y).sum() / Linear(a.rgb, x, y).sum(), ++n;
+  }
+  EXPECT_NEAR(sum / n, expected, 0.01 * expected);
+}
+
+TEST(Renderer, TheBackgroundIsTextured) {
+  RenderFixture fx;
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(128, 96, DegToRad(40));
+  for (const Eigen::Vector3d& target : {Eigen::Vector3d(8.0, 0.0, 1.5), Eigen::Vector3d(3.0, 1.0, 0.0)}) {  // wall, ground
+    const Frame f = fx.Render(camera, fx.EyeLookingAt(target), Eigen::Vector3d(50, 50, 50));
+    double s = 0, s2 = 0;
+    for (int y = 0; y < f.rgb.height(); ++y) {
+      for (int x = 0; x < f.rgb.width(); ++x) s += f.rgb.at(x, y, 1), s2 += f.rgb.at(x, y, 1) * f.rgb.at(x, y, 1);
+    }
+    const double n = f.rgb.width() * f.rgb.height(), sd = std::sqrt(s2 / n - (s / n) * (s / n));
+    EXPECT_GT(sd, 4.0) << target.transpose();  // 8-bit levels
+  }
+}
+
+// Motion blur, closed forms. With the sun off the ball is flat, and its blurred image is the still one
+// convolved with its path: the coverage mass is the same, the centroid moves to the path's time
+// average, and along the motion the variance grows by L^2 / 12 for a uniform streak of length L.
+class MotionBlur : public ::testing::Test {
+ protected:
+  MotionBlur() : fx(FlatLight()) {
+    X_WE = fx.EyeLookingAt(fx.EyePosition() + DirectionFromAzEl(0.0, DegToRad(20)));
+    request.samples_per_pixel = 64;
+  }
+  Exposure Still(const Eigen::Vector3d& ball) const {
+    Exposure e;
+    e.X_WC_open = e.X_WC_close = X_WE;
+    e.open.p_WBall = ball;
+    e.open.X_WL = fx.pose.X_WL;
+    e.close = e.open;
+    return e;
+  }
+  Coverage Measure(const Exposure& e) {
+    Exposure none = e;
+    none.open.ball_visible = none.close.ball_visible = false;
+    for (auto& s : none.inner) s.ball_visible = false;
+    return BallCoverage(fx.renderer.Render(camera, e, request).rgb, fx.renderer.Render(camera, none, request).rgb,
+                        fx.scene.ball.color);
+  }
+  Eigen::Vector2d Project(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& p) const {
+    return *camera.RayToPixel(X_WC.inverse() * p);
+  }
+
+  RenderFixture fx;
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(160, 96, DegToRad(30));
+  Eigen::Isometry3d X_WE;
+  FrameRequest request;
+};
+
+TEST_F(MotionBlur, AMovingBallLeavesAStreakOfTheExpectedLength) {
+  const Eigen::Vector3d start = fx.EyePosition() + 3.0 * DirectionFromAzEl(0.03, DegToRad(20));
+  const Eigen::Vector3d end = start - 0.4 * X_WE.linear().col(1);  // 40 cm to the right in one exposure
+  const Coverage still = Measure(Still(0.5 * (start + end)));
+  Exposure e = Still(end);
+  e.open.p_WBall = start;
+  const Coverage blur = Measure(e);
+  const double expected = (Project(X_WE, end) - Project(X_WE, start)).norm();
+  ASSERT_GT(expected, 30.0);
+  const double length = std::sqrt(12.0 * (blur.cov(0, 0) - still.cov(0, 0)));
+  EXPECT_NEAR(length, expected, 0.1 * expected);
+  EXPECT_NEAR(blur.mass, still.mass, 0.05 * still.mass);
+  EXPECT_NEAR(blur.cov(1, 1), still.cov(1, 1), 0.1 * still.cov(1, 1));  // no smear across the motion
+  EXPECT_LT((blur.mean - 0.5 * (Project(X_WE, start) + Project(X_WE, end))).norm(), 0.5);
+}
+
+TEST_F(MotionBlur, ASaccadeSmearsTheStillWorld) {
+  // The eye turns 7 degrees to the left during the exposure (a saccade's peak speed over a few ms);
+  // the ball does not move.
+  const Eigen::Vector3d ball = fx.EyePosition() + 3.0 * DirectionFromAzEl(0.0, DegToRad(20));
+  Exposure e = Still(ball);
+  e.X_WC_open.linear() = Eigen::AngleAxisd(-DegToRad(7), Eigen::Vector3d::UnitZ()) * X_WE.linear();
+  const Coverage still = Measure(Still(ball));
+  const Coverage blur = Measure(e);
+  const double expected = (Project(e.X_WC_open, ball) - Project(e.X_WC_close, ball)).norm();
+  ASSERT_GT(expected, 30.0);
+  EXPECT_NEAR(std::sqrt(12.0 * (blur.cov(0, 0) - still.cov(0, 0))), expected, 0.1 * expected);
+}
+
+TEST_F(MotionBlur, InnerKeyframesShapeTheStreak) {
+  // Fast then slow: 80 % of the way in the first half of the exposure. The time-averaged position is
+  // (0.4 + 0.9) / 2 = 0.65 of the way, not 0.5.
+  const Eigen::Vector3d start = fx.EyePosition() + 3.0 * DirectionFromAzEl(0.03, DegToRad(20));
+  const Eigen::Vector3d step = -0.2 * X_WE.linear().col(1);
+  Exposure e = Still(start + step);
+  e.open.p_WBall = start;
+  e.X_WC_inner = {X_WE};
+  e.inner = {e.close};
+  e.inner[0].p_WBall = start + 0.8 * step;
+  const Coverage blur = Measure(e);
+  const Eigen::Vector2d a = Project(X_WE, start), b = Project(X_WE, start + step);
+  const double along = (blur.mean - a).dot((b - a).normalized()) / (b - a).norm();
+  EXPECT_NEAR(along, 0.65, 0.03);
+}
+
+TEST(Renderer, SensorNoiseIsSeededAndOnlyForTheEye) {
+  RenderFixture fx;
+  const auto camera = FoveatedCamera::FromFieldOfView(64, 64, DegToRad(90), DegToRad(2.5));
+  const Eigen::Vector3d ball(3.0, 0.1, 1.8);
+  const Frame clean = fx.Render(camera, fx.EyeLookingAt(ball), ball);
+  scenes::Scene dim_scene = scenes::DefaultScene();
+  dim_scene.eye.light_level = 50.0;
+  RenderFixture dim(dim_scene);
+  const Frame a = dim.Render(camera, dim.EyeLookingAt(ball), ball);
+  const Frame b = dim.Render(camera, dim.EyeLookingAt(ball), ball);
+  EXPECT_TRUE(a.rgb == b.rgb);   // seeded by (seed, frame, pixel)
+  EXPECT_FALSE(a.rgb == clean.rgb);
+  // Third-person frames have no eye sensor.
+  const Frame t_clean = fx.Render(camera, fx.EyeLookingAt(ball), ball, View::kThirdPerson);
+  const Frame t_dim = dim.Render(camera, dim.EyeLookingAt(ball), ball, View::kThirdPerson);
+  EXPECT_TRUE(t_clean.rgb == t_dim.rgb);
+}
+
+TEST(Renderer, RecordedRaysAreTheRenderedOnes) {
+  RenderFixture fx;
+  const auto camera = FoveatedCamera::FromFieldOfView(64, 48, DegToRad(90), DegToRad(2.5));
+  const Eigen::Vector3d ball(3.0, 0.1, 1.8);
+  Exposure e;
+  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(ball);
+  e.open.p_WBall = ball;
+  e.open.X_WL = fx.pose.X_WL;
+  e.close = e.open;
+  FrameRequest r;
+  RecordedRays rays;
+  const Frame recorded = fx.renderer.RecordRays(camera, e, r, &rays);
+  EXPECT_TRUE(recorded.rgb == fx.renderer.Render(camera, e, r).rgb);
+  EXPECT_EQ(rays.primary_rays(), 64 * 48 * 4);
+  EXPECT_GT(rays.shadow_rays(), 0);
+  EXPECT_LT(rays.shadow_rays(), rays.primary_rays());
+  EXPECT_EQ(fx.renderer.TraceBare(rays), fx.renderer.TraceBare(rays));
+}
+
+TEST(Renderer, PinsTheDefaultIsa) {
+  RenderFixture fx;
+  EXPECT_EQ(fx.renderer.isa(), "avx512");
+  EXPECT_GT(fx.renderer.num_triangles(), 5000);
 }
 
 }  // namespace

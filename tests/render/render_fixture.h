@@ -2,6 +2,8 @@
 // A renderer over the default world with the character standing at rest, for render and perception
 // tests: place the ball and the eye, render, look at the pixels.
 
+#include <utility>
+
 #include "core/rotation.h"
 #include "render/eye_renderer.h"
 #include "scenes/humanoid.h"
@@ -10,7 +12,9 @@
 namespace eyecatch::testing {
 
 struct RenderFixture {
-  scenes::Scene scene = scenes::DefaultScene();
+  explicit RenderFixture(scenes::Scene s = scenes::DefaultScene()) : scene(std::move(s)) {}
+
+  scenes::Scene scene;
   scenes::Humanoid body{scene.character};
   render::Renderer renderer{scene, body};
   scenes::HumanoidPose pose = body.ForwardKinematics(body.rest());

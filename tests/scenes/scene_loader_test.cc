@@ -56,7 +56,7 @@ TEST(SceneLoader, WrongTypeAndRange) {
   EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos);
   e = LoadError("motor:\n  saccades: maybe\n");
   EXPECT_EQ(e.key(), "motor.saccades");
-  e = LoadError("eye:\n  camera: fisheye\n");
+  e = LoadError("eye:\n  camera: orthographic\n");  // fisheye is a camera now
   EXPECT_EQ(e.key(), "eye.camera");
   e = LoadError("ball: 3\n");
   EXPECT_EQ(e.key(), "ball");

@@ -1,0 +1,35 @@
+#include "render/eye_camera.h"
+
+#include "core/fisheye_camera.h"
+#include "core/foveated_camera.h"
+#include "core/units.h"
+
+namespace eyecatch::render {
+
+std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
+  if (eye.camera == "pinhole") {
+    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+  }
+  if (eye.camera == "fisheye") {
+    return std::make_unique<FisheyeCamera>(FisheyeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+  }
+  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
+}
+
+PinholeCamera ThirdPersonCamera(const scenes::ThirdPersonOptions& tp) {
+  return PinholeCamera::FromFieldOfView(tp.width, tp.height, DegToRad(tp.fov_deg));
+}
+
+Eigen::Isometry3d ThirdPersonPose(const scenes::ThirdPersonOptions& tp) { return LookAt(tp.position, tp.look_at); }
+
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  const Eigen::Vector3d x = (to - from).normalized();
+  Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(x);
+  y = y.norm() < 1e-9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d(y.normalized());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() << x, y, x.cross(y);
+  X.translation() = from;
+  return X;
+}
+
+}  // namespace eyecatch::render

@@ -1,0 +1,255 @@
+#include "render/internal/tile_renderer.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "core/float_math.h"
+#include "render/internal/srgb.h"
+
+namespace eyecatch::render::internal {
+namespace {
+
+constexpr int kTilePixels = kTile * kTile;
+constexpr int kPackets = kTilePixels / kLanes;
+constexpr int kGroup = 4;  // sample passes whose rays are made in one batch (amortises the batch calls)
+constexpr int kBatch = kTilePixels * kGroup;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Pixel of lane i (0..63) of a tile: packet i / 16 is a 4 x 4 block, lanes row by row within it.
+constexpr int LaneX(int i) { return 4 * ((i / kLanes) & 1) + (i % kLanes) % 4; }
+constexpr int LaneY(int i) { return 4 * ((i / kLanes) >> 1) + (i % kLanes) / 4; }
+
+// Up to kGroup passes of rays over a tile, structure of arrays, lane order, pass after pass.
+struct alignas(64) TileRays {
+  float ox[kBatch], oy[kBatch], oz[kBatch], dx[kBatch], dy[kBatch], dz[kBatch], tau[kBatch];
+};
+struct alignas(64) TileSums {
+  float r[kTilePixels] = {}, g[kTilePixels] = {}, b[kTilePixels] = {};
+};
+
+// Sets up an Embree packet; the renderer and the baseline both go through it.
+[[gnu::always_inline]] inline void FillRays(const float* ox, const float* oy, const float* oz, const float* dx,
+                                            const float* dy, const float* dz, const float* time, unsigned mask,
+                                            RTCRay16* ray) {
+  for (int l = 0; l < kLanes; ++l) {
+    ray->org_x[l] = ox[l], ray->org_y[l] = oy[l], ray->org_z[l] = oz[l];
+    ray->dir_x[l] = dx[l], ray->dir_y[l] = dy[l], ray->dir_z[l] = dz[l];
+    ray->tnear[l] = 0.0f;
+    ray->tfar[l] = kInf;
+    ray->time[l] = time[l];
+    ray->mask[l] = mask;
+    ray->id[l] = static_cast<unsigned>(l);
+    ray->flags[l] = 0;
+  }
+}
+[[gnu::always_inline]] inline void ClearHits(RTCHit16* hit) {
+  for (int l = 0; l < kLanes; ++l) hit->geomID[l] = hit->instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+}
+
+void Record(std::vector<PacketRecord>* record, const float* ox, const float* oy, const float* oz, const float* dx,
+            const float* dy, const float* dz, const float* time, const int* valid, bool shadow) {
+  PacketRecord& r = record->emplace_back();
+  std::copy_n(ox, kLanes, r.rays.ox), std::copy_n(oy, kLanes, r.rays.oy), std::copy_n(oz, kLanes, r.rays.oz);
+  std::copy_n(dx, kLanes, r.rays.dx), std::copy_n(dy, kLanes, r.rays.dy), std::copy_n(dz, kLanes, r.rays.dz);
+  std::copy_n(time, kLanes, r.rays.time);
+  for (int l = 0; l < kLanes; ++l) r.valid |= static_cast<std::uint16_t>(valid[l] != 0) << l;
+  r.shadow = shadow;
+}
+
+void CameraRays(const FrameJob& job, int n, const float* px, const float* py, const float* jx, const float* jy,
+                const float* tau, TileRays* rays) {
+  alignas(64) float u[kBatch], v[kBatch], cx[kBatch], cy[kBatch], cz[kBatch];
+  for (int i = 0; i < n; ++i) {
+    // Pixel centres are at integers: the pixel spans [x - 0.5, x + 0.5).
+    u[i] = px[i] - 0.5f + jx[i];
+    v[i] = py[i] - 0.5f + jy[i];
+    rays->tau[i] = tau[i];
+  }
+  const auto m = static_cast<std::size_t>(n);
+  job.camera->PixelsToRaysSoA({u, m}, {v, m}, {cx, m}, {cy, m}, {cz, m});
+  job.path->ToWorld(std::span<const float>(rays->tau, m), cx, cy, cz, rays->ox, rays->oy, rays->oz, rays->dx, rays->dy,
+                    rays->dz);
+}
+
+// Traces and shades packet p of the batch; adds each lane's radiance to the tile's sums.
+[[gnu::always_inline]] inline void TracePacket(const FrameJob& job, int p, const TileRays& r, const int* valid,
+                                               TileSums* sums, std::vector<PacketRecord>* record) {
+  const int base = p * kLanes, pixel_base = (p % kPackets) * kLanes;
+  const float *ox = r.ox + base, *oy = r.oy + base, *oz = r.oz + base;
+  const float *dx = r.dx + base, *dy = r.dy + base, *dz = r.dz + base, *tau = r.tau + base;
+  alignas(64) RTCRayHit16 rh;
+  FillRays(ox, oy, oz, dx, dy, dz, tau, job.mask, &rh.ray);
+  ClearHits(&rh.hit);
+  if (record) Record(record, ox, oy, oz, dx, dy, dz, tau, valid, false);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect16(valid, job.geometry->scene(), &ctx, &rh);
+
+  alignas(64) std::int32_t shape[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    const bool hit = valid[l] != 0 && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+    shape[l] = hit ? job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l]) : -1;
+  }
+  ShadeOut out;
+  ShadePacket(job.tables, {ox, oy, oz, dx, dy, dz, tau, rh.ray.tfar, shape}, &out);
+  int any_shadow = 0;
+  for (int l = 0; l < kLanes; ++l) any_shadow |= out.shadow[l];
+  alignas(64) RTCRay16 shadow;
+  if (any_shadow != 0) {
+    FillRays(out.sx, out.sy, out.sz, job.sun_x, job.sun_y, job.sun_z, tau, job.mask, &shadow);
+    if (record) Record(record, out.sx, out.sy, out.sz, job.sun_x, job.sun_y, job.sun_z, tau, out.shadow, true);
+    // Incoherent on purpose: Embree 3.13.5's coherent occlusion path for 16-wide packets is
+    // pathologically slow here (it appeared to hang); the default traversal is fast.
+    RTCIntersectContext sctx;
+    rtcInitIntersectContext(&sctx);
+    rtcOccluded16(out.shadow, job.geometry->scene(), &sctx, &shadow);
+  } else {
+    for (int l = 0; l < kLanes; ++l) shadow.tfar[l] = -kInf;
+  }
+  float* __restrict sr = sums->r + pixel_base;
+  float* __restrict sg = sums->g + pixel_base;
+  float* __restrict sb = sums->b + pixel_base;
+  for (int l = 0; l < kLanes; ++l) {
+    // The shadow ray's tfar is -inf when occluded (or when there was none: direct is 0 then).
+    const bool sunlit = shadow.tfar[l] >= 0.0f;
+    sr[l] += out.lit_r[l] + fmath::Select(sunlit, out.direct_r[l], 0.0f);
+    sg[l] += out.lit_g[l] + fmath::Select(sunlit, out.direct_g[l], 0.0f);
+    sb[l] += out.lit_b[l] + fmath::Select(sunlit, out.direct_b[l], 0.0f);
+  }
+}
+
+}  // namespace
+
+EYECATCH_SIMD_CLONES
+void RenderTile(const FrameJob& job, int tile) {
+  const int x0 = (tile % job.tiles_x) * kTile, y0 = (tile / job.tiles_x) * kTile;
+  // Lane order, repeated for each pass of a group.
+  alignas(64) float px[kBatch], py[kBatch], jx[kBatch], jy[kBatch], tau[kBatch];
+  alignas(64) std::uint32_t pixel[kTilePixels], key[kTilePixels];
+  static_assert(LaneX(21) == 5 && LaneY(21) == 1 && LaneX(37) == 1 && LaneY(37) == 5, "lane layout");
+  alignas(64) float rotation[kTilePixels];
+  bool inside[kTilePixels];
+  for (int i = 0; i < kTilePixels; ++i) {
+    const int x = x0 + LaneX(i), y = y0 + LaneY(i);
+    inside[i] = x < job.width && y < job.height &&
+                (job.all_valid || job.camera->IsValidPixel({static_cast<double>(x), static_cast<double>(y)}));
+    pixel[i] = inside[i] ? static_cast<std::uint32_t>(y * job.width + x) : 0u;
+    for (int g = 0; g < kGroup; ++g) {
+      px[g * kTilePixels + i] = static_cast<float>(x);
+      py[g * kTilePixels + i] = static_cast<float>(y);
+    }
+  }
+  alignas(64) int valid[kPackets][kLanes];
+  bool any[kPackets];
+  for (int p = 0; p < kPackets; ++p) {
+    any[p] = false;
+    for (int l = 0; l < kLanes; ++l) {
+      valid[p][l] = inside[p * kLanes + l] ? -1 : 0;
+      any[p] = any[p] || inside[p * kLanes + l];
+    }
+  }
+  const PixelSampler& sampler = *job.sampler;
+  sampler.PixelKeys(pixel, key, rotation);
+  const int spp = sampler.samples_per_pixel();
+  std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
+  TileSums sums;
+  TileRays rays;
+  for (int s0 = 0; s0 < spp; s0 += kGroup) {
+    const int group = std::min(kGroup, spp - s0);
+    for (int g = 0; g < group; ++g) {
+      const int o = g * kTilePixels;
+      sampler.Generate(s0 + g, key, rotation, {jx + o, kTilePixels}, {jy + o, kTilePixels}, {tau + o, kTilePixels});
+    }
+    CameraRays(job, group * kTilePixels, px, py, jx, jy, tau, &rays);
+    for (int g = 0; g < group; ++g) {
+      for (int p = 0; p < kPackets; ++p) {
+        if (any[p]) TracePacket(job, g * kPackets + p, rays, valid[p], &sums, record);
+      }
+    }
+  }
+  // The mean, the sensor's noise, sRGB codes, then the tile's rows into the image.
+  const float inv_spp = 1.0f / static_cast<float>(spp);
+  alignas(64) float mean[3][kTilePixels];
+  for (int i = 0; i < kTilePixels; ++i) {
+    mean[0][i] = sums.r[i] * inv_spp, mean[1][i] = sums.g[i] * inv_spp, mean[2][i] = sums.b[i] * inv_spp;
+  }
+  if (job.noise.enabled()) {
+    for (int i = 0; i < kTilePixels; ++i) {
+      if (!inside[i]) continue;
+      float c[3] = {mean[0][i], mean[1][i], mean[2][i]};
+      ApplySensorNoise(job.noise, job.seed, job.frame_index, pixel[i], c);
+      mean[0][i] = c[0], mean[1][i] = c[1], mean[2][i] = c[2];
+    }
+  }
+  const SrgbTables& srgb = Srgb();
+  std::uint8_t code[3][kTilePixels];
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < kTilePixels; ++i) code[c][i] = inside[i] ? LinearToSrgb8(srgb, mean[c][i]) : 0;
+  }
+  Frame& frame = *job.frame;
+  for (int ty = 0; ty < kTile && y0 + ty < job.height; ++ty) {
+    std::uint8_t* row = &frame.rgb.at(x0, y0 + ty, 0);
+    for (int tx = 0; tx < kTile && x0 + tx < job.width; ++tx) {
+      const int i = (ty / 4) * 2 * kLanes + (tx / 4) * kLanes + (ty % 4) * 4 + tx % 4;  // the lane of (tx, ty)
+      row[3 * tx + 0] = code[0][i], row[3 * tx + 1] = code[1][i], row[3 * tx + 2] = code[2][i];
+    }
+  }
+  if (!job.aovs) return;
+  // AOVs: one ray through each pixel centre at shutter close.
+  for (int i = 0; i < kTilePixels; ++i) jx[i] = jy[i] = 0.5f, tau[i] = 1.0f;
+  CameraRays(job, kTilePixels, px, py, jx, jy, tau, &rays);
+  for (int p = 0; p < kPackets; ++p) {
+    if (!any[p]) continue;
+    alignas(64) RTCRayHit16 rh;
+    const int base = p * kLanes;
+    FillRays(rays.ox + base, rays.oy + base, rays.oz + base, rays.dx + base, rays.dy + base, rays.dz + base,
+             rays.tau + base, job.mask, &rh.ray);
+    ClearHits(&rh.hit);
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect16(valid[p], job.geometry->scene(), &ctx, &rh);
+    for (int l = 0; l < kLanes; ++l) {
+      const int i = base + l;
+      const int x = x0 + LaneX(i), y = y0 + LaneY(i);
+      if (x >= job.width || y >= job.height) continue;
+      const bool hit = inside[i] && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+      frame.depth.at(x, y) = hit ? rh.ray.tfar[l] : kInf;
+      frame.ids.at(x, y) = hit ? static_cast<std::uint32_t>(
+                                     job.geometry->shape(job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l])).id)
+                               : static_cast<std::uint32_t>(ObjectId::kBackground);
+    }
+  }
+}
+
+EYECATCH_SIMD_CLONES
+std::uint64_t TraceRecorded(RTCScene scene, unsigned mask, const std::vector<PacketRecord>& packets) {
+  std::uint64_t sum = 0;
+  for (const PacketRecord& rec : packets) {
+    alignas(64) int valid[kLanes];
+    for (int l = 0; l < kLanes; ++l) valid[l] = (rec.valid >> l) & 1 ? -1 : 0;
+    const RayBatch& b = rec.rays;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    if (rec.shadow) {  // the renderer's flags: incoherent for shadow rays, coherent for primary ones
+      alignas(64) RTCRay16 ray;
+      FillRays(b.ox, b.oy, b.oz, b.dx, b.dy, b.dz, b.time, mask, &ray);
+      rtcOccluded16(valid, scene, &ctx, &ray);
+      for (int l = 0; l < kLanes; ++l) sum += ray.tfar[l] < 0.0f ? 1u : 0u;
+    } else {
+      alignas(64) RTCRayHit16 rh;
+      FillRays(b.ox, b.oy, b.oz, b.dx, b.dy, b.dz, b.time, mask, &rh.ray);
+      ClearHits(&rh.hit);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect16(valid, scene, &ctx, &rh);
+      for (int l = 0; l < kLanes; ++l) {
+        const bool hit = rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;  // a miss leaves primID unset
+        sum += hit ? rh.hit.geomID[l] + (std::uint64_t{rh.hit.primID[l]} << 8) : 0u;
+      }
+    }
+  }
+  return sum;
+}
+
+}  // namespace eyecatch::render::internal

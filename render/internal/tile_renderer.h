@@ -1,0 +1,66 @@
+#pragma once
+// The renderer's inner loop: one 8 x 8 pixel tile, traced as four 16-wide packets (4 x 4 pixels each)
+// per sample pass. Tiles, not threads, decide which rays share a packet, so the same rays meet in the
+// same packets with any thread count. Per pass: the sampler's jitter and times, the camera model's
+// rays (a batch of up to four passes), the camera path to the world, rtcIntersect16, shading
+// (render/internal/shading.h), rtcOccluded16 towards the sun, and the sums per pixel; then the mean,
+// the sensor noise and sRGB. With a record, every traced packet is kept (RecordedRays, for the bench's
+// bare-Embree baseline, TraceRecorded).
+
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "render/eye_renderer.h"
+#include "render/internal/camera_path.h"
+#include "render/internal/pixel_sampler.h"
+#include "render/internal/scene_geometry.h"
+#include "render/internal/sensor_noise.h"
+#include "render/internal/shading.h"
+
+namespace eyecatch::render::internal {
+
+inline constexpr int kTile = 8;
+inline constexpr int kLanes = kPacketLanes;
+
+// The per-lane fields of 16 rays: what the renderer computes for each packet and the bench replays.
+struct alignas(64) RayBatch {
+  float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes], time[kLanes];
+};
+
+// A traced packet: its rays, which lanes were active, and whether it was a shadow packet.
+struct PacketRecord {
+  RayBatch rays;
+  std::uint16_t valid = 0;
+  bool shadow = false;
+};
+
+// What the tiles of one frame share.
+struct FrameJob {
+  const SceneGeometry* geometry = nullptr;
+  const CameraModel* camera = nullptr;
+  const CameraPath* path = nullptr;
+  const PixelSampler* sampler = nullptr;
+  ShadeTables tables;
+  const float* sun_x = nullptr;  // kLanes copies each: the shadow rays' direction
+  const float* sun_y = nullptr;
+  const float* sun_z = nullptr;
+  unsigned mask = kMaskAll;
+  bool all_valid = true;  // every pixel centre valid for the camera
+  bool aovs = false;
+  SensorNoise noise;
+  std::uint64_t seed = 0, frame_index = 0;
+  int width = 0, height = 0, tiles_x = 0;
+  Frame* frame = nullptr;
+  std::vector<std::vector<PacketRecord>>* record = nullptr;  // by tile, or null
+};
+
+void RenderTile(const FrameJob& job, int tile);
+
+// Traces one tile's recorded packets with nothing but rtcIntersect16 and rtcOccluded16 (the same
+// flags as the renderer); returns a checksum of the hits.
+std::uint64_t TraceRecorded(RTCScene scene, unsigned mask, const std::vector<PacketRecord>& packets);
+
+}  // namespace eyecatch::render::internal
