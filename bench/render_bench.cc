@@ -3,7 +3,9 @@
 // rtcIntersect16 + rtcOccluded16 loop over the same tiles, alternately in the same run.
 //
 // Counters (ratios from the same run, the machine is noisy):
-//   vs_bare_embree  our frame rate / the bare loop's (1 = the renderer costs nothing beyond Embree)
+//   vs_bare_embree  our frame rate / the bare loop's (1 = the renderer costs nothing beyond Embree):
+//                   the median over iterations of bare / ours, each pair timed back to back (robust to
+//                   the bursts of a shared machine)
 //   frame_ms, bare_ms, Mrays_s (primary + shadow rays per second of ours)
 //   rays            primary rays of the foveated frame
 //   uniform_rays    primary rays of a uniform-acuity image (equidistant, every pixel MAR0) over the
@@ -14,10 +16,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <vector>
 
 #include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
@@ -88,6 +92,7 @@ void RunVsBare(benchmark::State& state, Setup& setup) {
   render::RecordedRays rays;
   renderer.RecordRays(*setup.camera, setup.exposure, setup.request, &rays);
   double ours_s = 0, bare_s = 0;
+  std::vector<double> ratios;
   std::uint64_t checksum = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
@@ -97,14 +102,17 @@ void RunVsBare(benchmark::State& state, Setup& setup) {
     const auto t2 = Clock::now();
     benchmark::DoNotOptimize(f.rgb.data());
     const double ours = std::chrono::duration<double>(t1 - t0).count();
+    const double bare = std::chrono::duration<double>(t2 - t1).count();
     ours_s += ours;
-    bare_s += std::chrono::duration<double>(t2 - t1).count();
+    bare_s += bare;
+    ratios.push_back(bare / ours);
     state.SetIterationTime(ours);
   }
   benchmark::DoNotOptimize(checksum);
   const double n = static_cast<double>(state.iterations());
   const double primary = static_cast<double>(rays.primary_rays()), shadow = static_cast<double>(rays.shadow_rays());
-  state.counters["vs_bare_embree"] = bare_s / ours_s;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["vs_bare_embree"] = ratios[ratios.size() / 2];
   state.counters["frame_ms"] = 1e3 * ours_s / n;
   state.counters["bare_ms"] = 1e3 * bare_s / n;
   state.counters["Mrays_s"] = (primary + shadow) * n / ours_s * 1e-6;

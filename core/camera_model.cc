@@ -1,5 +1,6 @@
 #include "core/camera_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -58,6 +59,23 @@ void CameraModel::PixelsToRaysSoA(std::span<const float> u, std::span<const floa
   for (std::size_t i = 0; i < u.size(); ++i) {
     const Eigen::Vector3d d = PixelToRay({u[i], v[i]});
     x_E[i] = static_cast<float>(d.x()), y_E[i] = static_cast<float>(d.y()), z_E[i] = static_cast<float>(d.z());
+  }
+}
+
+void CameraModel::PixelSamplesToRaysSoA(int n, int samples, const float* cu, const float* cv, const float* ju,
+                                        const float* jv, float* x_E, float* y_E, float* z_E) const {
+  constexpr int kChunk = 256;
+  float u[kChunk], v[kChunk];
+  for (int j = 0; j < samples; ++j) {
+    for (int i0 = 0; i0 < n; i0 += kChunk) {
+      const int m = std::min(kChunk, n - i0), k0 = j * n + i0;
+      for (int i = 0; i < m; ++i) {
+        u[i] = cu[i0 + i] - 0.5f + ju[k0 + i];
+        v[i] = cv[i0 + i] - 0.5f + jv[k0 + i];
+      }
+      const auto len = static_cast<std::size_t>(m);
+      PixelsToRaysSoA({u, len}, {v, len}, {x_E + k0, len}, {y_E + k0, len}, {z_E + k0, len});
+    }
   }
 }
 

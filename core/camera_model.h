@@ -61,6 +61,12 @@ class CameraModel {
   // precision (tests/core/camera_test.cc bounds the angle). The default calls PixelToRay.
   virtual void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
                                std::span<float> y_E, std::span<float> z_E) const;
+  // The renderer's samples: `samples` jittered points in each of `n` pixels. Sample j of pixel i is at
+  // (cu[i] - 0.5 + ju[k], cv[i] - 0.5 + jv[k]), k = j n + i, with (cu, cv) the pixel centre and
+  // (ju, jv) in [0, 1)^2; its ray goes to x_E[k], y_E[k], z_E[k]. The same map as PixelsToRaysSoA (the
+  // default calls it); a model may evaluate per-pixel terms once for all of a pixel's samples.
+  virtual void PixelSamplesToRaysSoA(int n, int samples, const float* cu, const float* cv, const float* ju,
+                                     const float* jv, float* x_E, float* y_E, float* z_E) const;
   // True when IsValidPixel holds for every pixel centre, so callers can skip the per-pixel test.
   virtual bool AllPixelsValid() const { return true; }
 };

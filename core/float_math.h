@@ -43,31 +43,31 @@ inline std::int32_t SelectInt(bool take_a, std::int32_t a, std::int32_t b) {
 // Round to the nearest integer (ties away from zero) for |x| < 2^22.
 inline float RoundNear(float x) { return static_cast<float>(static_cast<std::int32_t>(x + std::copysign(0.5f, x))); }
 
-// sin and cos of x for |x| <= 1e4: Cody-Waite reduction by pi/2 in three parts, then Taylor
-// polynomials on [-pi/4, pi/4] (truncation below 2e-9) and the quadrant's signs.
+// sin and cos of x for |x| <= 1e4: Cody-Waite reduction by pi/2 in three parts, then polynomials on
+// [-pi/4, pi/4] (near-minimax fits, errors 1.3e-8 and 1.0e-9 before float rounding) and the
+// quadrant's signs.
 inline void SinCos(float x, float* s, float* c) {
   constexpr float kTwoOverPi = 0.636619772367581343f;
   constexpr float kP1 = 1.5703125f, kP2 = 4.837512969970703125e-4f, kP3 = 7.54978995489188216e-8f;
   const float n = RoundNear(x * kTwoOverPi);
   const float r = ((x - n * kP1) - n * kP2) - n * kP3;
   const float r2 = r * r;
-  const float sp = r + r * r2 * (-1.0f / 6 + r2 * (1.0f / 120 + r2 * (-1.0f / 5040 + r2 * (1.0f / 362880))));
-  const float cp = 1.0f + r2 * (-0.5f + r2 * (1.0f / 24 + r2 * (-1.0f / 720 + r2 * (1.0f / 40320 + r2 * (-1.0f / 3628800)))));
+  const float sp = r + r * r2 * (-1.666666404e-01f + r2 * (8.332720324e-03f + r2 * -1.958693671e-04f));
+  const float cp = 1.0f - 0.5f * r2 + r2 * r2 * (4.166666427e-02f + r2 * (-1.388834898e-03f + r2 * 2.455842225e-05f));
   const std::int32_t q = static_cast<std::int32_t>(n) & 3;
   const bool odd = (q & 1) != 0;
   *s = FlipSign((q & 2) != 0, Select(odd, cp, sp));
   *c = FlipSign(((q + 1) & 2) != 0, Select(odd, sp, cp));
 }
 
-// e^x for x in [-87, 88]: x = n ln2 + r with |r| <= ln2 / 2, a degree-8 Taylor polynomial for e^r
-// (truncation below 4e-10), and 2^n from the exponent bits.
+// e^x for x in [-87, 88]: x = n ln2 + r with |r| <= ln2 / 2, a degree-6 polynomial for e^r (a
+// near-minimax fit, relative error 2e-8 before float rounding), and 2^n from the exponent bits.
 inline float Exp(float x) {
   constexpr float kLog2e = 1.44269504088896341f;
   constexpr float kLn2Hi = 0.693145751953125f, kLn2Lo = 1.42860682030941723e-6f;
   const float n = RoundNear(x * kLog2e);
   const float r = (x - n * kLn2Hi) - n * kLn2Lo;
-  const float p =
-      1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720 + r * (1.0f / 5040 + r * (1.0f / 40320))))))));
+  const float p = 1.0f + r + r * r * (5.000000868e-01f + r * (1.666669732e-01f + r * (4.166740729e-02f + r * (8.350534496e-03f + r * 1.375874887e-03f))));
   const std::int32_t bits = (static_cast<std::int32_t>(n) + 127) << 23;
   return p * std::bit_cast<float>(bits);
 }

@@ -1,5 +1,6 @@
 #include "core/foveated_camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/check.h"
@@ -66,6 +67,72 @@ void FoveatedCamera::PixelsToRaysSoA(std::span<const float> u, std::span<const f
                  "ray batch sizes");
   FoveatedRays(u.size(), u.data(), v.data(), static_cast<float>(cu_), static_cast<float>(cv_), static_cast<float>(k_),
                static_cast<float>(e2_), static_cast<float>(mar0_), x_E.data(), y_E.data(), z_E.data());
+}
+
+namespace {
+EYECATCH_SIMD_CLONES
+void PixelTerms(int n, const float* __restrict cu, const float* __restrict cv, float ccu, float ccv, float k, float e2,
+                float* __restrict r0, float* __restrict big_e0, float* __restrict s0, float* __restrict c0) {
+  for (int i = 0; i < n; ++i) {
+    const float du = cu[i] - ccu, dv = cv[i] - ccv;
+    const float r = std::sqrt(du * du + dv * dv);
+    const float big_e = e2 * fmath::Exp(k * r);
+    float s, c;
+    fmath::SinCos(big_e - e2, &s, &c);
+    r0[i] = r, big_e0[i] = big_e, s0[i] = s, c0[i] = c;
+  }
+}
+
+EYECATCH_SIMD_CLONES
+void SampleRays(int n, int samples, const float* __restrict cu, const float* __restrict cv, const float* __restrict ju,
+                const float* __restrict jv, float ccu, float ccv, float k, float mar0, const float* __restrict r0,
+                const float* __restrict big_e0, const float* __restrict s0, const float* __restrict c0,
+                float* __restrict x, float* __restrict y, float* __restrict z) {
+  for (int j = 0; j < samples; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int o = j * n + i;
+      const float du = cu[i] - 0.5f + ju[o] - ccu, dv = cv[i] - 0.5f + jv[o] - ccv;
+      const float r = std::sqrt(du * du + dv * dv);
+      // exp(t) - 1 and the sine and cosine of the step d, both small (see kMaxStep).
+      const float t = k * (r - r0[i]);
+      const float em1 = t * (1.0f + t * (0.5f + t * (1.0f / 6 + t * (1.0f / 24 + t * (1.0f / 120)))));
+      const float d = big_e0[i] * em1, d2 = d * d;
+      const float sd = d * (1.0f - d2 * (1.0f / 6 - d2 * (1.0f / 120 - d2 * (1.0f / 5040))));
+      const float cd = 1.0f - d2 * (0.5f - d2 * (1.0f / 24 - d2 * (1.0f / 720)));
+      const float se = s0[i] * cd + c0[i] * sd, ce = c0[i] * cd - s0[i] * sd;
+      const float scale = fmath::Select(r > 0.0f, se / r, mar0);
+      x[o] = ce;
+      y[o] = -scale * du;
+      z[o] = -scale * dv;
+    }
+  }
+}
+}  // namespace
+
+void FoveatedCamera::PixelSamplesToRaysSoA(int n, int samples, const float* cu, const float* cv, const float* ju,
+                                           const float* jv, float* x_E, float* y_E, float* z_E) const {
+  // The series are exact to float while |k (r - r0)| <= 0.75 k <= 0.1 and the step in eccentricity
+  // within a pixel, at most 0.75 MAR at the image's far corner, stays below 0.15 rad.
+  if (!(0.75 * k_ <= 0.1 && 0.75 * PixelAngularSize({-0.5, -0.5}) <= 0.15)) {
+    CameraModel::PixelSamplesToRaysSoA(n, samples, cu, cv, ju, jv, x_E, y_E, z_E);
+    return;
+  }
+  constexpr int kChunk = 256;
+  alignas(64) float r0[kChunk], big_e0[kChunk], s0[kChunk], c0[kChunk];
+  const auto ccu = static_cast<float>(cu_), ccv = static_cast<float>(cv_), k = static_cast<float>(k_);
+  for (int i0 = 0; i0 < n; i0 += kChunk) {
+    const int m = std::min(kChunk, n - i0);
+    PixelTerms(m, cu + i0, cv + i0, ccu, ccv, k, static_cast<float>(e2_), r0, big_e0, s0, c0);
+    if (m == n) {
+      SampleRays(n, samples, cu, cv, ju, jv, ccu, ccv, k, static_cast<float>(mar0_), r0, big_e0, s0, c0, x_E, y_E, z_E);
+    } else {
+      for (int j = 0; j < samples; ++j) {
+        const int o = j * n + i0;
+        SampleRays(m, 1, cu + i0, cv + i0, ju + o, jv + o, ccu, ccv, k, static_cast<float>(mar0_), r0, big_e0, s0, c0,
+                   x_E + o, y_E + o, z_E + o);
+      }
+    }
+  }
 }
 
 bool FoveatedCamera::AllPixelsValid() const {

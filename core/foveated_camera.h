@@ -37,6 +37,11 @@ class FoveatedCamera final : public CameraModel {
   void PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const override;
   void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E, std::span<float> y_E,
                        std::span<float> z_E) const override;
+  // Per pixel: the centre's radius r0, E0 = E2 exp(k r0) and the sine and cosine of e(r0); per sample
+  // the step from there, e = e(r0) + E0 (exp(k (r - r0)) - 1), by short series (exact to float when
+  // a pixel spans little eccentricity, which every sensible camera's does; otherwise the full map).
+  void PixelSamplesToRaysSoA(int n, int samples, const float* cu, const float* cv, const float* ju, const float* jv,
+                             float* x_E, float* y_E, float* z_E) const override;
   bool AllPixelsValid() const override;
 
   double mar0_rad() const { return mar0_; }

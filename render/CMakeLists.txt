@@ -7,6 +7,6 @@ eyecatch_module(render
   PRIVATE_DEPS embree TBB::tbb OpenImageIO::OpenImageIO ${OpenCV_LIBS})
 # The batch loops (core/float_math.h) call sqrt; without errno they vectorise, with the same results
 # (a source property: it must come after the shared flags' -fno-fast-math).
-set_source_files_properties(internal/camera_path.cc internal/pixel_sampler.cc internal/shading.cc
+set_source_files_properties(internal/camera_path.cc internal/pixel_sampler.cc internal/shading.cc internal/srgb.cc
   internal/tile_renderer.cc
   PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -5,8 +5,11 @@
 // eye as it was oriented at that sample's time.
 //
 // Rays are produced in batches (structure of arrays, float) from camera-frame directions d_C and
-// times tau: o_W = p_WC(tau), d_W = R_WC(tau) d_C.
+// times tau: o_W = p_WC(tau), d_W = R_WC(tau) d_C. The slerp weights sin((1 - f) W) / sin W and
+// sin(f W) / sin W take a sine-free series when every segment turns by at most 0.5 rad (a saccade
+// turns the eye a few degrees per exposure).
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -27,12 +30,17 @@ class CameraPath {
   // The pose at tau in double (the same path; for tests and metadata).
   Eigen::Isometry3d PoseAt(double tau) const;
 
+  // Per segment, in float, structure of arrays (so the per-ray gathers vectorise): the two
+  // quaternions (shortest arc), the slerp angle W with 1 / sin W and W / sin W, the two positions.
+  struct Segments {
+    std::vector<float> aw, ax, ay, az, bw, bx, by, bz, omega, inv_sin, inv_sinc, p0x, p0y, p0z, p1x, p1y, p1z;
+  };
+
  private:
   std::vector<Eigen::Isometry3d> keys_;
   bool moving_ = false;
-  // Per segment, in float: the two quaternions (shortest arc), the slerp angle and 1 / sin of it,
-  // and the two positions. Stored as flat arrays so the per-ray gathers vectorise.
-  std::vector<float> q0_, q1_, omega_, inv_sin_, p0_, p1_;
+  bool small_ = true;  // every segment's slerp angle small: the sine-free weights
+  Segments seg_;
   Eigen::Matrix3f R_;
   Eigen::Vector3f p_;
 };

@@ -34,7 +34,10 @@ RTCGeometry MakeTriangleGeometry(RTCDevice device, const std::vector<Eigen::Vect
 
 SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, const scenes::Humanoid& body)
     : device_(device), top_(device) {
-  rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_LOW);  // rebuilt every frame: a few dozen instances
+  // Rebuilt every frame over a few dozen instances: the binned SAH builder (medium) is both the
+  // better tree and, measured, three times faster than the Morton one (low) at this size.
+  rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetSceneFlags(top_.get(), RTC_SCENE_FLAG_DYNAMIC);
   // The static world: a 100 m ground and an open room of three textured walls, 3 m high.
   {
     std::vector<Shape> shapes;
@@ -141,12 +144,15 @@ void SceneGeometry::AddInstance(std::vector<Shape> shapes, std::vector<std::vect
   EYECATCH_CHECK(id == instances_.size(), "instance ids follow the order of instances");
   inst.link = link;
   inst.is_ball = is_ball;
+  inst.mask = inst.current_mask = mask;
+  inst.transforms = {I};
   inst.first_shape = static_cast<int>(shapes_.size());
   inst.num_shapes = static_cast<int>(shapes.size());
   for (Shape& s : shapes) {
     s.instance = static_cast<int>(instances_.size());
     shapes_.push_back(s);
     kind_.push_back(s.kind == ShapeKind::kPlane ? 0 : 1);
+    moving_.push_back(0);
     texture_.push_back(static_cast<std::int32_t>(s.texture));
     wall_.push_back(s.wall_index);
     albedo_r_.push_back(s.albedo.x()), albedo_g_.push_back(s.albedo.y()), albedo_b_.push_back(s.albedo.z());
@@ -182,19 +188,27 @@ void SceneGeometry::SetMotion(std::span<const SceneState* const> keyframes) {
     for (int k = 1; k < K; ++k) moving = moving || X[k].matrix() != X[0].matrix();
     const int steps = moving ? K : 1;
     if (moving_part) {
-      if (steps != inst.steps) rtcSetGeometryTimeStepCount(inst.geometry, static_cast<unsigned>(steps));
-      inst.steps = steps;
-      for (int k = 0; k < steps; ++k) {
-        const Eigen::Matrix<float, 3, 4> M = ToMatrix(X[k]);
-        rtcSetGeometryTransform(inst.geometry, static_cast<unsigned>(k), RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, M.data());
+      // Only what changed since the last exposure is handed to Embree (the pelvis never moves).
+      std::vector<Eigen::Matrix<float, 3, 4>> M(steps);
+      for (int k = 0; k < steps; ++k) M[k] = ToMatrix(X[k]);
+      const unsigned mask = !inst.is_ball || keyframes.back()->ball_visible ? inst.mask : kMaskThirdPerson;
+      if (steps != inst.steps || M != inst.transforms || mask != inst.current_mask) {
+        if (steps != inst.steps) rtcSetGeometryTimeStepCount(inst.geometry, static_cast<unsigned>(steps));
+        for (int k = 0; k < steps; ++k) {
+          rtcSetGeometryTransform(inst.geometry, static_cast<unsigned>(k), RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, M[k].data());
+        }
+        rtcSetGeometryMask(inst.geometry, mask);
+        rtcCommitGeometry(inst.geometry);
+        inst.steps = steps;
+        inst.transforms = std::move(M);
+        inst.current_mask = mask;
       }
-      if (inst.is_ball) rtcSetGeometryMask(inst.geometry, keyframes.back()->ball_visible ? kMaskAll : kMaskThirdPerson);
-      rtcCommitGeometry(inst.geometry);
     }
     // The shapes' world parameters at the keyframes, from the same float transforms Embree uses (a
     // still instance repeats its one pose, so that shading interpolates the same way for all).
     for (int s = inst.first_shape; s < inst.first_shape + inst.num_shapes; ++s) {
       const Shape& sh = shapes_[s];
+      moving_[s] = steps > 1;
       for (int k = 0; k < keys_; ++k) {
         const Eigen::Matrix<float, 3, 4> M = ToMatrix(X[steps == 1 ? 0 : k]);
         const Eigen::Matrix3f L = M.leftCols<3>();
@@ -221,7 +235,7 @@ ShadeTables SceneGeometry::tables() const {
   t.keys = keys_;
   t.ax = ax_.data(), t.ay = ay_.data(), t.az = az_.data();
   t.bx = bx_.data(), t.by = by_.data(), t.bz = bz_.data();
-  t.kind = kind_.data(), t.texture = texture_.data(), t.wall = wall_.data();
+  t.kind = kind_.data(), t.texture = texture_.data(), t.wall = wall_.data(), t.moving = moving_.data();
   t.albedo_r = albedo_r_.data(), t.albedo_g = albedo_g_.data(), t.albedo_b = albedo_b_.data();
   t.offset = offset_.data();
   return t;

@@ -73,7 +73,12 @@ class SceneGeometry {
     int link = -1;          // body link, -1 for none
     bool is_ball = false;
     int first_shape = 0, num_shapes = 0;
-    int steps = 1;          // time steps set for the current exposure
+    unsigned mask = kMaskAll;  // which rays see it
+    // What Embree has now: time steps, object-to-world per step, mask (the ball's changes with
+    // occlusion).
+    int steps = 1;
+    std::vector<Eigen::Matrix<float, 3, 4>> transforms;
+    unsigned current_mask = kMaskAll;
   };
 
   void AddInstance(std::vector<Shape> shapes, std::vector<std::vector<Eigen::Vector3f>> positions,
@@ -87,7 +92,7 @@ class SceneGeometry {
   int num_triangles_ = 0;
   // Per shape (structure of arrays): kind, texture, wall, albedo and shadow-ray offset; and for the
   // current exposure its world a and b at each of keys_ keyframes (at least 2: a still shape repeats).
-  std::vector<std::int32_t> kind_, texture_, wall_;
+  std::vector<std::int32_t> kind_, texture_, wall_, moving_;
   std::vector<float> albedo_r_, albedo_g_, albedo_b_, offset_;
   int keys_ = 2;
   std::vector<float> ax_, ay_, az_, bx_, by_, bz_;

@@ -45,22 +45,32 @@ void FetchUniform(const ShadeTables& T, std::int32_t s, std::int32_t k, const fl
   }
 }
 
-// Lanes hit different shapes or segments: one lane at a time.
-void FetchLanes(const ShadeTables& T, const std::int32_t* shape, const float* tau, LaneShapes* out) {
+// Lanes hit different shapes or segments: gathered lane by lane.
+EYECATCH_SIMD_CLONES
+void FetchLanes(const ShadeTables& T, const std::int32_t* __restrict shape, const float* __restrict tau,
+                LaneShapes* __restrict out) {
+  const float *__restrict ax = T.ax, *__restrict ay = T.ay, *__restrict az = T.az;
+  const float *__restrict bx = T.bx, *__restrict by = T.by, *__restrict bz = T.bz;
+  const float *__restrict alb_r = T.albedo_r, *__restrict alb_g = T.albedo_g, *__restrict alb_b = T.albedo_b;
+  const float* __restrict offset = T.offset;
+  const std::int32_t *__restrict kind = T.kind, *__restrict texture = T.texture, *__restrict wall = T.wall;
+  const int keys = T.keys;
+  // The gathers read the tables, the stores write this packet's lanes: no lane depends on another.
+#pragma GCC ivdep
   for (int l = 0; l < kPacketLanes; ++l) {
-    const std::int32_t s = shape[l] >= 0 ? shape[l] : 0;
+    const std::int32_t s = fmath::SelectInt(shape[l] >= 0, shape[l], 0);
     float f;
-    const std::int32_t k = Segment(tau[l], T.keys, &f);
-    const std::int32_t i0 = s * T.keys + k, i1 = i0 + 1;
-    out->ax[l] = T.ax[i0] + f * (T.ax[i1] - T.ax[i0]);
-    out->ay[l] = T.ay[i0] + f * (T.ay[i1] - T.ay[i0]);
-    out->az[l] = T.az[i0] + f * (T.az[i1] - T.az[i0]);
-    out->bx[l] = T.bx[i0] + f * (T.bx[i1] - T.bx[i0]);
-    out->by[l] = T.by[i0] + f * (T.by[i1] - T.by[i0]);
-    out->bz[l] = T.bz[i0] + f * (T.bz[i1] - T.bz[i0]);
-    out->albedo_r[l] = T.albedo_r[s], out->albedo_g[l] = T.albedo_g[s], out->albedo_b[l] = T.albedo_b[s];
-    out->offset[l] = T.offset[s];
-    out->kind[l] = T.kind[s], out->texture[l] = T.texture[s], out->wall[l] = T.wall[s];
+    const std::int32_t k = Segment(tau[l], keys, &f);
+    const std::int32_t i0 = s * keys + k, i1 = i0 + 1;
+    out->ax[l] = ax[i0] + f * (ax[i1] - ax[i0]);
+    out->ay[l] = ay[i0] + f * (ay[i1] - ay[i0]);
+    out->az[l] = az[i0] + f * (az[i1] - az[i0]);
+    out->bx[l] = bx[i0] + f * (bx[i1] - bx[i0]);
+    out->by[l] = by[i0] + f * (by[i1] - by[i0]);
+    out->bz[l] = bz[i0] + f * (bz[i1] - bz[i0]);
+    out->albedo_r[l] = alb_r[s], out->albedo_g[l] = alb_g[s], out->albedo_b[l] = alb_b[s];
+    out->offset[l] = offset[s];
+    out->kind[l] = kind[s], out->texture[l] = texture[s], out->wall[l] = wall[s];
   }
 }
 
@@ -167,24 +177,28 @@ EYECATCH_SIMD_CLONES
 void ShadePacket(const ShadeTables& tables, const ShadeIn& in, ShadeOut* out) {
   // One shape and one keyframe segment for every lane that hit something? (Lanes that hit nothing
   // have shape -1.)
-  std::int32_t lo = 0x7fffffff, hi = -1, klo = 0x7fffffff, khi = 0;
+  std::int32_t lo = 0x7fffffff, hi = -1;
   for (int l = 0; l < kPacketLanes; ++l) {
     const std::int32_t sl = in.shape[l];
     lo = std::min(lo, fmath::SelectInt(sl < 0, 0x7fffffff, sl));
     hi = std::max(hi, sl);
   }
-  if (tables.keys > 2) {
+  const std::int32_t s = hi;
+  bool uniform = hi < 0 || lo == hi;
+  // A moving shape is uniform only if its lanes share a keyframe segment too; a still one repeats its
+  // pose, so any segment gives it.
+  std::int32_t k = 0;
+  if (uniform && s >= 0 && tables.moving[s]) {
+    std::int32_t klo = 0x7fffffff, khi = 0;
     for (int l = 0; l < kPacketLanes; ++l) {
       float f;
       const std::int32_t kl = Segment(in.tau[l], tables.keys, &f);
       klo = std::min(klo, fmath::SelectInt(in.shape[l] < 0, 0x7fffffff, kl));
       khi = std::max(khi, fmath::SelectInt(in.shape[l] < 0, 0, kl));
     }
-  } else {
-    klo = khi = 0;
+    uniform = klo == khi;
+    k = khi;
   }
-  const std::int32_t s = hi, k = khi;
-  const bool uniform = hi < 0 || (lo == hi && klo == khi);
   if (uniform && s < 0) {
     ShadeSky(in.dz, out);
     return;

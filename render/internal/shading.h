@@ -17,11 +17,12 @@ inline constexpr int kPacketLanes = 16;
 
 // The per-frame shape tables, structure of arrays. Shape s at keyframe k is at index s * keys + k
 // (keys >= 2: still shapes repeat their one pose). kind: 0 plane (normal in a), 1 sphere or capsule
-// (axis a-b, equal for spheres). texture: 0 none (albedo), 1 ground, 2 wall.
+// (axis a-b, equal for spheres). texture: 0 none (albedo), 1 ground, 2 wall. moving: 1 when the
+// shape's keyframes differ in this exposure.
 struct ShadeTables {
   int keys = 2;
   const float *ax, *ay, *az, *bx, *by, *bz;   // by shape and keyframe
-  const std::int32_t *kind, *texture, *wall;  // by shape
+  const std::int32_t *kind, *texture, *wall, *moving;  // by shape
   const float *albedo_r, *albedo_g, *albedo_b, *offset;
   float sun_x, sun_y, sun_z, sun, ambient;
 };

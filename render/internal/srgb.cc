@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/float_math.h"
+
 namespace eyecatch::render::internal {
 namespace {
 double Decode(double s) { return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4); }
@@ -25,11 +27,23 @@ const SrgbTables& Srgb() {
     for (int i = 0; i <= SrgbTables::kBins; ++i) {
       const float x = static_cast<float>(i) / SrgbTables::kBins;
       while (c < 255 && x >= t.threshold[c + 1]) ++c;
-      t.code[i] = static_cast<std::uint8_t>(c);
+      t.code[i] = c;
     }
     return t;
   }();
   return tables;
+}
+
+EYECATCH_SIMD_CLONES
+void LinearToSrgb8(int n, const float* __restrict linear, std::uint8_t* __restrict code) {
+  const SrgbTables& t = Srgb();
+  const std::int32_t* __restrict bins = t.code;
+  const float* __restrict threshold = t.threshold;
+  for (int i = 0; i < n; ++i) {
+    const float x = fmath::Clamp(linear[i], 0.0f, 1.0f);  // NaN -> 0 (Clamp's selects fail towards lo)
+    const std::int32_t c = bins[static_cast<std::int32_t>(x * SrgbTables::kBins)];
+    code[i] = static_cast<std::uint8_t>(c + static_cast<std::int32_t>(x >= threshold[c + 1]));
+  }
 }
 
 float Srgb8ToLinear(std::uint8_t code) { return static_cast<float>(Decode(code / 255.0)); }

@@ -10,8 +10,8 @@ namespace eyecatch::render::internal {
 
 struct SrgbTables {
   static constexpr int kBins = 4096;
-  std::uint8_t code[kBins + 1];
-  float threshold[257];  // threshold[c]: least float encoded as c (c = 1..255); threshold[256] = +inf
+  std::int32_t code[kBins + 1];  // 32-bit, so that a vectorised loop can gather them
+  float threshold[257];          // threshold[c]: least float encoded as c (c = 1..255); threshold[256] = +inf
 };
 const SrgbTables& Srgb();
 
@@ -22,6 +22,8 @@ inline std::uint8_t LinearToSrgb8(const SrgbTables& t, float linear) {
   return static_cast<std::uint8_t>(c + (x >= t.threshold[c + 1]));
 }
 inline std::uint8_t LinearToSrgb8(float linear) { return LinearToSrgb8(Srgb(), linear); }
+// n values at once (a vectorised loop).
+void LinearToSrgb8(int n, const float* linear, std::uint8_t* code);
 float Srgb8ToLinear(std::uint8_t code);
 
 }  // namespace eyecatch::render::internal

@@ -15,9 +15,12 @@ constexpr int kGroup = 4;  // sample passes whose rays are made in one batch (am
 constexpr int kBatch = kTilePixels * kGroup;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Pixel of lane i (0..63) of a tile: packet i / 16 is a 4 x 4 block, lanes row by row within it.
-constexpr int LaneX(int i) { return 4 * ((i / kLanes) & 1) + (i % kLanes) % 4; }
-constexpr int LaneY(int i) { return 4 * ((i / kLanes) >> 1) + (i % kLanes) / 4; }
+// Pixel of lane i of a tile: packet i / 16 is a 4 x 4 block (blocks row by row), lanes row by row
+// within it.
+constexpr int kBlocksX = kTile / 4;
+constexpr int LaneX(int i) { return 4 * ((i / kLanes) % kBlocksX) + (i % kLanes) % 4; }
+constexpr int LaneY(int i) { return 4 * ((i / kLanes) / kBlocksX) + (i % kLanes) / 4; }
+constexpr int LaneOf(int x, int y) { return ((y / 4) * kBlocksX + x / 4) * kLanes + (y % 4) * 4 + x % 4; }
 
 // Up to kGroup passes of rays over a tile, structure of arrays, lane order, pass after pass.
 struct alignas(64) TileRays {
@@ -56,19 +59,15 @@ void Record(std::vector<PacketRecord>* record, const float* ox, const float* oy,
   r.shadow = shadow;
 }
 
-void CameraRays(const FrameJob& job, int n, const float* px, const float* py, const float* jx, const float* jy,
+// Rays for `samples` passes over the tile's pixels (centres px, py; jitter jx, jy; times tau).
+void CameraRays(const FrameJob& job, int samples, const float* px, const float* py, const float* jx, const float* jy,
                 const float* tau, TileRays* rays) {
-  alignas(64) float u[kBatch], v[kBatch], cx[kBatch], cy[kBatch], cz[kBatch];
-  for (int i = 0; i < n; ++i) {
-    // Pixel centres are at integers: the pixel spans [x - 0.5, x + 0.5).
-    u[i] = px[i] - 0.5f + jx[i];
-    v[i] = py[i] - 0.5f + jy[i];
-    rays->tau[i] = tau[i];
-  }
-  const auto m = static_cast<std::size_t>(n);
-  job.camera->PixelsToRaysSoA({u, m}, {v, m}, {cx, m}, {cy, m}, {cz, m});
-  job.path->ToWorld(std::span<const float>(rays->tau, m), cx, cy, cz, rays->ox, rays->oy, rays->oz, rays->dx, rays->dy,
-                    rays->dz);
+  alignas(64) float cx[kBatch], cy[kBatch], cz[kBatch];
+  const int n = samples * kTilePixels;
+  std::copy_n(tau, n, rays->tau);
+  job.camera->PixelSamplesToRaysSoA(kTilePixels, samples, px, py, jx, jy, cx, cy, cz);
+  job.path->ToWorld(std::span<const float>(rays->tau, static_cast<std::size_t>(n)), cx, cy, cz, rays->ox, rays->oy,
+                    rays->oz, rays->dx, rays->dy, rays->dz);
 }
 
 // Traces and shades packet p of the batch; adds each lane's radiance to the tile's sums.
@@ -124,20 +123,25 @@ void CameraRays(const FrameJob& job, int n, const float* px, const float* py, co
 EYECATCH_SIMD_CLONES
 void RenderTile(const FrameJob& job, int tile) {
   const int x0 = (tile % job.tiles_x) * kTile, y0 = (tile / job.tiles_x) * kTile;
-  // Lane order, repeated for each pass of a group.
-  alignas(64) float px[kBatch], py[kBatch], jx[kBatch], jy[kBatch], tau[kBatch];
+  // Pixel centres in lane order; jitter and times for each pass of a group.
+  alignas(64) float px[kTilePixels], py[kTilePixels], jx[kBatch], jy[kBatch], tau[kBatch];
   alignas(64) std::uint32_t pixel[kTilePixels], key[kTilePixels];
-  static_assert(LaneX(21) == 5 && LaneY(21) == 1 && LaneX(37) == 1 && LaneY(37) == 5, "lane layout");
+  static_assert(LaneOf(LaneX(21), LaneY(21)) == 21 && LaneOf(LaneX(kTilePixels - 7), LaneY(kTilePixels - 7)) ==
+                    kTilePixels - 7, "lane layout");
   alignas(64) float rotation[kTilePixels];
   bool inside[kTilePixels];
+  const int width = job.width, height = job.height;
   for (int i = 0; i < kTilePixels; ++i) {
     const int x = x0 + LaneX(i), y = y0 + LaneY(i);
-    inside[i] = x < job.width && y < job.height &&
-                (job.all_valid || job.camera->IsValidPixel({static_cast<double>(x), static_cast<double>(y)}));
-    pixel[i] = inside[i] ? static_cast<std::uint32_t>(y * job.width + x) : 0u;
-    for (int g = 0; g < kGroup; ++g) {
-      px[g * kTilePixels + i] = static_cast<float>(x);
-      py[g * kTilePixels + i] = static_cast<float>(y);
+    inside[i] = (x < width) & (y < height);
+    pixel[i] = static_cast<std::uint32_t>(fmath::SelectInt(inside[i], y * width + x, 0));
+    px[i] = static_cast<float>(x);
+    py[i] = static_cast<float>(y);
+  }
+  if (!job.all_valid) {
+    for (int i = 0; i < kTilePixels; ++i) {
+      inside[i] = inside[i] && job.camera->IsValidPixel({px[i], py[i]});
+      if (!inside[i]) pixel[i] = 0;
     }
   }
   alignas(64) int valid[kPackets][kLanes];
@@ -161,7 +165,7 @@ void RenderTile(const FrameJob& job, int tile) {
       const int o = g * kTilePixels;
       sampler.Generate(s0 + g, key, rotation, {jx + o, kTilePixels}, {jy + o, kTilePixels}, {tau + o, kTilePixels});
     }
-    CameraRays(job, group * kTilePixels, px, py, jx, jy, tau, &rays);
+    CameraRays(job, group, px, py, jx, jy, tau, &rays);
     for (int g = 0; g < group; ++g) {
       for (int p = 0; p < kPackets; ++p) {
         if (any[p]) TracePacket(job, g * kPackets + p, rays, valid[p], &sums, record);
@@ -182,23 +186,23 @@ void RenderTile(const FrameJob& job, int tile) {
       mean[0][i] = c[0], mean[1][i] = c[1], mean[2][i] = c[2];
     }
   }
-  const SrgbTables& srgb = Srgb();
-  std::uint8_t code[3][kTilePixels];
-  for (int c = 0; c < 3; ++c) {
-    for (int i = 0; i < kTilePixels; ++i) code[c][i] = inside[i] ? LinearToSrgb8(srgb, mean[c][i]) : 0;
+  alignas(64) std::uint8_t code[3][kTilePixels];
+  LinearToSrgb8(3 * kTilePixels, mean[0], code[0]);
+  for (int i = 0; i < kTilePixels; ++i) {
+    if (!inside[i]) code[0][i] = code[1][i] = code[2][i] = 0;
   }
   Frame& frame = *job.frame;
   for (int ty = 0; ty < kTile && y0 + ty < job.height; ++ty) {
     std::uint8_t* row = &frame.rgb.at(x0, y0 + ty, 0);
     for (int tx = 0; tx < kTile && x0 + tx < job.width; ++tx) {
-      const int i = (ty / 4) * 2 * kLanes + (tx / 4) * kLanes + (ty % 4) * 4 + tx % 4;  // the lane of (tx, ty)
+      const int i = LaneOf(tx, ty);
       row[3 * tx + 0] = code[0][i], row[3 * tx + 1] = code[1][i], row[3 * tx + 2] = code[2][i];
     }
   }
   if (!job.aovs) return;
   // AOVs: one ray through each pixel centre at shutter close.
   for (int i = 0; i < kTilePixels; ++i) jx[i] = jy[i] = 0.5f, tau[i] = 1.0f;
-  CameraRays(job, kTilePixels, px, py, jx, jy, tau, &rays);
+  CameraRays(job, 1, px, py, jx, jy, tau, &rays);
   for (int p = 0; p < kPackets; ++p) {
     if (!any[p]) continue;
     alignas(64) RTCRayHit16 rh;

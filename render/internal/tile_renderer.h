@@ -1,6 +1,6 @@
 #pragma once
-// The renderer's inner loop: one 8 x 8 pixel tile, traced as four 16-wide packets (4 x 4 pixels each)
-// per sample pass. Tiles, not threads, decide which rays share a packet, so the same rays meet in the
+// The renderer's inner loop: one 16 x 16 pixel tile, traced as sixteen 16-wide packets (4 x 4 pixels
+// each) per sample pass. Tiles, not threads, decide which rays share a packet, so the same rays meet in the
 // same packets with any thread count. Per pass: the sampler's jitter and times, the camera model's
 // rays (a batch of up to four passes), the camera path to the world, rtcIntersect16, shading
 // (render/internal/shading.h), rtcOccluded16 towards the sun, and the sums per pixel; then the mean,
@@ -22,7 +22,7 @@
 
 namespace eyecatch::render::internal {
 
-inline constexpr int kTile = 8;
+inline constexpr int kTile = 16;
 inline constexpr int kLanes = kPacketLanes;
 
 // The per-lane fields of 16 rays: what the renderer computes for each packet and the bench replays.

@@ -117,6 +117,33 @@ void ExpectBatchMatches(const CameraModel& camera, double max_px) {
     worst = std::max(worst, AngleBetween(camera.PixelToRay(uv), d) / camera.PixelAngularSize(uv));
   }
   EXPECT_LT(worst, max_px);
+  // The renderer's form: jittered samples around pixel centres, several per pixel.
+  std::vector<float> cu, cv;
+  for (int y = 0; y < camera.height(); y += 3) {
+    for (int x = 0; x < camera.width(); x += 2) {
+      if (camera.IsValidPixel({x - 0.5, y - 0.5}) && camera.IsValidPixel({x + 0.5, y + 0.5})) {
+        cu.push_back(static_cast<float>(x)), cv.push_back(static_cast<float>(y));
+      }
+    }
+  }
+  const int n = static_cast<int>(cu.size()), samples = 3;
+  std::vector<float> ju(n * samples), jv(n * samples);
+  for (int k = 0; k < n * samples; ++k) {
+    ju[k] = static_cast<float>(0.5 + 0.4999 * std::sin(1.7 * k));
+    jv[k] = static_cast<float>(0.5 + 0.4999 * std::cos(2.3 * k));
+  }
+  std::vector<float> sx(n * samples), sy(n * samples), sz(n * samples);
+  camera.PixelSamplesToRaysSoA(n, samples, cu.data(), cv.data(), ju.data(), jv.data(), sx.data(), sy.data(), sz.data());
+  worst = 0.0;
+  for (int j = 0; j < samples; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int k = j * n + i;
+      const Eigen::Vector2d uv(cu[i] - 0.5f + ju[k], cv[i] - 0.5f + jv[k]);
+      worst = std::max(worst, AngleBetween(camera.PixelToRay(uv), Eigen::Vector3d(sx[k], sy[k], sz[k])) /
+                                  camera.PixelAngularSize(uv));
+    }
+  }
+  EXPECT_LT(worst, max_px);
 }
 
 TEST(FoveatedCamera, FloatBatchMatchesTheModel) {

@@ -1,6 +1,7 @@
 #include "render/internal/srgb.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,19 @@ TEST(Srgb, EncodesEveryFloatAsRoundedSrgb) {
   EXPECT_EQ(LinearToSrgb8(-1.0f), 0);
   EXPECT_EQ(LinearToSrgb8(std::nanf("")), 0);
   EXPECT_EQ(LinearToSrgb8(7.0f), 255);
+}
+
+TEST(Srgb, TheBatchFormAgrees) {
+  std::vector<float> x;
+  for (int i = 0; i <= 300000; ++i) x.push_back(static_cast<float>(i) / 300000.0f);
+  for (int c = 1; c <= 255; ++c) {
+    const float t = Srgb().threshold[c];
+    x.insert(x.end(), {t, std::nextafter(t, 0.0f), std::nextafter(t, 1.0f)});
+  }
+  x.insert(x.end(), {-1.0f, 0.0f, 1.0f, 2.0f, std::nanf(""), 1e-30f, 0.0031308f});
+  std::vector<std::uint8_t> codes(x.size());
+  LinearToSrgb8(static_cast<int>(x.size()), x.data(), codes.data());
+  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(codes[i], LinearToSrgb8(x[i])) << x[i];
 }
 
 TEST(Srgb, DecodesBack) {
