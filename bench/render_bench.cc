@@ -12,7 +12,9 @@
 //                   same field of view, at the same spp; uniform_ratio = uniform_rays / rays
 //   pinhole_rays    the same for a pinhole whose centre pixel is MAR0 (its pixels shrink off-axis)
 // Arguments: 0 = the pinned default ISA (avx512), 1 = avx2, for the ISA policy's comparison.
-// BM_UniformEquivalent renders that uniform image, for the time it would cost.
+// BM_IsaPaired renders the frame with an avx512 and an avx2 renderer alternately: avx2_over_avx512 is
+// the median ratio of their frame times. BM_UniformEquivalent renders the uniform image above, for the
+// time it would cost.
 
 #include <benchmark/benchmark.h>
 
@@ -151,6 +153,27 @@ void BM_EyeFrameSaccadeBlur(benchmark::State& state) {
   RunVsBare(state, setup);
 }
 BENCHMARK(BM_EyeFrameSaccadeBlur)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_IsaPaired(benchmark::State& state) {
+  Setup setup;
+  SetIsa(0);
+  render::Renderer avx512(setup.scene, setup.body);
+  SetIsa(1);
+  render::Renderer avx2(setup.scene, setup.body);
+  SetIsa(0);
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(avx512.Render(*setup.camera, setup.exposure, setup.request).rgb.data());
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(avx2.Render(*setup.camera, setup.exposure, setup.request).rgb.data());
+    const auto t2 = Clock::now();
+    ratios.push_back(std::chrono::duration<double>(t2 - t1).count() / std::chrono::duration<double>(t1 - t0).count());
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["avx2_over_avx512"] = ratios[ratios.size() / 2];
+}
+BENCHMARK(BM_IsaPaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The uniform-acuity image with the foveal resolution over the same field of view.
 void BM_UniformEquivalent(benchmark::State& state) {

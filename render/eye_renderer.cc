@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <limits>
 
 #include "core/check.h"
 #include "render/internal/camera_path.h"
@@ -29,20 +30,20 @@ struct RecordedRays::Data {
   unsigned mask = 0;
   std::vector<std::vector<PacketRecord>> tiles;  // by tile index, in the order traced
 };
-RecordedRays::RecordedRays() : data(std::make_unique<Data>()) {}
+RecordedRays::RecordedRays() : data_(std::make_unique<Data>()) {}
 RecordedRays::~RecordedRays() = default;
 RecordedRays::RecordedRays(RecordedRays&&) noexcept = default;
 RecordedRays& RecordedRays::operator=(RecordedRays&&) noexcept = default;
 std::int64_t RecordedRays::primary_rays() const {
   std::int64_t n = 0;
-  for (const auto& t : data->tiles) {
+  for (const auto& t : data_->tiles) {
     for (const auto& p : t) n += p.shadow ? 0 : std::popcount(p.valid);
   }
   return n;
 }
 std::int64_t RecordedRays::shadow_rays() const {
   std::int64_t n = 0;
-  for (const auto& t : data->tiles) {
+  for (const auto& t : data_->tiles) {
     for (const auto& p : t) n += p.shadow ? std::popcount(p.valid) : 0;
   }
   return n;
@@ -99,7 +100,7 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   Frame frame;
   frame.rgb = ImageRgb8(W, H, 3);
   if (request.aovs) {
-    frame.depth = ImageF(W, H, 1, 0.0f);
+    frame.depth = ImageF(W, H, 1, std::numeric_limits<float>::infinity());  // invalid pixels see nothing
     frame.ids = Image<std::uint32_t>(W, H, 1, 0u);
   }
   internal::FrameJob job;
@@ -154,9 +155,9 @@ Frame Renderer::Render(const CameraModel& camera, const Exposure& exposure, cons
 Frame Renderer::RecordRays(const CameraModel& camera, const Exposure& exposure, const FrameRequest& request,
                            RecordedRays* rays) {
   EYECATCH_CHECK(rays != nullptr, "RecordRays needs somewhere to record");
-  return impl_->Render(camera, exposure, request, rays->data.get());
+  return impl_->Render(camera, exposure, request, rays->data_.get());
 }
-std::uint64_t Renderer::TraceBare(const RecordedRays& rays) const { return impl_->TraceBare(*rays.data); }
+std::uint64_t Renderer::TraceBare(const RecordedRays& rays) const { return impl_->TraceBare(*rays.data_); }
 const std::string& Renderer::isa() const { return impl_->isa(); }
 int Renderer::num_triangles() const { return impl_->num_triangles(); }
 

@@ -90,8 +90,10 @@ class RecordedRays {
   std::int64_t primary_rays() const;
   std::int64_t shadow_rays() const;
 
+ private:
+  friend class Renderer;
   struct Data;
-  std::unique_ptr<Data> data;
+  std::unique_ptr<Data> data_;
 };
 
 class Renderer {

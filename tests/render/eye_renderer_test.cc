@@ -156,7 +156,9 @@ TEST(Renderer, SameBytesWithOneOrTwoThreads) {
   const auto foveated = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
   const auto pinhole = PinholeCamera::FromFieldOfView(100, 60, DegToRad(50));
   const auto fisheye = FisheyeCamera::FromFieldOfView(90, 90, DegToRad(200));
-  for (const CameraModel* camera : std::initializer_list<const CameraModel*>{&foveated, &pinhole, &fisheye}) {
+  const auto wide = FoveatedCamera::FromFieldOfView(72, 72, DegToRad(170), DegToRad(2.5));  // corners invalid
+  ASSERT_FALSE(wide.AllPixelsValid());
+  for (const CameraModel* camera : std::initializer_list<const CameraModel*>{&foveated, &pinhole, &fisheye, &wide}) {
     Frame one, two;
     {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
@@ -170,6 +172,12 @@ TEST(Renderer, SameBytesWithOneOrTwoThreads) {
     EXPECT_TRUE(one.depth == two.depth);
     EXPECT_TRUE(one.ids == two.ids);
   }
+  // Pixels that see no valid direction are black, with no depth and no object.
+  const Frame f = renderer.Render(wide, e, r);
+  EXPECT_EQ(f.rgb.at(0, 0, 0) + f.rgb.at(0, 0, 1) + f.rgb.at(0, 0, 2), 0);
+  EXPECT_EQ(f.ids.at(71, 71), static_cast<std::uint32_t>(ObjectId::kBackground));
+  EXPECT_TRUE(std::isinf(f.depth.at(0, 71)));
+  EXPECT_GT(f.rgb.at(36, 36, 0) + f.rgb.at(36, 36, 1), 0);
 }
 
 TEST(Renderer, TheEyeDoesNotSeeInsideItsHead) {

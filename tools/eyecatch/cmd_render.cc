@@ -149,7 +149,12 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
     const double t = args->time_s, exposure_s = scene.eye.exposure_s;
     const Eigen::Vector3d ball_W = flight.PositionAt(t);
     const Eigen::Vector3d dir_W = GazeDirection(gaze, scene, humanoid, ball_W);
-    const Body body = PoseLookingAlong(scene, humanoid, dir_W);
+    Body body = PoseLookingAlong(scene, humanoid, dir_W);
+    if (!gaze.az_el) {
+      // Aim from where the eye ended up (its centre of rotation does not move with the eye).
+      const Eigen::Vector2d d = AzElFromDirection(gaze.point.value_or(ball_W) - body.X_WE.translation());
+      body.X_WE.linear() = RotationFromAzEl(d.x(), d.y());
+    }
     bool visible = true;
     for (const auto& iv : scene.perception.occlusions) visible = visible && !iv.Contains(t);
 
