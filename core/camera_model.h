@@ -56,9 +56,10 @@ class CameraModel {
   virtual void PixelsToRays(std::span<const Eigen::Vector2d> uv, std::span<Eigen::Vector3d> dir_E) const;
 
   // The renderer's entry point: the same map in single precision, structure of arrays (what a ray
-  // packet holds), for n = u.size() pixel coordinates. Models evaluate it with core/float_math.h, so
-  // it vectorises and gives the same bits on every machine; the rays agree with PixelToRay to float
-  // precision (tests/core/camera_test.cc bounds the angle). The default calls PixelToRay.
+  // packet holds), for n = u.size() pixel coordinates. The models here evaluate it with
+  // core/float_math.h, so it vectorises and gives the same bits on every machine; the rays agree with
+  // PixelToRay to float precision (tests/core/camera_test.cc bounds the angle). The default calls
+  // PixelToRay.
   virtual void PixelsToRaysSoA(std::span<const float> u, std::span<const float> v, std::span<float> x_E,
                                std::span<float> y_E, std::span<float> z_E) const;
   // The renderer's samples: `samples` jittered points in each of `n` pixels. Sample j of pixel i is at

@@ -30,6 +30,7 @@ eyecatch_test(scenes_test SOURCES
   DEPS eyecatch::scenes)
 eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
+  render/eye_camera_test.cc
   DEPS eyecatch::render TBB::tbb)
 eyecatch_test(perception_test SOURCES perception/ball_detector_test.cc
   DEPS eyecatch::perception eyecatch::render)

@@ -148,8 +148,7 @@ void SceneGeometry::AddInstance(std::vector<Shape> shapes, std::vector<std::vect
   inst.transforms = {I};
   inst.first_shape = static_cast<int>(shapes_.size());
   inst.num_shapes = static_cast<int>(shapes.size());
-  for (Shape& s : shapes) {
-    s.instance = static_cast<int>(instances_.size());
+  for (const Shape& s : shapes) {
     shapes_.push_back(s);
     kind_.push_back(s.kind == ShapeKind::kPlane ? 0 : 1);
     moving_.push_back(0);

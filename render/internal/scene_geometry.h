@@ -44,7 +44,6 @@ struct Shape {
   Eigen::Vector3f albedo{0.5f, 0.5f, 0.5f};
   Eigen::Vector3f a{0, 0, 1}, b{0, 0, 0};
   float radius = 0.0f;
-  int instance = 0;
 };
 
 class SceneGeometry {

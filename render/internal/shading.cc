@@ -177,12 +177,7 @@ EYECATCH_SIMD_CLONES
 void ShadePacket(const ShadeTables& tables, const ShadeIn& in, ShadeOut* out) {
   // One shape and one keyframe segment for every lane that hit something? (Lanes that hit nothing
   // have shape -1.)
-  std::int32_t lo = 0x7fffffff, hi = -1;
-  for (int l = 0; l < kPacketLanes; ++l) {
-    const std::int32_t sl = in.shape[l];
-    lo = std::min(lo, fmath::SelectInt(sl < 0, 0x7fffffff, sl));
-    hi = std::max(hi, sl);
-  }
+  const std::int32_t lo = in.lo, hi = in.hi;
   const std::int32_t s = hi;
   bool uniform = hi < 0 || lo == hi;
   // A moving shape is uniform only if its lanes share a keyframe segment too; a still one repeats its

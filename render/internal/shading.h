@@ -27,10 +27,12 @@ struct ShadeTables {
   float sun_x, sun_y, sun_z, sun, ambient;
 };
 
-// One packet: rays (origin, direction, time), hit distance and shape index (-1: no hit or inactive).
+// One packet: rays (origin, direction, time), hit distance and shape index (-1: no hit or inactive),
+// with the least shape index over the lanes that hit (INT32_MAX if none) and the greatest over all.
 struct ShadeIn {
   const float *ox, *oy, *oz, *dx, *dy, *dz, *tau, *t;
   const std::int32_t* shape;
+  std::int32_t lo, hi;
 };
 
 // lit: what the lane gets whatever the shadow ray finds (ambient, or the sky); direct: what the sun adds

@@ -86,12 +86,16 @@ void CameraRays(const FrameJob& job, int samples, const float* px, const float* 
   rtcIntersect16(valid, job.geometry->scene(), &ctx, &rh);
 
   alignas(64) std::int32_t shape[kLanes];
+  std::int32_t lo = std::numeric_limits<std::int32_t>::max(), hi = -1;
   for (int l = 0; l < kLanes; ++l) {
     const bool hit = valid[l] != 0 && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
-    shape[l] = hit ? job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l]) : -1;
+    const std::int32_t s = hit ? job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l]) : -1;
+    shape[l] = s;
+    lo = hit ? std::min(lo, s) : lo;
+    hi = std::max(hi, s);
   }
   ShadeOut out;
-  ShadePacket(job.tables, {ox, oy, oz, dx, dy, dz, tau, rh.ray.tfar, shape}, &out);
+  ShadePacket(job.tables, {ox, oy, oz, dx, dy, dz, tau, rh.ray.tfar, shape, lo, hi}, &out);
   int any_shadow = 0;
   for (int l = 0; l < kLanes; ++l) any_shadow |= out.shadow[l];
   alignas(64) RTCRay16 shadow;
