@@ -28,6 +28,8 @@ const SrgbTables& Srgb() {
       const float x = static_cast<float>(i) / SrgbTables::kBins;
       while (c < 255 && x >= t.threshold[c + 1]) ++c;
       t.code[i] = c;
+      // The next threshold lies in this bin or beyond it (at most one per bin).
+      t.bin_threshold[i] = t.threshold[c + 1];
     }
     return t;
   }();
@@ -38,11 +40,11 @@ EYECATCH_SIMD_CLONES
 void LinearToSrgb8(int n, const float* __restrict linear, std::uint8_t* __restrict code) {
   const SrgbTables& t = Srgb();
   const std::int32_t* __restrict bins = t.code;
-  const float* __restrict threshold = t.threshold;
+  const float* __restrict threshold = t.bin_threshold;
   for (int i = 0; i < n; ++i) {
     const float x = fmath::Clamp(linear[i], 0.0f, 1.0f);  // NaN -> 0 (Clamp's selects fail towards lo)
-    const std::int32_t c = bins[static_cast<std::int32_t>(x * SrgbTables::kBins)];
-    code[i] = static_cast<std::uint8_t>(c + static_cast<std::int32_t>(x >= threshold[c + 1]));
+    const auto b = static_cast<std::int32_t>(x * SrgbTables::kBins);
+    code[i] = static_cast<std::uint8_t>(bins[b] + static_cast<std::int32_t>(x >= threshold[b]));
   }
 }
 

@@ -10,7 +10,8 @@ namespace eyecatch::render::internal {
 
 struct SrgbTables {
   static constexpr int kBins = 4096;
-  std::int32_t code[kBins + 1];  // 32-bit, so that a vectorised loop can gather them
+  std::int32_t code[kBins + 1];  // the code at the bin's start (32-bit, so that a vectorised loop gathers it)
+  float bin_threshold[kBins + 1];  // the one threshold inside the bin, or +inf
   float threshold[257];          // threshold[c]: least float encoded as c (c = 1..255); threshold[256] = +inf
 };
 const SrgbTables& Srgb();
@@ -18,8 +19,8 @@ const SrgbTables& Srgb();
 inline std::uint8_t LinearToSrgb8(const SrgbTables& t, float linear) {
   // Branch-free: NaN and values <= 0 give 0, values >= 1 give 255 (threshold[256] is +inf).
   const float x = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f;
-  const int c = t.code[static_cast<int>(x * SrgbTables::kBins)];
-  return static_cast<std::uint8_t>(c + (x >= t.threshold[c + 1]));
+  const int i = static_cast<int>(x * SrgbTables::kBins);
+  return static_cast<std::uint8_t>(t.code[i] + (x >= t.bin_threshold[i]));
 }
 inline std::uint8_t LinearToSrgb8(float linear) { return LinearToSrgb8(Srgb(), linear); }
 // n values at once (a vectorised loop).

@@ -1,11 +1,11 @@
 #pragma once
 // The renderer's inner loop: one 16 x 16 pixel tile, traced as sixteen 16-wide packets (4 x 4 pixels
-// each) per sample pass. Tiles, not threads, decide which rays share a packet, so the same rays meet in the
-// same packets with any thread count. Per pass: the sampler's jitter and times, the camera model's
-// rays (a batch of up to four passes), the camera path to the world, rtcIntersect16, shading
+// each) per sample pass. Tiles, not threads, decide which rays share a packet, so the same rays meet
+// in the same packets with any thread count. Per pass: the sampler's jitter and times, the camera
+// model's rays (a batch of up to four passes), the camera path to the world, rtcIntersect16, shading
 // (render/internal/shading.h), rtcOccluded16 towards the sun, and the sums per pixel; then the mean,
-// the sensor noise and sRGB. With a record, every traced packet is kept (RecordedRays, for the bench's
-// bare-Embree baseline, TraceRecorded).
+// the sensor noise and sRGB. With a record, every traced packet is kept (RecordedRays, for the
+// bench's bare-Embree baseline, TraceRecorded).
 
 #include <embree3/rtcore.h>
 
