@@ -7,13 +7,6 @@
 
 namespace eyecatch::sim {
 
-std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
-  if (eye.camera == "pinhole") {
-    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
-  }
-  return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
-}
-
 perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   perception::DetectorOptions o;
   o.ball_color = s.ball.color;

@@ -1,6 +1,6 @@
 #pragma once
-// How a scene configures each stage: the eye camera model, the detector's and the tracker's options.
-// One place, used by the closed loop and by everything that runs a stage on its own (regress, detect).
+// How a scene configures the detector and the tracker (the eye camera is render::MakeEyeCamera). One
+// place, used by the closed loop and by everything that runs a stage on its own (regress, detect).
 
 #include <memory>
 
@@ -11,7 +11,6 @@
 
 namespace eyecatch::sim {
 
-std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye);
 perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& scene);
 estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& scene);
 

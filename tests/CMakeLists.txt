@@ -20,13 +20,17 @@ function(eyecatch_test name)
   endif()
 endfunction()
 
+# The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye).
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 eyecatch_test(core_test SOURCES
   core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
-  DEPS eyecatch::core)
+  DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
   DEPS eyecatch::scenes)
-eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc
+eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
+  render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
+  render/eye_camera_test.cc
   DEPS eyecatch::render TBB::tbb)
 eyecatch_test(perception_test SOURCES perception/ball_detector_test.cc
   DEPS eyecatch::perception eyecatch::render)
@@ -40,7 +44,7 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core)
+eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core eyecatch::render)
 eyecatch_test(batch_cli_test WHOLE SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)

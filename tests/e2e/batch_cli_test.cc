@@ -181,7 +181,8 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
     const auto& b = j["ball"];
     if (b["visible_fraction"].get<double>() > 0.99 && b["radius_px"].get<double>() > 3) {
       // A fully visible ball: its visible box (rendered pixels) holds the projected centre and matches
-      // the amodal box (the limb projected through the camera model) to a pixel on every side.
+      // the amodal box (the limb projected through the camera model) to a pixel on every side; a pixel
+      // whose centre grazes the limb may go either way under the renderer's float rays, hence the slack.
       ++visible;
       const auto& box = b["bbox_visible"];
       const auto& amodal = b["bbox_amodal"];
@@ -190,7 +191,7 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
       EXPECT_LT(u, box[2].get<double>());
       EXPECT_GT(v, box[1].get<double>());
       EXPECT_LT(v, box[3].get<double>());
-      for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k].get<double>(), amodal[k].get<double>(), 1.0) << k;
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k].get<double>(), amodal[k].get<double>(), 1.05) << k;
     }
   }
   EXPECT_GT(frames, 5);

@@ -18,5 +18,6 @@ void AddSweepCommand(CLI::App& app, ExitCode& exit_code);
 void AddDatasetCommand(CLI::App& app, ExitCode& exit_code);
 void AddRegressCommand(CLI::App& app, ExitCode& exit_code);
 void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code);
+void AddRenderCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools
