@@ -7,3 +7,4 @@ function(eyecatch_bench name)
 endfunction()
 
 eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)
+eyecatch_bench(perception_bench SOURCES perception_bench.cc DEPS eyecatch::perception eyecatch::render ${OpenCV_LIBS})

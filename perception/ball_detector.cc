@@ -5,10 +5,52 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
 #include "core/check.h"
 #include "core/eye_coordinates.h"
+#include "core/units.h"
+#include "perception/internal/arc_search.h"
+#include "perception/internal/chroma_classifier.h"
+#include "perception/internal/edge_coverage.h"
 
 namespace eyecatch::perception {
+
+using internal::Window;
+
+namespace {
+
+// What the detector knows of each pixel from the camera model alone.
+struct PixelGeometry {
+  Eigen::Vector3f ray = Eigen::Vector3f::UnitX();  // unit centre ray
+  Eigen::Vector3f d_du = Eigen::Vector3f::Zero();  // d ray / d u (rad per pixel)
+  Eigen::Vector3f d_dv = Eigen::Vector3f::Zero();
+  float solid_angle = 0.0f;                        // 0: the pixel sees nothing valid
+  float size = 0.0f;                               // largest angular step (rad)
+  float reach = 0.0f;                              // |d_du| + |d_dv|
+};
+
+struct Blob {
+  int label = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // image coordinates, [x0, x1) x [y0, y1)
+  int pixels = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+
+struct Components {
+  Window window;
+  cv::Mat labels;  // window-sized, CV_32S
+  std::vector<Blob> blobs;
+};
+
+bool SameWindow(const Window& a, const Window& b) {
+  return a.x == b.x && a.y == b.y && a.width == b.width && a.height == b.height;
+}
+
+}  // namespace
+
+const char* NoiseModelName(NoiseModel model) { return model == NoiseModel::kNeural ? "neural" : "image"; }
 
 bool DetectorOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {
@@ -16,232 +58,489 @@ bool DetectorOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!(ball_radius_m > 0)) return fail("ball_radius_m must be > 0");
+  if (!(ball_color.minCoeff() >= 0 && ball_color.sum() > 0)) return fail("ball_color must be non-negative, not black");
   if (min_blob_px < 1) return fail("min_blob_px must be >= 1");
-  if (!(angular_noise_px > 0)) return fail("angular_noise_px must be > 0");
   if (!(chroma_tolerance > 0 && chroma_tolerance < 1)) return fail("chroma_tolerance must be in (0, 1)");
-  if (!(ball_color.sum() > 0)) return fail("ball_color must not be black");
+  if (!(min_brightness >= 0)) return fail("min_brightness must be >= 0");
+  if (!(gate_sigmas > 0)) return fail("gate_sigmas must be > 0");
+  if (!fit.IsValid(why)) return false;
+  if (!(covariance_scale > 0)) return fail("covariance_scale must be > 0");
+  if (!(depth_weber >= 0)) return fail("depth_weber must be >= 0");
+  if (!(min_inside_fraction > 0 && min_inside_fraction <= 1)) return fail("min_inside_fraction must be in (0, 1]");
+  if (!(min_visible_fraction > 0 && min_visible_fraction <= occluded_below && occluded_below <= 1)) {
+    return fail("need 0 < min_visible_fraction <= occluded_below <= 1");
+  }
+  if (!(smear_above >= 0 && smear_above <= max_smear)) return fail("need 0 <= smear_above <= max_smear");
+  if (noise_model == NoiseModel::kNeural && !neural.IsValid(why)) return false;
   return true;
 }
 
-const char* ReasonName(NoMeasurement reason) {
+const char* ReasonName(Reason reason) {
   switch (reason) {
-    case NoMeasurement::kNone: return "";
-    case NoMeasurement::kNoBlob: return "no_blob";
-    case NoMeasurement::kTooSmall: return "too_small";
-    case NoMeasurement::kAtBorder: return "at_border";
-    case NoMeasurement::kOutsideGate: return "outside_gate";
+    case Reason::kNone: return "";
+    case Reason::kNoBlob: return "no_blob";
+    case Reason::kTooSmall: return "too_small";
+    case Reason::kAtBorder: return "at_border";
+    case Reason::kOutsideGate: return "outside_gate";
+    case Reason::kOccluded: return "occluded";
+    case Reason::kSmeared: return "smeared";
   }
   return "?";
 }
 
-BallDetector::BallDetector(const CameraModel& camera, const DetectorOptions& options)
-    : camera_(camera), options_(options), ball_chroma_(options.ball_color / options.ball_color.sum()) {
+class BallDetector::Impl {
+ public:
+  Impl(const CameraModel& camera, const DetectorOptions& options);
+  Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate) const;
+
+  const CameraModel& camera_;
+  const DetectorOptions o_;
+
+ private:
+  Window GateWindow(const Gate& gate) const;
+  Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window) const;
+  void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
+               const FrameInfo& frame, Detection* det) const;
+  // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
+  bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
+  // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.
+  double PredictedInImage(const Eigen::Vector3d& axis, double rho) const;
+  const PixelGeometry& At(int x, int y) const { return px_[static_cast<std::size_t>(y) * W_ + x]; }
+
+  const internal::ChromaClassifier chroma_;
+  const int W_, H_;
+  std::vector<PixelGeometry> px_;
+  const Eigen::Vector3f c_ball_;
+  std::optional<NeuralNoise> neural_;
+};
+
+BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& options)
+    : camera_(camera), o_(options),
+      chroma_(options.ball_color, options.chroma_tolerance, options.min_brightness),
+      W_(camera.width()), H_(camera.height()), c_ball_(options.ball_color.normalized().cast<float>()) {
   std::string why;
   EYECATCH_CHECK(options.IsValid(&why), why);
-  const int W = camera.width(), H = camera.height();
-  rays_.resize(static_cast<std::size_t>(W) * H);
-  solid_angle_.resize(rays_.size());
-  pixel_size_.resize(rays_.size());
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * W + x;
+  px_.resize(static_cast<std::size_t>(W_) * H_);
+  for (int y = 0; y < H_; ++y) {
+    for (int x = 0; x < W_; ++x) {
       const Eigen::Vector2d uv(x, y);
-      if (!camera.IsValidPixel(uv)) continue;  // solid angle 0: never counted
-      rays_[i] = camera.PixelToRay(uv).cast<float>();
-      // Solid angle of the pixel: the parallelogram spanned by the rays through its edge midpoints.
+      if (!camera.IsValidPixel(uv)) continue;
+      PixelGeometry& p = px_[static_cast<std::size_t>(y) * W_ + x];
       const Eigen::Vector3d du = camera.PixelToRay(uv + Eigen::Vector2d(0.5, 0)) - camera.PixelToRay(uv - Eigen::Vector2d(0.5, 0));
       const Eigen::Vector3d dv = camera.PixelToRay(uv + Eigen::Vector2d(0, 0.5)) - camera.PixelToRay(uv - Eigen::Vector2d(0, 0.5));
-      solid_angle_[i] = static_cast<float>(du.cross(dv).norm());
-      pixel_size_[i] = static_cast<float>(camera.PixelAngularSize(uv));
+      p.ray = camera.PixelToRay(uv).cast<float>();
+      p.d_du = du.cast<float>();
+      p.d_dv = dv.cast<float>();
+      p.solid_angle = static_cast<float>(du.cross(dv).norm());
+      p.size = static_cast<float>(std::max(du.norm(), dv.norm()));
+      p.reach = static_cast<float>(du.norm() + dv.norm());
     }
   }
-  for (int c = 0; c < 256; ++c) {
-    const double s = c / 255.0;
-    linear_[c] = static_cast<float>(s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4));
-  }
+  if (options.noise_model == NoiseModel::kNeural) neural_.emplace(options.neural);
 }
 
-Detection BallDetector::Detect(const ImageView<const std::uint8_t>& rgb, const Eigen::Isometry3d& X_WE, double t_s,
-                               const std::optional<Gate>& gate) const {
-  const int W = camera_.width(), H = camera_.height();
-  EYECATCH_CHECK(rgb.width() == W && rgb.height() == H && rgb.channels() == 3, "image does not match the camera");
+Window BallDetector::Impl::GateWindow(const Gate& gate) const {
+  // The gate's ellipse at gate_sigmas, plus the ball's radius and a margin for the edge band.
+  const double k = o_.gate_sigmas;
+  const double hx = k * std::sqrt(gate.cov_px(0, 0)) + gate.radius_px + 6.0;
+  const double hy = k * std::sqrt(gate.cov_px(1, 1)) + gate.radius_px + 6.0;
+  const int x0 = std::max(0, static_cast<int>(std::floor(gate.uv.x() - hx)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(gate.uv.y() - hy)));
+  const int x1 = std::min(W_, static_cast<int>(std::ceil(gate.uv.x() + hx)) + 1);
+  const int y1 = std::min(H_, static_cast<int>(std::ceil(gate.uv.y() + hy)) + 1);
+  if (x1 <= x0 || y1 <= y0) return {0, 0, 0, 0};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, const Window& w) const {
+  Components c;
+  c.window = w;
+  if (w.area() == 0) return c;
+  cv::Mat mask(w.height, w.width, CV_8U);
+  const Window set = chroma_.Classify(rgb, w, mask.ptr<std::uint8_t>(0));
+  c.labels = cv::Mat::zeros(w.height, w.width, CV_32S);
+  if (set.area() == 0) return c;
+  // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
+  const cv::Rect box(set.x, set.y, set.width, set.height);
+  cv::Mat labels = c.labels(box), stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask(box), labels, stats, centroids, 8, CV_32S);
+  const int ox = w.x + set.x, oy = w.y + set.y;
+  for (int i = 1; i < n; ++i) {
+    Blob b;
+    b.label = i;
+    b.x0 = ox + stats.at<int>(i, cv::CC_STAT_LEFT);
+    b.y0 = oy + stats.at<int>(i, cv::CC_STAT_TOP);
+    b.x1 = b.x0 + stats.at<int>(i, cv::CC_STAT_WIDTH);
+    b.y1 = b.y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    b.pixels = stats.at<int>(i, cv::CC_STAT_AREA);
+    b.centroid = Eigen::Vector2d(ox + centroids.at<double>(i, 0), oy + centroids.at<double>(i, 1));
+    c.blobs.push_back(b);
+  }
+  return c;
+}
+
+Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                                     const std::optional<Gate>& gate) const {
+  EYECATCH_CHECK(rgb.width() == W_ && rgb.height() == H_ && rgb.channels() == 3, "image does not match the camera");
+  const Window full{0, 0, W_, H_};
   Detection det;
+  Components comps = Label(rgb, gate ? GateWindow(*gate) : full);
+  // Nothing ball-coloured where the gate looks: search the whole image, so that the reason says
+  // whether there is no ball at all or one where it was not expected.
+  if (comps.blobs.empty() && !SameWindow(comps.window, full)) comps = Label(rgb, full);
 
-  // (1) Soft ball-likeness per pixel from linear chromaticity.
-  cv::Mat weight(H, W, CV_32F), mask(H, W, CV_8U);
-  const float tol = static_cast<float>(options_.chroma_tolerance);
-  const float br = static_cast<float>(ball_chroma_.x()), bg = static_cast<float>(ball_chroma_.y());
-  const float min_sum = static_cast<float>(options_.min_brightness);
-  for (int y = 0; y < H; ++y) {
-    const std::uint8_t* row = rgb.row(y);
-    float* w = weight.ptr<float>(y);
-    std::uint8_t* m = mask.ptr<std::uint8_t>(y);
-    for (int x = 0; x < W; ++x) {
-      const float r = linear_[row[3 * x]], g = linear_[row[3 * x + 1]], b = linear_[row[3 * x + 2]];
-      const float sum = r + g + b;
-      float wt = 0.0f;
-      if (sum > min_sum) {
-        const float cr = r / sum - br, cg = g / sum - bg;
-        const float cb = -(cr + cg);  // chromaticities sum to one
-        const float d = std::sqrt(cr * cr + cg * cg + cb * cb);
-        wt = std::clamp(2.0f * (1.0f - d / tol), 0.0f, 1.0f);  // 1 within tol/2, 0 beyond tol
+  auto choose = [&](const Components& c) -> const Blob* {
+    const Blob* best = nullptr;
+    double best_d2 = INFINITY;
+    // Without a prediction: the blob nearest the visual axis, where the eye fixates (among those of
+    // min_blob_px pixels or more, else the largest).
+    double best_ecc = INFINITY;
+    for (const Blob& b : c.blobs) {
+      if (gate) {
+        const double d2 = gate->Distance2(b.centroid);
+        if (d2 < best_d2) best_d2 = d2, best = &b;
+        continue;
       }
-      w[x] = wt;
-      m[x] = wt > 0.0f ? 255 : 0;
+      const Eigen::Vector2d uv = b.centroid.array().round().matrix();
+      const double ecc = b.pixels >= o_.min_blob_px
+                             ? std::acos(std::clamp(static_cast<double>(At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x()), -1.0, 1.0))
+                             : INFINITY;
+      if (!best || ecc < best_ecc || (ecc == best_ecc && b.pixels > best->pixels)) best = &b, best_ecc = ecc;
+    }
+    det.gate_distance = gate ? std::sqrt(best_d2) : 0.0;
+    return best;
+  };
+  const Blob* best = choose(comps);
+  // The window cuts the chosen blob: look again at the whole image.
+  if (best && !SameWindow(comps.window, full)) {
+    const Window& w = comps.window;
+    const int m = 4;
+    const bool cut = (best->x0 - m < w.x && w.x > 0) || (best->y0 - m < w.y && w.y > 0) ||
+                     (best->x1 + m > w.x + w.width && w.x + w.width < W_) ||
+                     (best->y1 + m > w.y + w.height && w.y + w.height < H_);
+    if (cut) {
+      comps = Label(rgb, full);
+      best = choose(comps);
     }
   }
-
-  // (2) Components.
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  det.blobs = n - 1;
-  if (n <= 1) {
-    det.reason = NoMeasurement::kNoBlob;
+  det.blobs = static_cast<int>(comps.blobs.size());
+  if (!best) {
+    det.reason = Reason::kNoBlob;
     return det;
   }
-
-  // (3) The blob that fits the gate best, else the largest.
-  int best = -1;
-  if (gate) {
-    const Eigen::Matrix2d S_inv = gate->cov_px.inverse();
-    double best_d2 = options_.gate_sigmas * options_.gate_sigmas;
-    for (int i = 1; i < n; ++i) {
-      const Eigen::Vector2d c(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
-      const Eigen::Vector2d r = c - gate->uv;
-      const double d2 = r.dot(S_inv * r);
-      if (d2 < best_d2) best_d2 = d2, best = i;
-    }
-    if (best < 0) {
-      det.reason = NoMeasurement::kOutsideGate;
-      return det;
-    }
-  } else {
-    for (int i = 1; i < n; ++i) {
-      if (best < 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
-    }
-  }
-  const int bx = stats.at<int>(best, cv::CC_STAT_LEFT), by = stats.at<int>(best, cv::CC_STAT_TOP);
-  const int bw = stats.at<int>(best, cv::CC_STAT_WIDTH), bh = stats.at<int>(best, cv::CC_STAT_HEIGHT);
-
-  // (4) Coverage of the pixels on and around the blob's edge, by unmixing each one's linear colour into
-  // the ball's colour direction (any brightness: shading) and its local background, p = a c_ball + beta
-  // G, with coverage alpha = 1 - beta. G is the mean of the non-ball pixels of a ring around the blob
-  // within 3 pixels of the pixel. The blob dilated by one pixel catches the edge pixels too faint to
-  // pass the chromaticity test; interior pixels are fully covered.
-  const int pad = 5;
-  const int rx0 = std::max(0, bx - pad), ry0 = std::max(0, by - pad);
-  const cv::Rect box(rx0, ry0, std::min(W, bx + bw + pad) - rx0, std::min(H, by + bh + pad) - ry0);
-  const cv::Mat blob = (labels(box) == best);
-  cv::Mat interior, near, far;
-  cv::erode(blob, interior, cv::Mat::ones(3, 3, CV_8U), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
-  cv::dilate(blob, near, cv::Mat::ones(3, 3, CV_8U));
-  cv::dilate(blob, far, cv::Mat::ones(7, 7, CV_8U));
-  const cv::Mat background = far & ~near & (labels(box) == 0);
-  cv::Mat lin(box.height, box.width, CV_32FC3), bg_lin;
-  for (int y = 0; y < box.height; ++y) {
-    const std::uint8_t* p = rgb.row(box.y + y) + 3 * box.x;
-    auto* q = lin.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < box.width; ++x) q[x] = {linear_[p[3 * x]], linear_[p[3 * x + 1]], linear_[p[3 * x + 2]]};
-  }
-  lin.copyTo(bg_lin, background);
-  cv::Mat bg_sum, bg_count;
-  cv::boxFilter(bg_lin, bg_sum, CV_32F, cv::Size(7, 7), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  cv::boxFilter(background / 255, bg_count, CV_32F, cv::Size(7, 7), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  const cv::Scalar bg_mean = cv::mean(lin, background);
-  const bool have_background = cv::countNonZero(background) > 0;
-  const Eigen::Vector3d c_ball = options_.ball_color.normalized();
-
-  Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
-  Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
-  double omega = 0.0, area = 0.0;
-  for (int y = 0; y < box.height; ++y) {
-    for (int x = 0; x < box.width; ++x) {
-      const bool in_blob = blob.at<std::uint8_t>(y, x) != 0;
-      if (!in_blob && !(near.at<std::uint8_t>(y, x) && labels.at<int>(box.y + y, box.x + x) == 0)) continue;
-      const int ix = box.x + x, iy = box.y + y;
-      double alpha = 1.0;
-      if (!interior.at<std::uint8_t>(y, x)) {
-        alpha = weight.at<float>(iy, ix);
-        if (have_background) {
-          const float count = bg_count.at<float>(y, x);
-          const cv::Vec3f g = count > 0 ? cv::Vec3f(bg_sum.at<cv::Vec3f>(y, x) / count)
-                                    : cv::Vec3f(float(bg_mean[0]), float(bg_mean[1]), float(bg_mean[2]));
-          Eigen::Matrix<double, 3, 2> A;
-          A << c_ball, Eigen::Vector3d(g[0], g[1], g[2]);
-          const Eigen::Matrix2d AtA = A.transpose() * A;
-          if (std::abs(AtA.determinant()) > 1e-9 * (1e-6 + AtA.squaredNorm())) {
-            const cv::Vec3f& p = lin.at<cv::Vec3f>(y, x);
-            const Eigen::Vector2d coef = AtA.ldlt().solve(A.transpose() * Eigen::Vector3d(p[0], p[1], p[2]));
-            alpha = std::clamp(1.0 - coef[1], 0.0, 1.0);
-          }
-        }
-      }
-      const std::size_t i = static_cast<std::size_t>(iy) * W + ix;
-      const double a = alpha * solid_angle_[i];
-      sum_ray += a * rays_[i].cast<double>();
-      sum_px += alpha * Eigen::Vector2d(ix, iy);
-      omega += a;
-      area += alpha;
-    }
-  }
-  det.area_px = area;
-  det.centre_px = area > 0 ? Eigen::Vector2d(sum_px / area) : Eigen::Vector2d(bx, by);
-  det.radius_px = std::sqrt(area / 3.14159265358979323846);
-  if (area < options_.min_blob_px || omega <= 0.0) {
-    det.reason = NoMeasurement::kTooSmall;
+  det.gated = gate.has_value();
+  det.centre_px = best->centroid;
+  det.area_px = best->pixels;
+  det.radius_px = std::sqrt(det.area_px / kPi);
+  if (gate && det.gate_distance > o_.gate_sigmas) {
+    det.reason = Reason::kOutsideGate;
     return det;
   }
-  if (bx == 0 || by == 0 || bx + bw == W || by + bh == H) {
-    det.reason = NoMeasurement::kAtBorder;
-    return det;
-  }
-
-  const Eigen::Vector3d dir_E = sum_ray.normalized();
-  const double rho = std::acos(std::clamp(1.0 - omega / (2.0 * 3.14159265358979323846), -1.0, 1.0));
-  const double R = options_.ball_radius_m;
-  const double range = R / std::sin(rho);
-
-  // (5) Covariance from what the image could tell: the local pixel size s at that eccentricity, and
-  // the blob's size, since the centre and the solid angle average the edge errors of ~2 pi r pixels.
-  const auto uv = camera_.RayToPixel(dir_E);
-  const double s = camera_.PixelAngularSize(uv ? *uv : det.centre_px);
-  const double edge_px = std::max(1.0, 2.0 * 3.14159265358979323846 * det.radius_px);
-  const double sigma_angle = options_.angular_noise_px * s / std::sqrt(std::max(1.0, 0.5 * edge_px));
-  const double sigma_rho = options_.angular_noise_px * s / std::sqrt(edge_px);
-  const double sigma_range_geom = range * range * std::cos(rho) / R * sigma_rho;
-  const double sigma_range = std::hypot(sigma_range_geom, options_.depth_weber * range);
-
-  BallMeasurement m;
-  m.t_s = t_s;
-  m.X_WE = X_WE;
-  const Eigen::Vector3d p_E = dir_E * range;
-  m.z = EyeSphericalFromPoint<double>(p_E);
-  const double cos_el = std::max(0.05, std::cos(m.z[1]));
-  m.R = Eigen::Vector3d(std::pow(sigma_angle / cos_el, 2), std::pow(sigma_angle, 2), std::pow(sigma_range, 2)).asDiagonal();
-  det.measurement = m;
+  Measure(rgb, comps, *best, frame, &det);
   return det;
 }
 
-std::optional<Gate> PredictGate(const BallEstimate& estimate, const Eigen::Isometry3d& X_WE, const CameraModel& camera) {
-  const Eigen::Isometry3d X_EW = X_WE.inverse();
-  const Eigen::Vector3d p_E = X_EW * estimate.p_W();
-  const auto uv = camera.RayToPixel(p_E);
-  if (!uv) return std::nullopt;
-  // Jacobian of the projection by central differences (1 mm steps).
-  Eigen::Matrix<double, 2, 3> J;
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Vector3d dp = Eigen::Vector3d::Zero();
-    dp[k] = 1e-3;
-    const auto a = camera.RayToPixel(X_EW * (estimate.p_W() + dp));
-    const auto b = camera.RayToPixel(X_EW * (estimate.p_W() - dp));
-    if (!a || !b) return std::nullopt;
-    J.col(k) = (*a - *b) / 2e-3;
+bool BallDetector::Impl::CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const {
+  Eigen::Vector3d t1, t2;
+  AzElTangents(axis, &t1, &t2);
+  for (int k = 0; k < 32; ++k) {
+    const double phi = 2.0 * kPi * k / 32, r = std::min(0.5 * kPi, rho + 1.5 * pixel);
+    const auto uv = camera_.RayToPixel(std::cos(r) * axis + std::sin(r) * (std::cos(phi) * t1 + std::sin(phi) * t2));
+    if (!uv || !camera_.IsValidPixel(*uv)) return false;
   }
-  Gate g;
-  g.uv = *uv;
-  // Plus a floor of a few pixels for the blob's own extent and the centroid's error.
-  g.cov_px = J * estimate.P_pos() * J.transpose() + Eigen::Matrix2d::Identity() * 4.0;
-  return g;
+  return true;
 }
+
+double BallDetector::Impl::PredictedInImage(const Eigen::Vector3d& axis, double rho) const {
+  // The cap's bounding box in the image, from points just outside its edge.
+  double u0 = W_, v0 = H_, u1 = -1, v1 = -1;
+  Eigen::Vector3d t1, t2;
+  AzElTangents(axis, &t1, &t2);
+  bool off_image = false;
+  const auto centre = camera_.RayToPixel(axis);
+  const double margin = 2.0 * (centre ? camera_.PixelAngularSize(*centre) : 0.01);
+  for (int k = 0; k < 32; ++k) {
+    const double phi = 2.0 * kPi * k / 32, r = std::min(0.5 * kPi, rho + margin);
+    const Eigen::Vector3d d = std::cos(r) * axis + std::sin(r) * (std::cos(phi) * t1 + std::sin(phi) * t2);
+    const auto uv = camera_.RayToPixel(d);
+    if (!uv) {
+      off_image = true;
+      continue;
+    }
+    u0 = std::min(u0, uv->x()), v0 = std::min(v0, uv->y()), u1 = std::max(u1, uv->x()), v1 = std::max(v1, uv->y());
+  }
+  if (centre) {
+    u0 = std::min(u0, centre->x()), v0 = std::min(v0, centre->y());
+    u1 = std::max(u1, centre->x()), v1 = std::max(v1, centre->y());
+  }
+  // Cut by the border: the box runs to the image edge on the side(s) where points fell off.
+  if (off_image) {
+    if (u1 < 0) return 0.0;
+    u0 = std::min(u0, 0.0), v0 = std::min(v0, 0.0), u1 = std::max(u1, W_ - 1.0), v1 = std::max(v1, H_ - 1.0);
+  }
+  const int x0 = std::max(0, static_cast<int>(std::floor(u0)) - 1), y0 = std::max(0, static_cast<int>(std::floor(v0)) - 1);
+  const int x1 = std::min(W_ - 1, static_cast<int>(std::ceil(u1)) + 1), y1 = std::min(H_ - 1, static_cast<int>(std::ceil(v1)) + 1);
+  const Eigen::Vector3f a = axis.cast<float>();
+  double sum = 0.0;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const PixelGeometry& p = At(x, y);
+      if (p.solid_angle == 0.0f) continue;
+      const double phi = std::acos(std::clamp(static_cast<double>(a.dot(p.ray)), -1.0, 1.0));
+      if (phi < rho - 2.0 * p.size) {
+        sum += p.solid_angle;
+      } else if (phi < rho + 2.0 * p.size) {
+        CoverageSample s{p.ray, p.d_du, p.d_dv, p.solid_angle, 0.0f, false};
+        sum += CapCoverage(s, axis, rho) * p.solid_angle;
+      }
+    }
+  }
+  return sum;
+}
+
+void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
+                                 const FrameInfo& frame, Detection* det) const {
+  // Region of interest: the blob with a margin for the edge band and the background ring.
+  const int pad = 6;
+  const Window& win = comps.window;
+  const int x0 = std::max(win.x, blob.x0 - pad), y0 = std::max(win.y, blob.y0 - pad);
+  const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
+  const int w = x1 - x0, h = y1 - y0;
+  std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
+  for (int y = 0; y < h; ++y) {
+    const int* lab = comps.labels.ptr<int>(y0 + y - win.y) + (x0 - win.x);
+    for (int x = 0; x < w; ++x) {
+      in_blob[y * w + x] = lab[x] == blob.label;
+      other[y * w + x] = lab[x] != 0 && lab[x] != blob.label;
+    }
+  }
+  const internal::EdgeCoverage cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_);
+  const std::vector<float>& alpha = cov_px.alpha;
+
+  // (4) Moments of the coverage.
+  double omega = 0.0, area = 0.0;
+  Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
+  Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int i = y * w + x;
+      if (alpha[i] == 0.0f) continue;
+      const PixelGeometry& g = At(x0 + x, y0 + y);
+      if (g.solid_angle == 0.0f) continue;
+      const double a = alpha[i];
+      const double wa = a * g.solid_angle;
+      omega += wa;
+      sum_ray += wa * g.ray.cast<double>();
+      area += a;
+      sum_px += a * Eigen::Vector2d(x0 + x, y0 + y);
+    }
+  }
+  det->area_px = area;
+  det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
+  if (area > 0) det->centre_px = sum_px / area;
+  if (area < o_.min_blob_px || !(omega > 0.0)) {
+    det->reason = Reason::kTooSmall;
+    return;
+  }
+  const Eigen::Vector3d axis0 = sum_ray.normalized();
+  const double rho0 = std::acos(std::clamp(1.0 - omega / (2.0 * kPi), -1.0, 1.0));
+
+  // Elongation: second moments of the coverage in the tangent plane at the mean ray (a disc: rho^2 / 4
+  // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
+  Eigen::Vector3d t_az, t_el;
+  AzElTangents(axis0, &t_az, &t_el);
+  Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+  double edge_omega2 = 0.0;  // sum of the edge pixels' squared solid angles: the seen area's noise
+  std::vector<CoverageSample> samples;
+  std::vector<internal::OutlineRay> outline, inner;
+  samples.reserve(static_cast<std::size_t>(4 * (w + h)));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int i = y * w + x;
+      const PixelGeometry& g = At(x0 + x, y0 + y);
+      if (g.solid_angle == 0.0f) continue;
+      if (alpha[i] != 0.0f) {
+        // The pixel's centre and, since a pixel is not a point, its footprint's own spread.
+        const Eigen::Vector3d r = g.ray.cast<double>();
+        const Eigen::Vector2d q(t_az.dot(r) / axis0.dot(r), t_el.dot(r) / axis0.dot(r));
+        const Eigen::Vector2d fu(t_az.dot(g.d_du.cast<double>()), t_el.dot(g.d_du.cast<double>()));
+        const Eigen::Vector2d fv(t_az.dot(g.d_dv.cast<double>()), t_el.dot(g.d_dv.cast<double>()));
+        M += static_cast<double>(alpha[i]) * g.solid_angle *
+             (q * q.transpose() + (fu * fu.transpose() + fv * fv.transpose()) / 12.0);
+        if (cov_px.band[i]) edge_omega2 += static_cast<double>(g.solid_angle) * g.solid_angle;
+      }
+      // The fit's pixels: within 2 px of the blob's edge on either side.
+      if (cov_px.outside[i] <= 2 && cov_px.inside[i] <= 2) {
+        samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, alpha[i], cov_px.band[i] != 0, g.reach});
+      }
+      if (cov_px.band[i] && alpha[i] > 0.15f && alpha[i] < 0.85f) outline.push_back({g.ray.cast<double>(), g.size});
+      if (cov_px.inside[i] == 2) inner.push_back({g.ray.cast<double>(), g.size});
+    }
+  }
+  M /= omega;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
+  const double lmin = std::max(0.0, eig.eigenvalues()[0]), lmax = std::max(0.0, eig.eigenvalues()[1]);
+  const double sweep = std::sqrt(12.0 * std::max(0.0, lmax - lmin));
+  const Eigen::Vector3d major_E = eig.eigenvectors()(0, 1) * t_az + eig.eigenvectors()(1, 1) * t_el;
+
+  const double pixel = camera_.PixelAngularSize(det->centre_px);
+  CapFitOptions fit_options = o_.fit;
+  fit_options.tolerance_rad = 0.005 * pixel;
+  std::optional<CapFit> fit = FitCap(samples, axis0, rho0, fit_options);
+  if (!fit) {
+    det->reason = Reason::kTooSmall;
+    return;
+  }
+  // What a whole ball's seen coverage could miss by chance: the edge pixels' noise.
+  auto fractions = [&](const CapFit& f, double* inside, double* visible, double* visible_sigma) {
+    const double cap = 2.0 * kPi * (1.0 - std::cos(f.rho));
+    const double in = CapInsideImage(f.axis, f.rho, pixel) ? cap : PredictedInImage(f.axis, f.rho);
+    *inside = std::min(1.0, in / cap);
+    *visible = in > 0 ? omega / in : 0.0;
+    *visible_sigma = in > 0 ? f.sigma * std::sqrt(edge_omega2) / in : 1.0;
+  };
+  double inside, visible, visible_sigma;
+  fractions(*fit, &inside, &visible, &visible_sigma);
+  double occluded_below = std::min(o_.occluded_below, 1.0 - 3.0 * visible_sigma);
+  // The eye's own rotation during the exposure (the efference copy): every direction streaks by it.
+  double eye_sweep = 0.0;
+  if (frame.X_WE_open) {
+    const Eigen::AngleAxisd turn(Eigen::Quaterniond(frame.X_WE.linear()).inverse() *
+                                 Eigen::Quaterniond(frame.X_WE_open->linear()));
+    eye_sweep = turn.angle() * turn.axis().cross(axis0).norm();
+  }
+  const double smear_px = std::max(0.0, sweep - 2.0 * pixel) / (2.0 * fit->rho);  // shorter: pixelisation
+  const bool eye_smeared = eye_sweep / (2.0 * fit->rho) > o_.smear_above;
+
+  // Not a whole disc (less seen than the fitted cap, or elongated), and the eye did not sweep:
+  // something may hide part of the ball. The largest circular arc of the outline then decides (a
+  // streak has none that holds all of it), and the cap is fitted to the pixels along that arc alone.
+  // The arc's cap may not be over 4x the seen area (below min_visible_fraction there is no
+  // measurement anyway).
+  bool occluded = false;
+  if (!eye_smeared && inside > 0.995 && (visible < occluded_below || smear_px > 0.5 * o_.smear_above)) {
+    if (inner.size() > 96) {  // a subsample suffices to keep circles from cutting the blob
+      std::vector<internal::OutlineRay> thin;
+      for (std::size_t k = 0; k < inner.size(); k += inner.size() / 64) thin.push_back(inner[k]);
+      inner.swap(thin);
+    }
+    const double rho_max = std::acos(std::max(-1.0, 1.0 - std::min(2.0, 4.0 / o_.min_visible_fraction * omega / (2.0 * kPi))));
+    const auto arc = internal::LargestArc(outline, inner, axis0, rho0, rho_max, 0.75);
+      if (arc && arc->fraction < o_.arc_whole_fraction) {
+      std::vector<CoverageSample> on_arc;
+      for (const CoverageSample& px : samples) {
+        // Near the arc's circle and nearest to an outline ray on it (not to the occluder's edge).
+        const double d = std::atan2(arc->axis.cross(px.ray.cast<double>()).norm(), arc->axis.dot(px.ray.cast<double>()));
+        if (std::abs(d - arc->rho) > 2.5 * px.reach) continue;
+        const internal::OutlineRay* nearest = nullptr;
+        double best = INFINITY;
+        for (const auto& r : outline) {
+          const double e = (r.ray - px.ray.cast<double>()).squaredNorm();
+          if (e < best) best = e, nearest = &r;
+        }
+        if (nearest && internal::OnArc(*arc, *nearest, 0.75)) on_arc.push_back(px);
+      }
+      if (auto refit = FitCap(on_arc, arc->axis, arc->rho, fit_options)) {
+        double in2, vis2, vs2;
+        fractions(*refit, &in2, &vis2, &vs2);
+        if (vis2 < visible - 0.03 && in2 > 0.995) {  // the arc explains the blob as a hidden disc
+          fit = refit;
+          inside = in2, visible = vis2, visible_sigma = vs2;
+          occluded = true;
+        }
+      }
+    }
+  }
+
+  det->smear = occluded ? 0.0 : std::max(smear_px, eye_sweep / (2.0 * fit->rho));
+  const bool smeared = det->smear > o_.smear_above;
+  det->axis_E = fit->axis;
+  det->rho_rad = fit->rho;
+  det->inside_fraction = inside;
+  det->visible_fraction = visible;
+  det->coverage_sigma = fit->sigma;
+  det->fit_unit_cov = fit->unit_cov;
+  det->pixel_rad = pixel;
+  if (const auto uv = camera_.RayToPixel(fit->axis)) det->centre_px = *uv;
+
+  // (5) The covariance: the fit's, with the coverage noise in excess of the render noise (texture, a
+  // background edge behind the ball: errors that run along the edge rather than pixel by pixel)
+  // counted over edge_correlation_px pixels at a time, and floors for the edge's common-mode error.
+  const double s0 = o_.fit.prior_sigma;
+  const double noise = s0 * s0 + o_.edge_correlation_px * std::max(0.0, fit->sigma * fit->sigma - s0 * s0);
+  Eigen::Matrix3d cov = noise * fit->unit_cov;
+  cov += Eigen::Vector3d(std::pow(o_.direction_floor_px * pixel, 2), std::pow(o_.direction_floor_px * pixel, 2),
+                         std::pow(o_.radius_floor_px * pixel, 2)).asDiagonal();
+  cov *= o_.covariance_scale * o_.covariance_scale;
+  Eigen::Vector3d axis = fit->axis;
+  double rho = fit->rho;
+  // A sweep of the eye too short to call a streak still widens the blob: the fitted cap grows by about
+  // sweep / pi (a disc swept by L adds 2 rho L to its area), and the centroid follows the eye's path.
+  cov(2, 2) += std::pow(0.3 * eye_sweep, 2);
+  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.1 * eye_sweep, 2);
+
+  // (6) Honest failures: none, or the covariance inflated, with the reason.
+  double inflate = 1.0;
+  if (inside < 0.995) {
+    det->reason = Reason::kAtBorder;
+    if (inside < o_.min_inside_fraction) return;
+    inflate = o_.degraded_inflation;
+  } else if (occluded || (visible < occluded_below && !smeared)) {
+    det->reason = Reason::kOccluded;
+    if (visible < o_.min_visible_fraction) return;
+    // The less of the outline is seen, the less the choice of the arc can be trusted.
+    inflate = o_.degraded_inflation / std::sqrt(visible);
+  } else if (smeared) {
+    det->reason = Reason::kSmeared;
+    if (det->smear > o_.max_smear) return;
+    // A streak: its centroid (the moments) is the ball at mid-exposure, and its width across the
+    // sweep is the ball's (a swept disc keeps rho^2 / 4 across it). Neither the ball's speed nor its
+    // path over the exposure is known: sigma = a quarter of the streak along it (without the
+    // efference copy the measurement is also stamped at the frame's instant, half a streak away),
+    // and a tenth of rho.
+    axis = axis0;
+    rho = std::max(0.5 * rho0, 2.0 * std::sqrt(lmin));
+    const double streak = std::max(sweep, eye_sweep) * (frame.X_WE_open ? 0.25 : 0.5);
+    Eigen::Vector3d ta, te;
+    AzElTangents(axis, &ta, &te);
+    const Eigen::Vector2d u(major_E.dot(ta), major_E.dot(te));
+    cov.topLeftCorner<2, 2>() += streak * streak * u * u.transpose() / std::max(1e-12, u.squaredNorm());
+    cov(2, 2) += std::pow(0.1 * rho, 2);
+    inflate = o_.degraded_inflation;
+  }
+  cov *= inflate * inflate;
+
+  // The measurement in z = [az, el, range], range = R / sin(rho), and its covariance by the Jacobian.
+  const double R = o_.ball_radius_m;
+  const double range = R / std::sin(rho);
+  BallMeasurement m;
+  m.t_s = frame.t_s;
+  m.X_WE = frame.X_WE;
+  if (frame.X_WE_open && frame.exposure_s > 0) {  // made at mid-exposure (see FrameInfo)
+    m.t_s = frame.t_s - 0.5 * frame.exposure_s;
+    const Eigen::Quaterniond q_open(frame.X_WE_open->linear()), q_close(frame.X_WE.linear());
+    m.X_WE.linear() = q_open.slerp(0.5, q_close).toRotationMatrix();
+    m.X_WE.translation() = 0.5 * (frame.X_WE_open->translation() + frame.X_WE.translation());
+  }
+  m.z = EyeSphericalFromPoint<double>(Eigen::Vector3d(axis * range));
+  const double cos_el = std::max(0.05, std::cos(m.z[1]));
+  const Eigen::Matrix3d J = Eigen::Vector3d(1.0 / cos_el, 1.0, -range * range * std::cos(rho) / R).asDiagonal();
+  m.R = J * cov * J.transpose();
+  m.R(2, 2) += std::pow(o_.depth_weber * range, 2);
+  if (neural_) m = neural_->Apply(m, frame.frame_index);
+  det->measurement = m;
+}
+
+BallDetector::BallDetector(const CameraModel& camera, const DetectorOptions& options)
+    : impl_(std::make_unique<Impl>(camera, options)) {}
+BallDetector::~BallDetector() = default;
+BallDetector::BallDetector(BallDetector&&) noexcept = default;
+
+Detection BallDetector::Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                               const std::optional<Gate>& gate) const {
+  return impl_->Detect(rgb, frame, gate);
+}
+const CameraModel& BallDetector::camera() const { return impl_->camera_; }
+const DetectorOptions& BallDetector::options() const { return impl_->o_; }
 
 }  // namespace eyecatch::perception

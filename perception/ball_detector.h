@@ -2,19 +2,36 @@
 // Perception: from one eye image, the camera model that made it and the eye pose of that frame, to an
 // eye-frame measurement of the ball with its covariance, or a reason why there is none. It never sees
 // the world: only pixels, the camera model, the eye pose, and what the observer knows in advance (the
-// ball's colour and size, the estimator's prediction for the gate).
+// ball's colour and size, the estimator's prediction for the gate). Works on any CameraModel: the
+// foveated retina and pinhole images alike, since every step below is done on rays.
 //
-// Steps: (1) a pixel is ball-like when its linear chromaticity is near the ball's (shading and shadow
-// scale brightness, not chromaticity), with a soft weight for anti-aliased edges; (2) connected
-// components; (3) the component that fits the gate (else the largest); (4) its direction is the
-// solid-angle-weighted mean of its pixels' rays (the centroid of a spherical cap lies on the ball's
-// centre direction, whatever the image warp), its angular radius rho follows from its solid angle
-// Omega = 2 pi (1 - cos rho), and its range is R / sin rho; (5) the covariance from the local pixel
-// size s(e) at that eccentricity and the blob's edge length L = 2 pi r_px (the estimates average the
-// edge pixels' errors): sigma_angle = k s / sqrt(L / 2), sigma_rho = k s / sqrt(L), and
-// sigma_range = d^2 cos(rho) / R sigma_rho (it grows with the square of distance), floored by a Weber
-// fraction of the range.
+// Steps:
+//  1. Segment: ball-coloured pixels by linear chromaticity (internal/chroma_classifier.h), robust to
+//     shading and shadow, in the gate's window (the whole image without a gate, or when the window
+//     holds nothing ball-coloured, so that the reason can tell no_blob from outside_gate).
+//  2. Components (8-connected); choose the one whose centroid is nearest the gate's prediction in
+//     Mahalanobis distance, within gate_sigmas (else outside_gate: a distractor is refused here);
+//     without a gate, the one nearest the visual axis (where the eye fixates: the thrower's hand).
+//  3. Coverage: each pixel around the blob's edge unmixed into the ball's colour direction (any
+//     brightness) and its local background, p = a c_ball + beta g: alpha = 1 - beta (interior: 1,
+//     beyond the edge band: 0).
+//  4. Cone: the cap fitted to the coverages on rays (perception/cap_fit.h), started from the moments
+//     (solid-angle-weighted mean ray; angular radius from the solid angle Omega = 2 pi (1 - cos rho)):
+//     direction = its axis, range = R / sin(rho).
+//  5. Covariance from what the image could tell: the fit's (J^T J)^-1 times the pooled coverage noise,
+//     which holds the local pixel size at that eccentricity (through the pixel footprints), the blob's
+//     size (through the number of edge pixels) and the warp's anisotropy, times a calibration factor;
+//     range by the Jacobian of R / sin(rho): sigma_range = range^2 cos(rho) / R sigma_rho (the square
+//     of distance), floored by a Weber fraction. In z = [az, el, range] (core/eye_coordinates.h).
+//  6. Honest failures: no_blob, too_small (seen coverage under min_blob_px pixels), at_border (the cap
+//     is cut by the image border), occluded (a part of the cap shows no ball: hidden by the hand or
+//     anything, told from pixels alone), smeared (the blob is a streak: a saccade or a fast ball during
+//     the exposure). A cut, hidden or smeared ball still yields a measurement, with the covariance
+//     inflated, while enough of it is seen; beyond that, none. Either way `reason` says which.
+//  7. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,66 +39,108 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "core/ball_estimate.h"
 #include "core/camera_model.h"
 #include "core/image.h"
 #include "core/measurement.h"
+#include "perception/cap_fit.h"
+#include "perception/gate.h"
+#include "perception/neural_noise.h"
 
 namespace eyecatch::perception {
+
+enum class NoiseModel { kImage, kNeural };
+const char* NoiseModelName(NoiseModel model);  // "image" | "neural"
 
 struct DetectorOptions {
   Eigen::Vector3d ball_color{1.0, 0.45, 0.05};  // linear RGB, known to the observer
   double ball_radius_m = 0.035;                 // known to the observer
-  int min_blob_px = 3;
-  double angular_noise_px = 0.3;    // k above, in local pixels
-  double depth_weber = 0.01;
-  double chroma_tolerance = 0.07;   // chromaticity distance at which the weight reaches 0
-  double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are not classified
-  double gate_sigmas = 4.0;
+  int min_blob_px = 3;              // less seen coverage (pixels) than this: too_small
+  double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
+  double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball
+  double gate_sigmas = 4.0;         // Mahalanobis radius of the gate
+  CapFitOptions fit;                // prior_sigma: a pixel's coverage noise before looking
+  // The covariance's calibration (perception/README: fitted on rendered images of other seeds than
+  // the tests'): correlation length along the edge of the coverage noise beyond prior_sigma, floors
+  // of the direction's and the angular radius's sigma in local pixels, and a factor on the sigmas.
+  double edge_correlation_px = 6.0;
+  double direction_floor_px = 0.04;
+  double radius_floor_px = 0.02;
+  double covariance_scale = 1.0;
+  double depth_weber = 0.002;       // floor of sigma_range / range
+  double min_inside_fraction = 0.6; // a cap cut by the border to less than this: no measurement
+  double min_visible_fraction = 0.5;  // a cap hidden beyond this: no measurement
+  double occluded_below = 0.93;     // visible fraction under which the cap counts as occluded
+  double arc_whole_fraction = 0.9;  // an outline this much on one circle is a whole disc
+  double degraded_inflation = 2.0;  // factor on the sigmas of a cut, hidden or smeared ball
+  double max_smear = 3.0;           // streak longer than this many ball diameters: no measurement
+  double smear_above = 0.6;         // streak (in diameters) beyond which the blob counts as smeared
+  NoiseModel noise_model = NoiseModel::kImage;
+  NeuralNoiseOptions neural;
 
   bool IsValid(std::string* why) const;
 };
 
-enum class NoMeasurement { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate };
-const char* ReasonName(NoMeasurement reason);  // "", "no_blob", "too_small", "at_border", "outside_gate"
+// Why there is no measurement, or (with one) why its covariance was inflated.
+enum class Reason { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared };
+// "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared"
+const char* ReasonName(Reason reason);
 
-// Where the estimator expects the ball in this image: pixel position and covariance.
-struct Gate {
-  Eigen::Vector2d uv;
-  Eigen::Matrix2d cov_px;
+// What the frame is: the eye pose and time it was taken at, and its index (keys the neural noise).
+// An exposure of length exposure_s ending at t_s, during which the eye moved from X_WE_open to X_WE
+// (the efference copy), smears the ball: its image is the ball's over the exposure, whose centroid is
+// the ball at mid-exposure. Given the exposure, the measurement is made there: at t_s - exposure_s / 2,
+// in the eye frame of that instant (the pose interpolated between open and close).
+struct FrameInfo {
+  FrameInfo() = default;
+  FrameInfo(const Eigen::Isometry3d& X_WE_, double t_s_, std::uint64_t frame_index_)
+      : X_WE(X_WE_), t_s(t_s_), frame_index(frame_index_) {}
+  FrameInfo(const Eigen::Isometry3d& X_WE_, double t_s_, std::uint64_t frame_index_, double exposure_s_,
+            const Eigen::Isometry3d& X_WE_open_)
+      : X_WE(X_WE_), t_s(t_s_), frame_index(frame_index_), exposure_s(exposure_s_), X_WE_open(X_WE_open_) {}
+
+  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  // at the frame's instant (shutter close)
+  double t_s = 0.0;
+  std::uint64_t frame_index = 0;
+  double exposure_s = 0.0;
+  std::optional<Eigen::Isometry3d> X_WE_open;  // the eye pose at shutter open (with an exposure)
 };
 
 struct Detection {
   std::optional<BallMeasurement> measurement;
-  NoMeasurement reason = NoMeasurement::kNone;
-  int blobs = 0;                 // ball-coloured components seen
-  double area_px = 0.0;          // weighted pixel count of the chosen blob
-  Eigen::Vector2d centre_px{0, 0};
+  Reason reason = Reason::kNone;
+  int blobs = 0;                 // ball-coloured components seen (in the window searched)
+  bool gated = false;            // a gate chose the blob
+  // The chosen blob (or, with outside_gate, the candidate nearest the gate).
+  double area_px = 0.0;          // seen coverage in pixels
+  Eigen::Vector2d centre_px{0, 0};  // the fitted cone's axis in the image (else the coverage centroid)
   double radius_px = 0.0;        // sqrt(area / pi)
+  double gate_distance = 0.0;    // Mahalanobis distance of the blob's centroid from the gate
+  // The cone (valid with a measurement): axis and half-angle in E, and how much of it was seen.
+  Eigen::Vector3d axis_E = Eigen::Vector3d::UnitX();
+  double rho_rad = 0.0;
+  double inside_fraction = 0.0, visible_fraction = 0.0;
+  double smear = 0.0;            // streak length beyond a disc, in ball diameters
+  double coverage_sigma = 0.0;   // pooled coverage noise of the fit
+  Eigen::Matrix3d fit_unit_cov = Eigen::Matrix3d::Zero();  // the fit's (J^T J)^-1 (t_az, t_el, rho)
+  double pixel_rad = 0.0;        // local pixel size at the centre
 };
 
 class BallDetector {
  public:
-  // Precomputes each pixel's ray and solid angle for this camera.
+  // Precomputes each pixel's ray, footprint and solid angle for this camera (kept by reference).
   BallDetector(const CameraModel& camera, const DetectorOptions& options);
+  ~BallDetector();
+  BallDetector(BallDetector&&) noexcept;
 
-  Detection Detect(const ImageView<const std::uint8_t>& rgb, const Eigen::Isometry3d& X_WE, double t_s,
+  Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                    const std::optional<Gate>& gate) const;
 
-  const CameraModel& camera() const { return camera_; }
+  const CameraModel& camera() const;
+  const DetectorOptions& options() const;
 
  private:
-  const CameraModel& camera_;
-  DetectorOptions options_;
-  Eigen::Vector3d ball_chroma_;
-  std::vector<Eigen::Vector3f> rays_;   // unit ray per pixel, row-major
-  std::vector<float> solid_angle_;      // steradians per pixel
-  std::vector<float> pixel_size_;       // radians per pixel
-  float linear_[256];
+  class Impl;
+  std::unique_ptr<Impl> impl_;
 };
-
-// The gate from the estimate: the predicted centre projected through the camera, its covariance by
-// the Jacobian of the projection. nullopt when the prediction leaves the image.
-std::optional<Gate> PredictGate(const BallEstimate& estimate, const Eigen::Isometry3d& X_WE, const CameraModel& camera);
 
 }  // namespace eyecatch::perception

@@ -60,8 +60,13 @@ struct PerceptionOptions {
   double acuity_arcmin = 1.0;       // MAR0 of the modelled observer
   std::vector<Interval> occlusions; // the ball is not visible in these windows
   int min_blob_px = 3;              // smaller blobs give no measurement
-  double angular_noise_px = 0.3;    // centre error of a well-resolved blob, in local pixels
-  double depth_weber = 0.01;        // floor of the relative depth error
+  std::string noise_model = "image";  // image | neural (the report's noise model on top)
+  double coverage_noise = 0.1;      // image: prior noise of one pixel's ball coverage (0..1)
+  double depth_weber = 0.002;       // image: floor of the relative depth error
+  double chroma_tolerance = 0.07;   // chromaticity distance that still counts as the ball's colour
+  double gate_sigmas = 4.0;         // Mahalanobis radius of the gate around the prediction
+  double neural_e2_deg = 2.5;       // neural: eccentricity at which the spatial spread doubles
+  double neural_depth_weber = 0.05; // neural: depth noise as a fraction of the range
 };
 
 struct EstimatorOptions {

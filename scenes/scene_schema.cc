@@ -361,10 +361,21 @@ std::vector<KeyEntry> BuildKeys() {
                         [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
   k.push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
                       [](Scene& s) -> int& { return s.perception.min_blob_px; }));
-  k.push_back(Number("perception.angular_noise_px", Positive(10.0), "centre error of a resolved blob (pixels)",
-                     [](Scene& s) -> double& { return s.perception.angular_noise_px; }));
-  k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "floor of the relative depth error",
+  k.push_back(Choice("perception.noise_model", {"image", "neural"},
+                     "image: the covariance of what the image shows; neural: plus the report's eye-frame noise",
+                     [](Scene& s) -> std::string& { return s.perception.noise_model; }));
+  k.push_back(Number("perception.coverage_noise", Positive(1.0), "image: prior noise of a pixel's ball coverage",
+                     [](Scene& s) -> double& { return s.perception.coverage_noise; }));
+  k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "image: floor of the relative depth error",
                      [](Scene& s) -> double& { return s.perception.depth_weber; }));
+  k.push_back(Number("perception.chroma_tolerance", Positive(0.5), "chromaticity distance still the ball's colour",
+                     [](Scene& s) -> double& { return s.perception.chroma_tolerance; }));
+  k.push_back(Number("perception.gate_sigmas", Closed(1.0, 100.0), "Mahalanobis radius of the gate",
+                     [](Scene& s) -> double& { return s.perception.gate_sigmas; }));
+  k.push_back(Number("perception.neural_e2_deg", Closed(0.1, 90.0), "neural: eccentricity where the spread doubles",
+                     [](Scene& s) -> double& { return s.perception.neural_e2_deg; }));
+  k.push_back(Number("perception.neural_depth_weber", Closed(0.0, 1.0), "neural: depth noise / range",
+                     [](Scene& s) -> double& { return s.perception.neural_depth_weber; }));
   // Estimator.
   k.push_back(Choice("estimator.filter", {"ukf"}, "the filter",
                      [](Scene& s) -> std::string& { return s.estimator.filter; }));

@@ -41,8 +41,15 @@ perception::DetectorOptions DetectorOptionsFrom(const scenes::Scene& s) {
   o.ball_color = s.ball.color;
   o.ball_radius_m = s.ball.radius_m;
   o.min_blob_px = s.perception.min_blob_px;
-  o.angular_noise_px = s.perception.angular_noise_px;
+  o.fit.prior_sigma = s.perception.coverage_noise;
   o.depth_weber = s.perception.depth_weber;
+  o.chroma_tolerance = s.perception.chroma_tolerance;
+  o.gate_sigmas = s.perception.gate_sigmas;
+  o.noise_model = s.perception.noise_model == "neural" ? perception::NoiseModel::kNeural : perception::NoiseModel::kImage;
+  o.neural.acuity_rad = s.perception.acuity_arcmin * kArcminToRad;
+  o.neural.e2_rad = DegToRad(s.perception.neural_e2_deg);
+  o.neural.depth_weber = s.perception.neural_depth_weber;
+  o.neural.seed = s.seed;
   return o;
 }
 
@@ -229,8 +236,15 @@ bool ClosedLoop::Impl::Step() {
 
   // 3. Detect, gated by the prediction.
   std::optional<perception::Gate> gate;
-  if (tracker_.estimate()) gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_);
-  const perception::Detection det = detector_.Detect(frame_.rgb.view(), now.X_WE, t, gate);
+  if (tracker_.estimate()) {
+    gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_,
+                                   scene_.ball.radius_m);
+  }
+  // With an exposure, the eye's pose at shutter open goes too (the efference copy of a saccade's smear).
+  const perception::FrameInfo info = scene_.eye.exposure_s > 0
+      ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, exposure.X_WC_open)
+      : perception::FrameInfo(now.X_WE, t, frame_index_);
+  const perception::Detection det = detector_.Detect(frame_.rgb.view(), info, gate);
   auto t2 = Clock::now();
   timing_.perception_s += Seconds(t1, t2);
 
@@ -241,7 +255,8 @@ bool ClosedLoop::Impl::Step() {
     rec.meas = report.applied;
     if (report.applied && !report.initialised) rec.nis = report.nis;
     if (report.applied) ++measurements_;
-    if (!report.applied) rec.meas_reason = "update_failed";
+    // A measurement perception degraded (cut, hidden, smeared: its covariance inflated) says why.
+    rec.meas_reason = report.applied ? perception::ReasonName(det.reason) : "update_failed";
   } else {
     rec.meas_reason = perception::ReasonName(det.reason);
   }

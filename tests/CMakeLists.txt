@@ -28,8 +28,11 @@ eyecatch_test(scenes_test SOURCES
   DEPS eyecatch::scenes)
 eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc
   DEPS eyecatch::render TBB::tbb)
-eyecatch_test(perception_test SOURCES perception/ball_detector_test.cc
+eyecatch_test(perception_test SOURCES
+  perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chroma_classifier_test.cc
+  perception/gate_test.cc perception/neural_noise_test.cc
   DEPS eyecatch::perception eyecatch::render)
+eyecatch_test(perception_trial_test WHOLE SOURCES perception/distractor_trial_test.cc DEPS eyecatch::sim)
 eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   DEPS eyecatch::estimator)
 eyecatch_test(motor_test SOURCES

@@ -117,7 +117,7 @@ TEST(ClosedLoop, OccludedBallIsPredictedOnlyAndGrowsUncertain) {
   const TrialResult& occ = Trial({"perception.occlusions=[[0.3,0.6]]"});
   const TrialResult& free = Default();
   double last_sigma = 0.0;
-  double err_occ = 0, err_free = 0;
+  double sigma_occ = 0, sigma_free = 0;
   int n_occ = 0, n_free = 0;
   for (const auto& rec : occ.timeline) {
     if (rec.t_s < 0.3 || rec.t_s >= 0.6) continue;
@@ -125,13 +125,18 @@ TEST(ClosedLoop, OccludedBallIsPredictedOnlyAndGrowsUncertain) {
     EXPECT_FALSE(rec.ball_visible);
     EXPECT_GT(rec.est_sigma_m, last_sigma) << rec.t_s;
     last_sigma = rec.est_sigma_m;
-    if (rec.t_s >= 0.45) err_occ += rec.est_error_m, ++n_occ;
+    // Predicted only, the estimate stays consistent with its growing uncertainty.
+    EXPECT_LT(rec.est_error_m, 3 * rec.est_sigma_m) << rec.t_s;
+    if (rec.t_s >= 0.45) sigma_occ += rec.est_sigma_m, ++n_occ;
   }
   for (const auto& rec : free.timeline) {
-    if (rec.t_s >= 0.45 && rec.t_s < 0.6) err_free += rec.est_error_m, ++n_free;
+    if (rec.t_s >= 0.45 && rec.t_s < 0.6) sigma_free += rec.est_sigma_m, ++n_free;
   }
   ASSERT_GT(n_occ, 3);
-  EXPECT_GT(err_occ / n_occ, err_free / n_free);
+  // Estimated worse: more uncertain than with the ball in view. (Its error in one trial need not be
+  // larger: with the exact ballistic model a lucky state at the onset predicts to ~1 mm, as in seed 1;
+  // seeds 2-5 give 21-29 mm hidden against 2-6 mm in view.)
+  EXPECT_GT(sigma_occ / n_occ, 3 * sigma_free / n_free);
   // After the window, measurements resume.
   EXPECT_TRUE(AtOrAfter(occ, 0.65).meas);
 }

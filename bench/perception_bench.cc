@@ -1,0 +1,122 @@
+// Detection per 256x256 eye frame, gated and full, beside a bare cv::inRange over the same frame (the
+// baseline measured in the same run: report ratios to it). Frames are rendered once by the real
+// renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
+// (r ~ 45 px, just before the catch) and 20 degrees out (r ~ 1.5 px, before the first saccade).
+//
+//   build/release/bin/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include <map>
+#include <memory>
+
+#include "core/foveated_camera.h"
+#include "core/rotation.h"
+#include "core/units.h"
+#include "perception/ball_detector.h"
+#include "render/eye_renderer.h"
+#include "scenes/humanoid.h"
+#include "scenes/scene_loader.h"
+
+namespace eyecatch {
+namespace {
+
+struct Setup {
+  scenes::Scene scene = scenes::DefaultScene();
+  scenes::Humanoid body{scene.character};
+  FoveatedCamera camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
+  perception::BallDetector detector{camera, Options()};
+  struct Case {
+    render::Frame frame;
+    Eigen::Isometry3d X_WE;
+    BallEstimate estimate;  // what the tracker would predict: the truth with a typical covariance
+  };
+  std::map<int, Case> cases;
+
+  perception::DetectorOptions Options() const {
+    perception::DetectorOptions o;
+    o.ball_color = scene.ball.color;
+    o.ball_radius_m = scene.ball.radius_m;
+    return o;
+  }
+
+  Setup() {
+    render::Renderer renderer(scene, body);
+    const scenes::HumanoidPose pose = body.ForwardKinematics(body.rest());
+    const Eigen::Vector3d eye = pose.X_WL[scenes::kHead] * body.X_HE0().translation();
+    const struct {
+      int id;
+      double range, ecc_deg;
+    } kinds[] = {{0, 4.0, 0.5}, {1, 0.8, 0.5}, {2, 4.0, 20.0}};
+    for (const auto& k : kinds) {
+      const Eigen::Vector3d gaze = DirectionFromAzEl(DegToRad(5), DegToRad(5));
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = eye;
+      X.linear() = RotationFromAzEl(DegToRad(5), DegToRad(5));
+      const Eigen::Vector3d p_E(std::cos(DegToRad(k.ecc_deg)), std::sin(DegToRad(k.ecc_deg)), 0.0);
+      const Eigen::Vector3d p_W = X * (k.range * p_E);
+      render::Exposure e;
+      e.X_WC_open = e.X_WC_close = X;
+      e.open.p_WBall = p_W;
+      e.open.X_WL = pose.X_WL;
+      e.close = e.open;
+      render::FrameRequest r;
+      Case c;
+      c.frame = renderer.Render(camera, e, r);
+      c.X_WE = X;
+      c.estimate.x << p_W + Eigen::Vector3d(0.01, -0.01, 0.01), Eigen::Vector3d(-3, 0, 1);
+      c.estimate.P = Matrix6d::Identity() * 1e-4;
+      cases[k.id] = std::move(c);
+      (void)gaze;
+    }
+  }
+};
+
+Setup& Get() {
+  static Setup s;
+  return s;
+}
+
+// The baseline: one OpenCV pass over the frame (a box test on its three channels).
+void BM_InRange(benchmark::State& state) {
+  const auto& f = Get().cases.at(0).frame.rgb;
+  const cv::Mat rgb(f.height(), f.width(), CV_8UC3, const_cast<std::uint8_t*>(f.data()));
+  cv::Mat mask;
+  for (auto _ : state) {
+    cv::inRange(rgb, cv::Scalar(150, 60, 0), cv::Scalar(255, 200, 90), mask);
+    benchmark::DoNotOptimize(mask.data);
+  }
+}
+BENCHMARK(BM_InRange);
+
+void Detect(benchmark::State& state, int id, bool gated) {
+  Setup& s = Get();
+  const auto& c = s.cases.at(id);
+  std::optional<perception::Gate> gate;
+  if (gated) gate = perception::PredictGate(c.estimate, c.X_WE, s.camera, s.scene.ball.radius_m);
+  if (gated && !gate) state.SkipWithError("no gate");
+  perception::Detection d;
+  for (auto _ : state) {
+    d = s.detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0}, gate);
+    benchmark::DoNotOptimize(d);
+  }
+  if (!d.measurement) state.SkipWithError(perception::ReasonName(d.reason));
+  state.counters["area_px"] = d.area_px;
+}
+
+void BM_DetectGated_Fovea4m(benchmark::State& s) { Detect(s, 0, true); }
+void BM_DetectFull_Fovea4m(benchmark::State& s) { Detect(s, 0, false); }
+void BM_DetectGated_Fovea80cm(benchmark::State& s) { Detect(s, 1, true); }
+void BM_DetectFull_Fovea80cm(benchmark::State& s) { Detect(s, 1, false); }
+void BM_DetectGated_Periphery20deg(benchmark::State& s) { Detect(s, 2, true); }
+void BM_DetectFull_Periphery20deg(benchmark::State& s) { Detect(s, 2, false); }
+BENCHMARK(BM_DetectGated_Fovea4m);
+BENCHMARK(BM_DetectFull_Fovea4m);
+BENCHMARK(BM_DetectGated_Fovea80cm);
+BENCHMARK(BM_DetectFull_Fovea80cm);
+BENCHMARK(BM_DetectGated_Periphery20deg);
+BENCHMARK(BM_DetectFull_Periphery20deg);
+
+}  // namespace
+}  // namespace eyecatch

@@ -1,0 +1,156 @@
+#include "perception/internal/edge_coverage.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+
+namespace eyecatch::perception::internal {
+namespace {
+
+// Box sums of colour and count over a mask, by an integral image.
+class BoxMeans {
+ public:
+  BoxMeans(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h, const std::vector<std::uint8_t>& mask,
+           const std::array<float, 256>& lin)
+      : w_(w), h_(h), iw_(w + 1), sum_(static_cast<std::size_t>(iw_) * (h + 1), Eigen::Vector4f::Zero()) {
+    for (int y = 0; y < h; ++y) {
+      Eigen::Vector4f row = Eigen::Vector4f::Zero();
+      const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
+      for (int x = 0; x < w; ++x, p += 3) {
+        if (mask[y * w + x]) row += Eigen::Vector4f(lin[p[0]], lin[p[1]], lin[p[2]], 1.0f);
+        sum_[(y + 1) * iw_ + x + 1] = sum_[y * iw_ + x + 1] + row;
+      }
+    }
+  }
+  std::optional<Eigen::Vector3f> Mean(int x, int y, int r) const {
+    const int ax = std::clamp(x - r, 0, w_), ay = std::clamp(y - r, 0, h_);
+    const int bx = std::clamp(x + r + 1, 0, w_), by = std::clamp(y + r + 1, 0, h_);
+    if (bx <= ax || by <= ay) return std::nullopt;
+    const Eigen::Vector4f s = sum_[by * iw_ + bx] - sum_[ay * iw_ + bx] - sum_[by * iw_ + ax] + sum_[ay * iw_ + ax];
+    if (s[3] < 0.5f) return std::nullopt;
+    return Eigen::Vector3f(s.head<3>() / s[3]);
+  }
+  std::optional<Eigen::Vector3f> All() const { return Mean(w_ / 2, h_ / 2, std::max(w_, h_)); }
+
+ private:
+  int w_, h_, iw_;
+  std::vector<Eigen::Vector4f> sum_;
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set) {
+  constexpr std::uint8_t kFar = 254;  // +1 stays below 255
+  // A one-pixel frame holding what lies beyond the region spares the bounds checks.
+  const int W = w + 2;
+  std::vector<std::uint8_t> d(static_cast<std::size_t>(W) * (h + 2), outside_set ? 0 : kFar);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) d[(y + 1) * W + x + 1] = mask[y * w + x] ? 0 : kFar;
+  }
+  auto relax = [](std::uint8_t a, std::uint8_t b) { return std::min<std::uint8_t>(a, static_cast<std::uint8_t>(b + 1)); };
+  for (int y = 1; y <= h; ++y) {
+    std::uint8_t* r = &d[y * W];
+    const std::uint8_t* up = r - W;
+    for (int x = 1; x <= w; ++x) r[x] = relax(relax(relax(relax(r[x], r[x - 1]), up[x - 1]), up[x]), up[x + 1]);
+  }
+  for (int y = h; y >= 1; --y) {
+    std::uint8_t* r = &d[y * W];
+    const std::uint8_t* down = r + W;
+    for (int x = w; x >= 1; --x) r[x] = relax(relax(relax(relax(r[x], r[x + 1]), down[x + 1]), down[x]), down[x - 1]);
+  }
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) out[y * w + x] = d[(y + 1) * W + x + 1];
+  }
+  return out;
+}
+
+namespace {
+
+// One pixel's coverage from p = a c + beta g (least squares; a = alpha L with L the ball's brightness
+// there, free since shading varies over the ball): alpha = 1 - beta.
+std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vector3f& c) {
+  const float cg = c.dot(g), gg = g.squaredNorm();
+  const float det = gg - cg * cg;  // |c| = 1
+  if (!(det > 1e-4f * gg)) return std::nullopt;  // the background has the ball's colour
+  return 1.0f - (g.dot(p) - cg * c.dot(p)) / det;
+}
+
+// The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
+// (a median, since bright mortar lines or a checker edge would pull a mean).
+std::optional<Eigen::Vector3f> MedianBackground(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
+                                                const std::vector<std::uint8_t>& background,
+                                                const std::array<float, 256>& lin, int cx, int cy) {
+  std::array<std::pair<float, Eigen::Vector3f>, 9> v;
+  int n = 0;
+  for (int yy = cy - 1; yy <= cy + 1; ++yy) {
+    for (int xx = cx - 1; xx <= cx + 1; ++xx) {
+      if (xx < 0 || yy < 0 || xx >= w || yy >= h || !background[yy * w + xx]) continue;
+      const std::uint8_t* q = rgb.row(y0 + yy) + 3 * (x0 + xx);
+      const Eigen::Vector3f col(lin[q[0]], lin[q[1]], lin[q[2]]);
+      v[n++] = {col.sum(), col};
+    }
+  }
+  if (n < 3) return std::nullopt;
+  std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n,
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return v[n / 2].second;
+}
+
+}  // namespace
+
+EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
+                             const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
+                             const ChromaClassifier& chroma) {
+  EdgeCoverage c;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  c.outside = ChessboardDistance(blob, w, h, false);
+  std::vector<std::uint8_t> not_blob(n);
+  for (std::size_t i = 0; i < n; ++i) not_blob[i] = !blob[i];
+  c.inside = ChessboardDistance(not_blob, w, h, true);
+  const auto& lin = chroma.linear_table();
+  const Eigen::Vector3f cb = chroma.ball_direction();
+  std::vector<std::uint8_t> background(n);
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  int count = 0;
+  c.resolved = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    background[i] = c.outside[i] >= 2 && c.outside[i] <= 4 && !other[i];
+    c.resolved = c.resolved || c.Interior(i);
+    if (blob[i]) centroid += Eigen::Vector2d(static_cast<double>(i % w), static_cast<double>(i / w)), ++count;
+  }
+  centroid /= std::max(1, count);
+  const BoxMeans bg(rgb, x0, y0, w, h, background, lin);
+  const std::optional<Eigen::Vector3f> g_all = bg.All();
+  c.alpha.assign(n, 0.0f);
+  c.band.assign(n, 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
+    for (int x = 0; x < w; ++x, p += 3) {
+      const int i = y * w + x;
+      if (!c.Near(i)) continue;
+      if (c.Interior(i)) {
+        c.alpha[i] = 1.0f;
+        continue;
+      }
+      c.band[i] = 1;
+      // The background: the nearest side of the ring, outwards from the blob's centroid.
+      Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
+      out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
+      std::optional<Eigen::Vector3f> g;
+      for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
+        g = MedianBackground(rgb, x0, y0, w, h, background, lin, static_cast<int>(std::lround(x + step * out.x())),
+                             static_cast<int>(std::lround(y + step * out.y())));
+      }
+      if (!g) g = bg.Mean(x, y, 3);
+      if (!g) g = g_all;
+      std::optional<float> a;
+      if (g) a = Unmix(Eigen::Vector3f(lin[p[0]], lin[p[1]], lin[p[2]]), *g, cb);
+      c.alpha[i] = a ? std::clamp(*a, -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
+    }
+  }
+  return c;
+}
+
+}  // namespace eyecatch::perception::internal

@@ -1,0 +1,44 @@
+#pragma once
+// How much of each pixel around a blob the ball covers: alpha = 1 inside the blob (eroded by a pixel),
+// 0 beyond the edge band (the blob dilated by a pixel), and in the band the unmixing of the pixel's
+// linear colour p into the ball's colour direction c (unit; any brightness, since shading varies over
+// the ball) and the local background g,
+//   p = a c + beta g  (least squares)   =>   alpha = 1 - beta .
+// g is the mean of the non-ball pixels of the ring 2-4 px outside the blob within 1 px of the point
+// 2.5 px outwards (from the blob's centroid): a textured background varies, and the nearest side is
+// the one behind the edge (a 7x7 mean around the pixel, which mixes a wall with the ground where they
+// meet behind a ball, misses 20-40% more frames by 3 sigma on the rendered test set).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/image.h"
+#include "perception/internal/chroma_classifier.h"
+
+namespace eyecatch::perception::internal {
+
+// Chessboard (8-neighbour) distance of every pixel of a w x h mask to the nearest set pixel (0 on
+// them), by two raster passes; beyond the region counts as unset. Dilating by r keeps d <= r; eroding
+// by r keeps the set pixels whose distance to the unset ones (the transform of the complement, with
+// beyond the region counting as set, so a blob cut by the region is not shrunk there) exceeds r.
+std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set);
+
+struct EdgeCoverage {
+  std::vector<float> alpha;                // w x h, not clamped to [0, 1] (noise is two-sided)
+  std::vector<std::uint8_t> band;          // 1 where alpha was measured (not known 0 or 1)
+  std::vector<std::uint8_t> outside;       // distance from the blob (0 on it)
+  std::vector<std::uint8_t> inside;        // distance from the non-blob (0 off the blob)
+  bool Near(std::size_t i) const { return outside[i] <= 1; }     // dilated by one pixel
+  bool Interior(std::size_t i) const { return inside[i] >= 2; }  // eroded by one pixel
+  bool resolved = false;                   // the blob has interior pixels (pure ball colour)
+};
+
+// blob and other: w x h masks of the chosen blob and of other ball-coloured blobs, over the region
+// at (x0, y0) of the image.
+EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
+                             const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
+                             const ChromaClassifier& chroma);
+
+}  // namespace eyecatch::perception::internal
