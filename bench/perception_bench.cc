@@ -50,7 +50,6 @@ struct Setup {
       double range, ecc_deg;
     } kinds[] = {{0, 4.0, 0.5}, {1, 0.8, 0.5}, {2, 4.0, 20.0}};
     for (const auto& k : kinds) {
-      const Eigen::Vector3d gaze = DirectionFromAzEl(DegToRad(5), DegToRad(5));
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.translation() = eye;
       X.linear() = RotationFromAzEl(DegToRad(5), DegToRad(5));
@@ -68,7 +67,6 @@ struct Setup {
       c.estimate.x << p_W + Eigen::Vector3d(0.01, -0.01, 0.01), Eigen::Vector3d(-3, 0, 1);
       c.estimate.P = Matrix6d::Identity() * 1e-4;
       cases[k.id] = std::move(c);
-      (void)gaze;
     }
   }
 };

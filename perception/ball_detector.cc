@@ -40,7 +40,12 @@ struct Blob {
 
 struct Components {
   Window window;
-  cv::Mat labels;  // window-sized, CV_32S
+  Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
+  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured
+  int LabelAt(int x, int y) const {
+    x -= labelled.x, y -= labelled.y;
+    return x < 0 || y < 0 || x >= labelled.width || y >= labelled.height ? 0 : labels.at<int>(y, x);
+  }
   std::vector<Blob> blobs;
 };
 
@@ -158,12 +163,12 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
   if (w.area() == 0) return c;
   cv::Mat mask(w.height, w.width, CV_8U);
   const Window set = chroma_.Classify(rgb, w, mask.ptr<std::uint8_t>(0));
-  c.labels = cv::Mat::zeros(w.height, w.width, CV_32S);
   if (set.area() == 0) return c;
   // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
-  const cv::Rect box(set.x, set.y, set.width, set.height);
-  cv::Mat labels = c.labels(box), stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask(box), labels, stats, centroids, 8, CV_32S);
+  c.labelled = {w.x + set.x, w.y + set.y, set.width, set.height};
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask(cv::Rect(set.x, set.y, set.width, set.height)), c.labels, stats,
+                                                 centroids, 8, CV_32S);
   const int ox = w.x + set.x, oy = w.y + set.y;
   for (int i = 1; i < n; ++i) {
     Blob b;
@@ -308,10 +313,10 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   const int w = x1 - x0, h = y1 - y0;
   std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
   for (int y = 0; y < h; ++y) {
-    const int* lab = comps.labels.ptr<int>(y0 + y - win.y) + (x0 - win.x);
     for (int x = 0; x < w; ++x) {
-      in_blob[y * w + x] = lab[x] == blob.label;
-      other[y * w + x] = lab[x] != 0 && lab[x] != blob.label;
+      const int lab = comps.LabelAt(x0 + x, y0 + y);
+      in_blob[y * w + x] = lab == blob.label;
+      other[y * w + x] = lab != 0 && lab != blob.label;
     }
   }
   const internal::EdgeCoverage cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_);

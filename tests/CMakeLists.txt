@@ -40,6 +40,6 @@ eyecatch_test(motor_test SOURCES
   motor/body_ik_test.cc
   DEPS eyecatch::motor)
 eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core)
+eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core)
 add_dependencies(e2e_test eyecatch)
 target_compile_definitions(e2e_test PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")

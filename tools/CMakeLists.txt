@@ -1,7 +1,7 @@
 add_executable(eyecatch
-  eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_keys.cc eyecatch/plots.cc eyecatch/progress.cc
-  eyecatch/scene_args.cc)
-target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb)
+  eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_detect.cc eyecatch/cmd_keys.cc eyecatch/plots.cc
+  eyecatch/progress.cc eyecatch/scene_args.cc)
+target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
 
 # Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path.

@@ -19,8 +19,7 @@ ChromaClassifier::ChromaClassifier(const Eigen::Vector3d& ball_color, double tol
     : chroma_((ball_color / ball_color.sum()).cast<float>()),
       direction_(ball_color.normalized().cast<float>()),
       tol2_(static_cast<float>(tolerance * tolerance)),
-      min_sum_(static_cast<float>(min_brightness)),
-      maybe_(32 * 32 * 32, 0) {
+      min_sum_(static_cast<float>(min_brightness)) {
   EYECATCH_CHECK(ball_color.sum() > 0 && tolerance > 0, "bad ball colour or tolerance");
   for (int v = 0; v < 256; ++v) linear_[v] = static_cast<float>(SrgbToLinear(v / 255.0));
   // A cell holds the bytes [8 i, 8 i + 7] of each channel.
@@ -33,14 +32,14 @@ ChromaClassifier::ChromaClassifier(const Eigen::Vector3d& ball_color, double tol
         const double r0 = lo(i), r1 = hi(i), g0 = lo(j), g1 = hi(j), b0 = lo(k), b1 = hi(k);
         if (r1 + g1 + b1 <= min_brightness) continue;
         if (r0 + g0 + b0 <= 0.0) {  // the black corner: any chromaticity
-          maybe_[(i << 10) | (j << 5) | k] = 1;
+          maybe_[(i << 5) | j] |= 1u << k;
           continue;
         }
         const double dr = Outside(c.x(), r0 / (r0 + g1 + b1), r1 / (r1 + g0 + b0));
         const double dg = Outside(c.y(), g0 / (g0 + r1 + b1), g1 / (g1 + r0 + b0));
         const double db = Outside(c.z(), b0 / (b0 + r1 + g1), b1 / (b1 + r0 + g0));
         // 1e-6: float rounding in the exact test must not let a pixel pass that the bound excluded.
-        if (dr * dr + dg * dg + db * db < tolerance * tolerance * (1 + 1e-6)) maybe_[(i << 10) | (j << 5) | k] = 1;
+        if (dr * dr + dg * dg + db * db < tolerance * tolerance * (1 + 1e-6)) maybe_[(i << 5) | j] |= 1u << k;
       }
     }
   }
@@ -55,25 +54,35 @@ bool ChromaClassifier::Exact(float r, float g, float b) const {
 }
 
 bool ChromaClassifier::IsBallColoured(const std::uint8_t* p) const {
-  if (!maybe_[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)]) return false;
+  if (!((maybe_[((p[0] >> 3) << 5) | (p[1] >> 3)] >> (p[2] >> 3)) & 1u)) return false;
   return Exact(linear_[p[0]], linear_[p[1]], linear_[p[2]]);
 }
 
 Window ChromaClassifier::Classify(const ImageView<const std::uint8_t>& rgb, const Window& w, std::uint8_t* mask) const {
   int x0 = w.width, y0 = w.height, x1 = -1, y1 = -1;
-  const std::uint8_t* maybe = maybe_.data();
+  const std::uint32_t* maybe = maybe_.data();
   for (int y = 0; y < w.height; ++y) {
-    const std::uint8_t* p = rgb.row(w.y + y) + 3 * w.x;
+    const std::uint8_t* row = rgb.row(w.y + y) + 3 * w.x;
     std::uint8_t* m = mask + static_cast<std::ptrdiff_t>(y) * w.width;
-    bool any = false;
-    for (int x = 0; x < w.width; ++x, p += 3) {
-      // One table load rules out almost every pixel; the exact test runs on the rest.
-      const bool ball = maybe[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)] &&
-                        Exact(linear_[p[0]], linear_[p[1]], linear_[p[2]]);
-      m[x] = ball ? 255 : 0;
-      if (ball) x0 = std::min(x0, x), x1 = std::max(x1, x), any = true;
+    // First the table, without branches (it rules out almost every pixel), then the exact test on the
+    // few it leaves.
+    std::uint32_t any = 0;
+    for (int x = 0; x < w.width; ++x) {
+      const std::uint8_t* p = row + 3 * x;
+      const std::uint32_t bit = (maybe[((p[0] >> 3) << 5) | (p[1] >> 3)] >> (p[2] >> 3)) & 1u;
+      m[x] = static_cast<std::uint8_t>(bit);
+      any |= bit;
     }
-    if (any) y0 = std::min(y0, y), y1 = y;
+    if (!any) continue;
+    bool found = false;
+    for (int x = 0; x < w.width; ++x) {
+      if (!m[x]) continue;
+      const std::uint8_t* p = row + 3 * x;
+      const bool ball = Exact(linear_[p[0]], linear_[p[1]], linear_[p[2]]);
+      m[x] = ball ? 255 : 0;
+      if (ball) x0 = std::min(x0, x), x1 = std::max(x1, x), found = true;
+    }
+    if (found) y0 = std::min(y0, y), y1 = y;
   }
   if (x1 < 0) return {0, 0, 0, 0};
   return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};

@@ -3,7 +3,8 @@
 // ball's (shading and shadow scale a Lambertian ball's radiance, not its chromaticity). Pixels darker
 // than `min_brightness` (sum of linear RGB) are never ball-coloured.
 //
-// Speed: a table over the sRGB cube quantised to 32^3 cells rules most pixels out with one load. A
+// Speed: a table over the sRGB cube quantised to 32^3 cells (a bit per cell: 32 bits of blue per
+// red-green cell, 4 KB, so it stays in L1) rules most pixels out with one load. A
 // cell is ruled out only when no colour in it can pass: the chromaticity of any colour in the cell's
 // linear box [lo, hi] lies in the box  r / sum in [r_lo / (r_lo + g_hi + b_hi), r_hi / (r_hi + g_lo +
 // b_lo)] (and so on for g and b), whose distance from the ball's chromaticity bounds the pixel's from
@@ -45,7 +46,7 @@ class ChromaClassifier {
   std::array<float, 256> linear_;
   Eigen::Vector3f chroma_, direction_;
   float tol2_, min_sum_;
-  std::vector<std::uint8_t> maybe_;  // 32^3 cells: 1 when some colour in the cell may pass
+  std::array<std::uint32_t, 32 * 32> maybe_{};  // bit b of [r * 32 + g]: some colour in the cell may pass
 };
 
 }  // namespace eyecatch::perception::internal

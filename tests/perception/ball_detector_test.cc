@@ -141,6 +141,7 @@ TEST(BallDetector, AFovealBallIsMeasuredToAThirdOfAFovealPixel) {
   const auto camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
   const BallDetector detector(camera, OptionsFor(world.scene));
   int n = 0;
+  double worst = 0.0;
   for (double depth : {0.5, 1.0, 2.0, 4.0, 8.0}) {
     for (double el_deg : {-10.0, 5.0, 20.0}) {
       // Towards the room's far corner, so that even 8 m away the ball is inside it.
@@ -155,9 +156,11 @@ TEST(BallDetector, AFovealBallIsMeasuredToAThirdOfAFovealPixel) {
       const Score sc = ScoreOf(*d.measurement, p_E);
       EXPECT_LT(sc.angle_rad, camera.mar0_rad() / 3) << depth << " " << el_deg;
       EXPECT_LT(sc.sigma_rad, camera.mar0_rad() / 3) << depth << " " << el_deg;  // and it knows it
+      worst = std::max(worst, sc.angle_rad / camera.mar0_rad());
       ++n;
     }
   }
+  std::printf("largest direction error of %d foveal balls: %.3f foveal pixels\n", n, worst);
   EXPECT_EQ(n, 15);
 }
 

@@ -13,5 +13,6 @@ using ExitCode = int;
 
 void AddCatchCommand(CLI::App& app, ExitCode& exit_code);
 void AddKeysCommand(CLI::App& app, ExitCode& exit_code);
+void AddDetectCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   eyecatch::tools::ExitCode exit_code = 0;
   eyecatch::tools::AddCatchCommand(app, exit_code);
   eyecatch::tools::AddKeysCommand(app, exit_code);
+  eyecatch::tools::AddDetectCommand(app, exit_code);
 
   std::unique_ptr<tbb::global_control> limit;
   app.parse_complete_callback([&] {
