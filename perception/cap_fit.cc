@@ -60,7 +60,8 @@ struct Cap {
 Model EvaluateFootprint(const Eigen::Vector3d& c, const Eigen::Vector3d& du, const Eigen::Vector3d& dv, const Cap& cap) {
   const Eigen::Vector3d& a = cap.a;
   const double cos_phi = a.dot(c);
-  const double sin_phi = a.cross(c).norm();
+  const Eigen::Vector3d axc = a.cross(c);
+  const double sin_phi = axc.norm();
   // rho - phi without an arctangent: x = sin(rho - phi), and asin x = x + x^3 / 6 to 1e-11 rad for
   // |x| < 0.01; beyond, the footprint (far smaller) is wholly in or out, so the clamp is harmless.
   const double x = cap.sin_rho * cos_phi - cap.cos_rho * sin_phi;
@@ -70,7 +71,7 @@ Model EvaluateFootprint(const Eigen::Vector3d& c, const Eigen::Vector3d& du, con
   double wu, wv, m_t, ds_daz = 0.0, ds_del = 0.0;
   if (sin_phi > 1e-12) {
     const Eigen::Vector3d g = (cos_phi * c - a) / sin_phi;  // unit tangent at c along increasing phi
-    const Eigen::Vector3d t = c.cross(g);                   // along the edge
+    const Eigen::Vector3d t = axc / sin_phi;                // along the edge: c x g
     wu = std::abs(g.dot(du)), wv = std::abs(g.dot(dv));
     const double tu = t.dot(du), tv = t.dot(dv);
     m_t = (tu * tu + tv * tv) / 12.0;

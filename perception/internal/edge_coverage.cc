@@ -79,23 +79,20 @@ std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, c
 
 // The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
 // (a median, since bright mortar lines or a checker edge would pull a mean).
-std::optional<Eigen::Vector3f> MedianBackground(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
-                                                const std::vector<std::uint8_t>& background,
-                                                const std::array<float, 256>& lin, int cx, int cy) {
-  std::array<std::pair<float, Eigen::Vector3f>, 9> v;
+std::optional<Eigen::Vector3f> MedianBackground(const std::vector<Eigen::Vector3f>& colour, int w, int h,
+                                                const std::vector<std::uint8_t>& background, int cx, int cy) {
+  std::array<std::pair<float, int>, 9> v;
   int n = 0;
   for (int yy = cy - 1; yy <= cy + 1; ++yy) {
     for (int xx = cx - 1; xx <= cx + 1; ++xx) {
       if (xx < 0 || yy < 0 || xx >= w || yy >= h || !background[yy * w + xx]) continue;
-      const std::uint8_t* q = rgb.row(y0 + yy) + 3 * (x0 + xx);
-      const Eigen::Vector3f col(lin[q[0]], lin[q[1]], lin[q[2]]);
-      v[n++] = {col.sum(), col};
+      v[n++] = {colour[yy * w + xx].sum(), yy * w + xx};
     }
   }
   if (n < 3) return std::nullopt;
   std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n,
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  return v[n / 2].second;
+  return colour[v[n / 2].second];
 }
 
 }  // namespace
@@ -122,6 +119,11 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
   }
   centroid /= std::max(1, count);
   const BoxMeans bg(rgb, x0, y0, w, h, background, lin);
+  std::vector<Eigen::Vector3f> colour(n);  // linear RGB of the region, once
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
+    for (int x = 0; x < w; ++x, p += 3) colour[y * w + x] = Eigen::Vector3f(lin[p[0]], lin[p[1]], lin[p[2]]);
+  }
   const std::optional<Eigen::Vector3f> g_all = bg.All();
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
@@ -140,13 +142,13 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
       std::optional<Eigen::Vector3f> g;
       for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
-        g = MedianBackground(rgb, x0, y0, w, h, background, lin, static_cast<int>(std::lround(x + step * out.x())),
+        g = MedianBackground(colour, w, h, background, static_cast<int>(std::lround(x + step * out.x())),
                              static_cast<int>(std::lround(y + step * out.y())));
       }
       if (!g) g = bg.Mean(x, y, 3);
       if (!g) g = g_all;
       std::optional<float> a;
-      if (g) a = Unmix(Eigen::Vector3f(lin[p[0]], lin[p[1]], lin[p[2]]), *g, cb);
+      if (g) a = Unmix(colour[i], *g, cb);
       c.alpha[i] = a ? std::clamp(*a, -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
     }
   }
