@@ -97,7 +97,12 @@ class ClosedLoop::Impl {
   int measurements_ = 0;
   // Estimator: the visual delay line, every measurement perception made (for the reference) and
   // the offline reference fitted to them.
-  std::deque<BallMeasurement> in_flight_;
+  // Measurements on their way to the estimator, with why perception degraded them (if it did).
+  struct InFlight {
+    BallMeasurement m;
+    perception::Reason reason;
+  };
+  std::deque<InFlight> in_flight_;
   std::vector<BallMeasurement> measured_;
   std::optional<estimator::TrajectoryFit> reference_;
   int flight_rejected_ = 0, flight_nis_n_ = 0;  // over the flight (until the catch)
@@ -219,8 +224,15 @@ bool ClosedLoop::Impl::Step() {
 
   // 3. Detect, gated by the prediction.
   std::optional<perception::Gate> gate;
-  if (tracker_.estimate()) gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_);
-  const perception::Detection det = detector_.Detect(frame_.rgb.view(), now.X_WE, t, gate);
+  if (tracker_.estimate()) {
+    gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_,
+                                   scene_.ball.radius_m);
+  }
+  // With an exposure, the eye's pose at shutter open goes too (the efference copy of a saccade's smear).
+  const perception::FrameInfo info = scene_.eye.exposure_s > 0
+      ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, exposure.X_WC_open)
+      : perception::FrameInfo(now.X_WE, t, frame_index_);
+  const perception::Detection det = detector_.Detect(frame_.rgb.view(), info, gate);
   auto t2 = Clock::now();
   timing_.perception_s += Seconds(t1, t2);
 
@@ -229,14 +241,15 @@ bool ClosedLoop::Impl::Step() {
   // applies them there (or gates them out) and predicts to t again.
   tracker_.PredictTo(t);
   if (det.measurement) {
-    in_flight_.push_back(*det.measurement);
+    in_flight_.push_back({*det.measurement, det.reason});
     measured_.push_back(*det.measurement);
     rec.meas_reason = "latency";  // until it arrives
   } else {
     rec.meas_reason = perception::ReasonName(det.reason);
   }
-  while (!in_flight_.empty() && in_flight_.front().t_s + scene_.perception.latency_s <= t + 1e-9) {
-    const BallMeasurement m = in_flight_.front();
+  while (!in_flight_.empty() && in_flight_.front().m.t_s + scene_.perception.latency_s <= t + 1e-9) {
+    const BallMeasurement m = in_flight_.front().m;
+    const perception::Reason degraded = in_flight_.front().reason;
     in_flight_.pop_front();
     const estimator::UpdateReport report = tracker_.Update(m);
     rec.meas_t_s = m.t_s;
@@ -245,7 +258,8 @@ bool ClosedLoop::Impl::Step() {
       rec.meas = true;
       ++measurements_;
     }
-    rec.meas_reason = rec.meas ? "" : estimator::OutcomeName(report.outcome);
+    // A measurement used but degraded by perception (cut, hidden, smeared: covariance inflated) says why.
+    rec.meas_reason = rec.meas ? perception::ReasonName(degraded) : estimator::OutcomeName(report.outcome);
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kRejected) ++flight_rejected_;
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kApplied) flight_nis_sum_ += report.nis, ++flight_nis_n_;
   }

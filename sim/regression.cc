@@ -40,6 +40,7 @@ struct ReferenceFrame {
   std::string description;
   std::unique_ptr<CameraModel> camera;
   render::Exposure exposure;
+  double exposure_s = 0.0;  // the shutter time those poses span (0: a still frame)
 };
 
 Eigen::Isometry3d EyeLooking(const Eigen::Vector3d& p_WE, const Eigen::Vector3d& target) {
@@ -78,13 +79,13 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
     // A saccade during a 10 ms exposure: the eye turns 8 degrees while the shutter is open.
     render::Exposure e = still(off_axis(4), ball, rest);
     e.X_WC_close = off_axis(-4);
-    f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(), e});
+    f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(), e, 0.01});
   }
   {
     // A fast ball: 6 m/s across 10 ms.
     render::Exposure e = still(EyeLooking(eye, ball), ball - Eigen::Vector3d(0, 0.03, 0), rest);
     e.close.p_WBall = ball + Eigen::Vector3d(0, 0.03, 0);
-    f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(), e});
+    f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(), e, 0.01});
   }
   {
     // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
@@ -97,6 +98,12 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
                  still(EyeLooking(eye, near_ball), near_ball, pose)});
   }
   return f;
+}
+
+// What the detector is told about a reference frame (taken at t = 0): the eye's poses over its exposure.
+perception::FrameInfo Info(const ReferenceFrame& f, std::uint64_t index) {
+  if (f.exposure_s > 0) return {f.exposure.X_WC_close, 0.0, index, f.exposure_s, f.exposure.X_WC_open};
+  return {f.exposure.X_WC_close, 0.0, index};
 }
 
 ordered_json DetectionJson(const perception::Detection& d) {
@@ -272,7 +279,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
     request.frame_index = index++;
     const render::Frame frame = renderer.Render(*f.camera, f.exposure, request);
     const perception::BallDetector detector(*f.camera, DetectorOptionsFor(base));
-    const ordered_json detection = DetectionJson(detector.Detect(frame.rgb.view(), f.exposure.X_WC_close, 0.0, std::nullopt));
+    const ordered_json detection = DetectionJson(detector.Detect(frame.rgb.view(), Info(f, request.frame_index), std::nullopt));
     out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
     const fs::path ref_png = golden / "frames" / (f.name + ".png");
     ++result.frames;

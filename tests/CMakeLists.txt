@@ -32,8 +32,11 @@ eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_te
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   render/eye_camera_test.cc
   DEPS eyecatch::render TBB::tbb)
-eyecatch_test(perception_test SOURCES perception/ball_detector_test.cc
+eyecatch_test(perception_test SOURCES
+  perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chroma_classifier_test.cc
+  perception/gate_test.cc perception/neural_noise_test.cc
   DEPS eyecatch::perception eyecatch::render)
+eyecatch_test(perception_trial_test WHOLE SOURCES perception/distractor_trial_test.cc DEPS eyecatch::sim)
 eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc
@@ -44,7 +47,7 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc DEPS eyecatch::core eyecatch::render)
+eyecatch_test(e2e_test WHOLE SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render)
 eyecatch_test(batch_cli_test WHOLE SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)

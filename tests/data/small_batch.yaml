@@ -1,4 +1,4 @@
-# A cheap scene for batch-machinery tests (determinism, resume, sharding): small eye, one sample.
+# A cheap scene for batch-machinery tests (determinism, resume, sharding): a small eye, one sample.
 name: small-batch
 seed: 7
 duration_s: 1.6
@@ -8,7 +8,7 @@ ball:
     target: [0.3, -0.18, 1.15]
     flight_time_s: 1.2
 eye:
-  image_size: [96, 96]
+  image_size: [128, 128]   # smaller and a peripheral ball is under min_blob_px of coverage
   samples_per_pixel: 1
 vary:
   flight_time_s: [1.05, 1.35]

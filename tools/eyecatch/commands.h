@@ -19,5 +19,6 @@ void AddDatasetCommand(CLI::App& app, ExitCode& exit_code);
 void AddRegressCommand(CLI::App& app, ExitCode& exit_code);
 void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code);
 void AddRenderCommand(CLI::App& app, ExitCode& exit_code);
+void AddDetectCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools
