@@ -90,7 +90,7 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
   {
     // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
     const Eigen::Vector3d near_ball = eye + 1.2 * DirectionFromAzEl(-0.25, -0.35);
-    const Eigen::Vector3d palm = eye + 0.5 * DirectionFromAzEl(-0.25 + 0.05, -0.35);
+    const Eigen::Vector3d palm = eye + 0.5 * DirectionFromAzEl(-0.25 + 0.09, -0.35);
     const motor::IkResult ik =
         motor::SolvePalmIk(body, body.rest(), scenes::Side::kRight, motor::PalmTarget{palm, std::nullopt}, motor::IkOptions{});
     const scenes::HumanoidPose pose = body.ForwardKinematics(ik.q);
@@ -115,33 +115,6 @@ ordered_json DetectionJson(const perception::Detection& d) {
     j["z"] = {d.measurement->z[0], d.measurement->z[1], d.measurement->z[2]};
   }
   return j;
-}
-
-// Differences between two detections beyond the tolerances, in words.
-std::string CompareDetections(const ordered_json& now, const ordered_json& ref, const RegressOptions& o) {
-  char buf[200];
-  if (now["reason"] != ref["reason"]) return "detector outcome '" + now["reason"].get<std::string>() + "', was '" +
-                                            ref["reason"].get<std::string>() + "'";
-  const double du = now["centre_px"][0].get<double>() - ref["centre_px"][0].get<double>();
-  const double dv = now["centre_px"][1].get<double>() - ref["centre_px"][1].get<double>();
-  if (std::hypot(du, dv) > o.detection_px) {
-    std::snprintf(buf, sizeof buf, "detected centre moved %.3f px", std::hypot(du, dv));
-    return buf;
-  }
-  const double a = now["area_px"], b = ref["area_px"];
-  if (std::abs(a - b) > o.detection_rel * std::max(1.0, b)) {
-    std::snprintf(buf, sizeof buf, "blob area %.2f px, was %.2f", a, b);
-    return buf;
-  }
-  if (now.contains("z") != ref.contains("z")) return "measurement appeared or vanished";
-  if (now.contains("z")) {
-    const double r = now["z"][2], r0 = ref["z"][2];
-    if (std::abs(r - r0) > o.detection_rel * r0) {
-      std::snprintf(buf, sizeof buf, "measured range %.4f m, was %.4f", r, r0);
-      return buf;
-    }
-  }
-  return "";
 }
 
 // The timeline columns regression compares, with their tolerance kinds.
@@ -249,6 +222,32 @@ void WriteHtml(const fs::path& dir, const std::vector<FrameReport>& frames, cons
 }
 
 }  // namespace
+
+std::string CompareDetections(const ordered_json& now, const ordered_json& ref, const RegressOptions& o) {
+  char buf[200];
+  if (now["reason"] != ref["reason"]) return "detector outcome '" + now["reason"].get<std::string>() + "', was '" +
+                                            ref["reason"].get<std::string>() + "'";
+  const double du = now["centre_px"][0].get<double>() - ref["centre_px"][0].get<double>();
+  const double dv = now["centre_px"][1].get<double>() - ref["centre_px"][1].get<double>();
+  if (std::hypot(du, dv) > o.detection_px) {
+    std::snprintf(buf, sizeof buf, "detected centre moved %.3f px", std::hypot(du, dv));
+    return buf;
+  }
+  const double a = now["area_px"], b = ref["area_px"];
+  if (std::abs(a - b) > o.detection_rel * std::max(1.0, b)) {
+    std::snprintf(buf, sizeof buf, "blob area %.2f px, was %.2f", a, b);
+    return buf;
+  }
+  if (now.contains("z") != ref.contains("z")) return "measurement appeared or vanished";
+  if (now.contains("z")) {
+    const double r = now["z"][2], r0 = ref["z"][2];
+    if (std::abs(r - r0) > o.detection_rel * r0) {
+      std::snprintf(buf, sizeof buf, "measured range %.4f m, was %.4f", r, r0);
+      return buf;
+    }
+  }
+  return "";
+}
 
 RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) {
   const fs::path golden(o.golden_dir), report(o.report_dir);

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "render/image_compare.h"
 #include "scenes/scene.h"
 
@@ -39,5 +41,10 @@ struct RegressResult {
 // `base` is the scene everything is rendered in (the default scene, or a perturbed one). Throws
 // InputError when the golden directory lacks a reference (run with update).
 RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& options);
+
+// The differences between two detections ({"reason", "area_px", "centre_px", optional "z"}, as
+// `eyecatch detect` writes them) beyond options.detection_px / detection_rel, in words; "" if none.
+std::string CompareDetections(const nlohmann::ordered_json& now, const nlohmann::ordered_json& ref,
+                              const RegressOptions& options);
 
 }  // namespace eyecatch::sim

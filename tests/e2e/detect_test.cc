@@ -1,31 +1,19 @@
 // eyecatch detect as a user runs it: on a trial's eye frames with its timeline as labels, and on bad
 // input (exit 2 naming the file and the key, nothing written).
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "tests/e2e/run_eyecatch.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int code;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using eyecatch::testing::RunResult;
+using eyecatch::testing::Slurp;
 
 class Detect : public ::testing::Test {
  protected:
@@ -39,16 +27,7 @@ class Detect : public ::testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(trial_); }
 
-  static RunResult Run(const std::string& args) {
-    const fs::path out = fs::temp_directory_path() / ("eyecatch_detect_stdout_" + std::to_string(::getpid()));
-    const fs::path err = fs::temp_directory_path() / ("eyecatch_detect_stderr_" + std::to_string(::getpid()));
-    const std::string cmd = std::string(EYECATCH_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
+  static RunResult Run(const std::string& args) { return eyecatch::testing::RunEyecatch(args); }
   static std::string Frames() {
     std::string s;
     for (const auto& e : fs::directory_iterator(trial_ / "eye")) s += " " + e.path().string();

@@ -6,143 +6,20 @@
 // trial's timeline.csv, matched by the frame's time, or a labels.jsonl with "image" and "p_W" or
 // "p_E" per line, matched by file name) each measurement is scored against the truth, and
 // --require-inside F exits 1 when fewer than F of the measured frames are inside 3 sigma.
-//
-// Offline there is no estimate, so no gate: the whole image is searched (the blob nearest the visual
-// axis). The exposure's open pose is not in the metadata: a smear is judged from the pixels alone.
+// The work is tools/eyecatch/stored_frames.h (shared with `eyecatch regress --images`).
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <map>
 #include <memory>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "core/camera_model.h"
 #include "core/error.h"
-#include "core/eye_coordinates.h"
 #include "core/frame_metadata.h"
-#include "core/rotation.h"
-#include "core/units.h"
-#include "perception/ball_detector.h"
-#include "render/image_io.h"
-#include "scenes/scene_loader.h"
 #include "sim/atomic_file.h"
-#include "sim/stage_options.h"
 #include "tools/eyecatch/commands.h"
-#include "tools/eyecatch/progress.h"
+#include "tools/eyecatch/scene_args.h"
+#include "tools/eyecatch/stored_frames.h"
 
 namespace eyecatch::tools {
 namespace {
-
-using nlohmann::ordered_json;
-
-ordered_json Vec(const Eigen::VectorXd& v) {
-  ordered_json a = ordered_json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-// Ground truth for scoring: the ball centre in the world (timeline.csv, labels.jsonl "p_W") or in the
-// frame's eye frame (labels.jsonl "p_E").
-struct Truth {
-  Eigen::Vector3d p;
-  bool in_world = true;
-};
-
-class Labels {
- public:
-  explicit Labels(const std::string& path) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, "", "cannot read the labels file");
-    const std::string ext = std::filesystem::path(path).extension().string();
-    if (ext == ".csv") {
-      ReadCsv(in);
-    } else if (ext == ".jsonl" || ext == ".json") {
-      ReadJsonl(in);
-    } else {
-      throw InputError("argument --labels", "", "expected a .csv (a trial's timeline) or a .jsonl file, got '" + path + "'");
-    }
-  }
-
-  std::optional<Truth> Find(const std::string& image, double t_s) const {
-    const std::string name = std::filesystem::path(image).filename().string();
-    if (auto it = by_name_.find(name); it != by_name_.end()) return it->second;
-    // The timeline's row at the frame's time (written with 6 decimals).
-    const auto it = std::lower_bound(by_time_.begin(), by_time_.end(), std::make_pair(t_s - 2e-6, Eigen::Vector3d()),
-                                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (it != by_time_.end() && std::abs(it->first - t_s) < 2e-6) return Truth{it->second, true};
-    return std::nullopt;
-  }
-
- private:
-  void ReadCsv(std::istream& in) {
-    std::string line;
-    if (!std::getline(in, line)) throw InputError(path_ + ":1", "", "empty labels file");
-    std::vector<std::string> header = Split(line);
-    auto column = [&](const std::string& name) {
-      const auto it = std::find(header.begin(), header.end(), name);
-      if (it == header.end()) throw InputError(path_ + ":1", name, "the timeline has no column '" + name + "'");
-      return static_cast<std::size_t>(it - header.begin());
-    };
-    const std::size_t t = column("t_s"), x = column("ball_x"), y = column("ball_y"), z = column("ball_z");
-    for (int row = 2; std::getline(in, line); ++row) {
-      if (line.empty()) continue;
-      const std::vector<std::string> f = Split(line);
-      auto num = [&](std::size_t c, const char* name) {
-        char* end = nullptr;
-        const double v = c < f.size() ? std::strtod(f[c].c_str(), &end) : NAN;
-        if (c >= f.size() || end == f[c].c_str() || *end != '\0' || !std::isfinite(v)) {
-          throw InputError(path_ + ":" + std::to_string(row), name, "expected a number");
-        }
-        return v;
-      };
-      by_time_.push_back({num(t, "t_s"), Eigen::Vector3d(num(x, "ball_x"), num(y, "ball_y"), num(z, "ball_z"))});
-    }
-    std::sort(by_time_.begin(), by_time_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  }
-
-  void ReadJsonl(std::istream& in) {
-    std::string line;
-    for (int row = 1; std::getline(in, line); ++row) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      const std::string where = path_ + ":" + std::to_string(row);
-      ordered_json j;
-      try {
-        j = ordered_json::parse(line);
-      } catch (const std::exception& e) {
-        throw InputError(where, "", std::string("not JSON: ") + e.what());
-      }
-      if (!j.is_object() || !j.contains("image") || !j["image"].is_string()) {
-        throw InputError(where, "image", "each line needs \"image\": the frame's file name");
-      }
-      const bool world = j.contains("p_W");
-      const char* key = world ? "p_W" : "p_E";
-      if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3 ||
-          !std::all_of(j[key].begin(), j[key].end(), [](const auto& v) { return v.is_number(); })) {
-        throw InputError(where, key, "expected \"p_W\" or \"p_E\": [x, y, z] in metres");
-      }
-      by_name_[std::filesystem::path(j["image"].get<std::string>()).filename().string()] =
-          Truth{Eigen::Vector3d(j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>()), world};
-    }
-  }
-
-  static std::vector<std::string> Split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string item;
-    while (std::getline(ss, item, ',')) out.push_back(item);
-    return out;
-  }
-
-  std::string path_;
-  std::map<std::string, Truth> by_name_;
-  std::vector<std::pair<double, Eigen::Vector3d>> by_time_;
-};
 
 struct Args {
   std::vector<std::string> images;
@@ -154,128 +31,33 @@ struct Args {
 };
 
 int Run(const Args& a) {
+  if (a.require_inside >= 0 && a.labels.empty()) {
+    throw InputError("argument --require-inside", "", "needs --labels to score against");
+  }
   std::vector<scenes::Override> overrides;
   for (const auto& s : a.sets) overrides.push_back(scenes::ParseOverride(s));
   const scenes::Scene scene = a.scene.empty() ? scenes::DefaultScene(overrides) : scenes::LoadSceneFile(a.scene, overrides);
-  const std::optional<CameraDescription> camera_flag =
-      a.camera.empty() ? std::nullopt : std::optional<CameraDescription>(CameraDescription::Parse(a.camera));
-  const std::optional<Eigen::Isometry3d> pose_flag =
-      a.pose.empty() ? std::nullopt : std::optional<Eigen::Isometry3d>(PoseFromString(a.pose, "argument --pose", "--pose"));
-  const std::optional<Labels> labels = a.labels.empty() ? std::nullopt : std::optional<Labels>(Labels(a.labels));
-  if (camera_flag) MakeCamera(*camera_flag);  // bad parameters are bad input before any work
-
-  // One detector per camera model (its tables are per camera).
-  struct Eye {
-    std::unique_ptr<CameraModel> camera;
-    std::unique_ptr<perception::BallDetector> detector;
-  };
-  std::map<std::string, Eye> eyes;
-  const perception::DetectorOptions options = sim::DetectorOptionsFor(scene);
-
-  ordered_json frames = ordered_json::array();
-  std::map<std::string, int> reasons;
-  int measured = 0, scored = 0, dir_in = 0, range_in = 0;
-  std::vector<double> dir_err_deg, range_err_rel;
-  Progress progress("detect");
-  for (std::size_t k = 0; k < a.images.size(); ++k) {
-    const std::string& path = a.images[k];
-    Attributes attributes;
-    const ImageRgb8 rgb = render::ReadRgb8(path, &attributes);
-    // The metadata, with the flags filling (or overriding) the camera and the pose.
-    if (camera_flag) attributes.push_back({"eyecatch:camera", camera_flag->ToString()});
-    if (pose_flag) attributes.push_back({"eyecatch:X_WE", PoseToString(*pose_flag)});
-    if (camera_flag || pose_flag) {  // the last value of a key wins
-      std::map<std::string, std::string> last;
-      for (const auto& [key, value] : attributes) last[key] = value;
-      attributes.assign(last.begin(), last.end());
-    }
-    const FrameMetadata md = FrameMetadata::FromAttributes(attributes, path);
-    Eye& eye = eyes[md.camera.ToString()];
-    if (!eye.camera) {
-      eye.camera = MakeCamera(md.camera);
-      eye.detector = std::make_unique<perception::BallDetector>(*eye.camera, options);
-    }
-    if (rgb.width() != eye.camera->width() || rgb.height() != eye.camera->height()) {
-      throw InputError(path, "eyecatch:camera",
-                       "the image is " + std::to_string(rgb.width()) + "x" + std::to_string(rgb.height()) +
-                           " but its camera model is " + std::to_string(eye.camera->width()) + "x" +
-                           std::to_string(eye.camera->height()));
-    }
-    const perception::Detection d = eye.detector->Detect(rgb.view(), {md.X_WE, md.t_s, md.frame}, std::nullopt);
-    ordered_json f = {{"image", path}, {"t_s", md.t_s}, {"frame", md.frame}, {"measured", d.measurement.has_value()},
-                      {"reason", perception::ReasonName(d.reason)}, {"blobs", d.blobs}, {"area_px", d.area_px},
-                      {"centre_px", Vec(d.centre_px)}};
-    ++reasons[d.measurement ? (d.reason == perception::Reason::kNone ? "measured" : std::string("measured, ") +
-                                                                                       perception::ReasonName(d.reason))
-                            : perception::ReasonName(d.reason)];
-    if (d.measurement) {
-      const BallMeasurement& m = *d.measurement;
-      ++measured;
-      const Eigen::Vector3d p_E = PointFromEyeSpherical<double>(m.z);
-      f["visible_fraction"] = d.visible_fraction;
-      f["inside_fraction"] = d.inside_fraction;
-      f["smear"] = d.smear;
-      f["z"] = Vec(m.z);  // [azimuth, elevation, range] in E (rad, rad, m)
-      f["R"] = {Vec(m.R.row(0).transpose()), Vec(m.R.row(1).transpose()), Vec(m.R.row(2).transpose())};
-      f["p_E"] = Vec(p_E);
-      f["p_W"] = Vec(m.X_WE * p_E);
-      f["sigma_direction_deg"] = RadToDeg(std::sqrt(0.5 * (m.R(0, 0) * std::pow(std::cos(m.z[1]), 2) + m.R(1, 1))));
-      f["sigma_range_m"] = std::sqrt(m.R(2, 2));
-      if (labels) {
-        if (const auto truth = labels->Find(path, md.t_s)) {
-          const Eigen::Vector3d t_E = truth->in_world ? Eigen::Vector3d(m.X_WE.inverse() * truth->p) : truth->p;
-          const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(t_E);
-          Eigen::Vector3d e = m.z - zt;
-          e[0] = WrapAngle(e[0]);
-          const double md_dir = std::sqrt(e.head<2>().dot(m.R.topLeftCorner<2, 2>().inverse() * e.head<2>()));
-          const double nd_range = std::abs(e[2]) / std::sqrt(m.R(2, 2));
-          ++scored;
-          dir_in += md_dir <= 3.0;
-          range_in += nd_range <= 3.0;
-          dir_err_deg.push_back(RadToDeg(AngleBetween(p_E, t_E)));
-          range_err_rel.push_back(std::abs(e[2]) / zt[2]);
-          f["truth"] = {{"p_E", Vec(t_E)},
-                        {"direction_error_deg", dir_err_deg.back()},
-                        {"range_error_m", e[2]},
-                        {"direction_mahalanobis", md_dir},
-                        {"range_sigmas", nd_range},
-                        {"inside_3sigma", md_dir <= 3.0 && nd_range <= 3.0}};
-        }
-      }
-    }
-    frames.push_back(f);
-    if (!a.quiet) progress.Update(static_cast<double>(k + 1), static_cast<double>(a.images.size()), "frames");
-  }
-  if (!a.quiet) progress.Finish();
-
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  ordered_json doc = {{"frames", frames.size()}, {"measured", measured}, {"reasons", reasons}};
-  const double dir_frac = scored ? static_cast<double>(dir_in) / scored : NAN;
-  const double range_frac = scored ? static_cast<double>(range_in) / scored : NAN;
-  if (labels) {
-    doc["score"] = {{"scored", scored},
-                    {"inside_3sigma_direction", scored ? ordered_json(dir_frac) : ordered_json(nullptr)},
-                    {"inside_3sigma_range", scored ? ordered_json(range_frac) : ordered_json(nullptr)},
-                    {"median_direction_error_deg", scored ? ordered_json(median(dir_err_deg)) : ordered_json(nullptr)},
-                    {"median_range_error_rel", scored ? ordered_json(median(range_err_rel)) : ordered_json(nullptr)}};
-  }
-  doc["detections"] = frames;
-  const std::string text = doc.dump(2) + "\n";
+  StoredFramesOptions o;
+  o.images = a.images;
+  if (!a.camera.empty()) o.camera = CameraDescription::Parse(a.camera);
+  if (!a.pose.empty()) o.pose = PoseFromString(a.pose, "argument --pose", "--pose");
+  o.labels = a.labels;
+  o.quiet = a.quiet;
+  const StoredFramesResult r = DetectStoredFrames(scene, o);
+  const std::string text = r.doc.dump(2) + "\n";
   if (a.out.empty()) {
     std::fputs(text.c_str(), stdout);
   } else {
     sim::WriteFileAtomic(a.out, text);
-    std::printf("%zu frames, %d measured", a.images.size(), measured);
-    if (labels) std::printf(", %d scored: %.3f inside 3 sigma in direction, %.3f in range", scored, dir_frac, range_frac);
+    std::printf("%zu frames, %d measured", a.images.size(), r.measured);
+    if (!a.labels.empty()) {
+      std::printf(", %d scored: %.3f inside 3 sigma in direction, %.3f in range", r.scored, r.inside_direction,
+                  r.inside_range);
+    }
     std::printf(" -> %s\n", a.out.c_str());
   }
-  if (a.require_inside >= 0) {
-    if (!labels) throw InputError("argument --require-inside", "", "needs --labels to score against");
-    if (scored == 0 || dir_frac < a.require_inside || range_frac < a.require_inside) return 1;
+  if (a.require_inside >= 0 && (r.scored == 0 || r.inside_direction < a.require_inside || r.inside_range < a.require_inside)) {
+    return 1;
   }
   return 0;
 }

@@ -1,0 +1,48 @@
+#pragma once
+// Perception on stored eye frames, shared by `eyecatch detect` and `eyecatch regress --images`: each
+// image's camera model and eye pose come from its metadata (core/frame_metadata.h) unless given;
+// what the observer knows (the ball's colour and size, perception.*) from the scene. Offline there is
+// no estimate, so no gate: the whole image is searched (the blob nearest the visual axis). The
+// exposure's open pose is not in the metadata: a smear is judged from the pixels alone.
+//
+// With labels each measurement is scored against the truth. Labels are a trial's timeline.csv
+// (matched by the frame's time) or a labels.jsonl with "image" and "p_W" or "p_E" per line, or the
+// dataset's own labels.jsonl (the truth under "ball": "p_W"); a line's image is matched by its path
+// relative to the labels file, else by file name.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "core/camera_model.h"
+#include "scenes/scene.h"
+
+namespace eyecatch::tools {
+
+struct StoredFramesOptions {
+  std::vector<std::string> images;
+  std::optional<CameraDescription> camera;  // overrides the metadata's
+  std::optional<Eigen::Isometry3d> pose;    // overrides the metadata's
+  std::string labels;                       // empty: no scoring
+  bool quiet = false;                       // no progress
+};
+
+struct StoredFramesResult {
+  // {"frames", "measured", "reasons", "score" (with labels), "detections": [one object per image,
+  //  keys "image", "t_s", "frame", "measured", "reason", "blobs", "area_px", "centre_px", and with a
+  //  measurement "z", "R", "p_E", "p_W", sigmas, and "truth" when scored]}
+  nlohmann::ordered_json doc;
+  int measured = 0, scored = 0;
+  double inside_direction = 0, inside_range = 0;  // fractions of the scored frames inside 3 sigma
+};
+
+// Throws InputError (file, key) for unreadable images, missing metadata or bad labels.
+StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFramesOptions& options);
+
+// The PNG files under `dir` (recursively), sorted by path. Throws InputError when there are none.
+std::vector<std::string> FindImages(const std::string& dir, const std::string& what);
+
+}  // namespace eyecatch::tools
