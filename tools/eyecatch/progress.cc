@@ -11,11 +11,12 @@ Progress::Progress(std::string label)
 
 void Progress::Update(double done, double total, const char* unit) {
   const auto now = std::chrono::steady_clock::now();
+  if (first_done_ < 0) first_done_ = done, start_ = now;
   const double since = std::chrono::duration<double>(now - last_).count();
   if (since < (tty_ ? 0.1 : 5.0) && done < total) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? done / elapsed : 0.0;
+  const double rate = elapsed > 0 ? (done - first_done_) / elapsed : 0.0;
   const double left = rate > 0 ? (total - done) / rate : 0.0;
   const int width = 30, filled = total > 0 ? static_cast<int>(width * std::min(1.0, done / total)) : 0;
   std::string bar(filled, '#');

@@ -9,7 +9,8 @@ namespace eyecatch::tools {
 class Progress {
  public:
   explicit Progress(std::string label);
-  // done and total in the caller's units (simulated seconds, trials, frames); `unit` names them.
+  // done and total in the caller's units (simulated seconds, trials, frames); `unit` names them. The
+  // rate counts from the first update's `done`, so work a resumed run found finished does not count.
   void Update(double done, double total, const char* unit);
   void Finish();
 
@@ -18,6 +19,7 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
   bool drawn_ = false;
+  double first_done_ = -1.0;  // < 0 until the first update
 };
 
 }  // namespace eyecatch::tools
