@@ -305,21 +305,31 @@ double BallDetector::Impl::PredictedInImage(const Eigen::Vector3d& axis, double 
 
 void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
                                  const FrameInfo& frame, Detection* det) const {
-  // Region of interest: the blob with a margin for the edge band and the background ring.
-  const int pad = 6;
+  // Region of interest: the blob with a margin for the edge band and the background ring, and for a
+  // streak's tail (internal/edge_coverage.h: grown up to max_smear blob sizes), widened while the tail
+  // reaches its edge.
   const Window& win = comps.window;
-  const int x0 = std::max(win.x, blob.x0 - pad), y0 = std::max(win.y, blob.y0 - pad);
-  const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
-  const int w = x1 - x0, h = y1 - y0;
-  std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int lab = comps.LabelAt(x0 + x, y0 + y);
-      in_blob[y * w + x] = lab == blob.label;
-      other[y * w + x] = lab != 0 && lab != blob.label;
+  const int blob_size = std::max(blob.x1 - blob.x0, blob.y1 - blob.y0);
+  // Only a frame with an exposure has tails to look for (a still one keeps its sharp edges as before).
+  const int max_growth = frame.exposure_s > 0 ? std::min(64, static_cast<int>(std::ceil(o_.max_smear * blob_size)) + 2) : 0;
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  internal::EdgeCoverage cov_px;
+  for (int pad = 6;; pad *= 2) {
+    x0 = std::max(win.x, blob.x0 - pad), y0 = std::max(win.y, blob.y0 - pad);
+    const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
+    w = x1 - x0, h = y1 - y0;
+    std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int lab = comps.LabelAt(x0 + x, y0 + y);
+        in_blob[y * w + x] = lab == blob.label;
+        other[y * w + x] = lab != 0 && lab != blob.label;
+      }
     }
+    cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth);
+    const bool whole_window = x0 == win.x && y0 == win.y && w == win.width && h == win.height;
+    if (!cov_px.reaches_region_edge || whole_window || pad > max_growth) break;
   }
-  const internal::EdgeCoverage cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_);
   const std::vector<float>& alpha = cov_px.alpha;
 
   // (4) Moments of the coverage.
@@ -422,8 +432,9 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // streak has none that holds all of it), and the cap is fitted to the pixels along that arc alone.
   // The arc's cap may not be over 4x the seen area (below min_visible_fraction there is no
   // measurement anyway).
+  // A faded tail (the coverage grew beyond the band) is a streak's, not an occluder's sharp edge.
   bool occluded = false;
-  if (!eye_smeared && inside > 0.995 && (visible < occluded_below || smear_px > 0.5 * o_.smear_above)) {
+  if (!eye_smeared && !cov_px.grown && inside > 0.995 && (visible < occluded_below || smear_px > 0.5 * o_.smear_above)) {
     if (inner.size() > 96) {  // a subsample suffices to keep circles from cutting the blob
       std::vector<internal::OutlineRay> thin;
       for (std::size_t k = 0; k < inner.size(); k += inner.size() / 64) thin.push_back(inner[k]);
@@ -479,10 +490,13 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   cov *= o_.covariance_scale * o_.covariance_scale;
   Eigen::Vector3d axis = fit->axis;
   double rho = fit->rho;
-  // A sweep of the eye too short to call a streak still widens the blob: the fitted cap grows by about
-  // sweep / pi (a disc swept by L adds 2 rho L to its area), and the centroid follows the eye's path.
-  cov(2, 2) += std::pow(0.3 * eye_sweep, 2);
-  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.1 * eye_sweep, 2);
+  // A streak too short to call smeared still misleads the sharp cap: the fitted cap grows by about
+  // L / pi (a disc swept by L adds 2 rho L to its area) or, where its faint tail is missed, shrinks,
+  // and the centre follows the path. L: the eye's sweep (the efference copy) or, when the coverage
+  // shows a tail (the ball's own motion, which nothing else tells), the streak the moments measure.
+  const double streak = cov_px.grown ? std::max(sweep, eye_sweep) : eye_sweep;
+  cov(2, 2) += std::pow(0.3 * streak, 2);
+  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.1 * streak, 2);
 
   // (6) Honest failures: none, or the covariance inflated, with the reason.
   double inflate = 1.0;
@@ -505,11 +519,11 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     // and a tenth of rho.
     axis = axis0;
     rho = std::max(0.5 * rho0, 2.0 * std::sqrt(lmin));
-    const double streak = std::max(sweep, eye_sweep) * (frame.X_WE_open ? 0.25 : 0.5);
+    const double length = std::max(sweep, eye_sweep) * (frame.X_WE_open ? 0.25 : 0.5);
     Eigen::Vector3d ta, te;
     AzElTangents(axis, &ta, &te);
     const Eigen::Vector2d u(major_E.dot(ta), major_E.dot(te));
-    cov.topLeftCorner<2, 2>() += streak * streak * u * u.transpose() / std::max(1e-12, u.squaredNorm());
+    cov.topLeftCorner<2, 2>() += length * length * u * u.transpose() / std::max(1e-12, u.squaredNorm());
     cov(2, 2) += std::pow(0.1 * rho, 2);
     inflate = o_.degraded_inflation;
   }

@@ -14,7 +14,9 @@
 //     without a gate, the one nearest the visual axis (where the eye fixates: the thrower's hand).
 //  3. Coverage: each pixel of the blob's edge band unmixed into the ball's colour direction (any
 //     brightness) and the background just outside it, p = a c_ball + beta g: alpha = 1 - beta
-//     (interior: 1, beyond the band: 0; internal/edge_coverage.h).
+//     (interior: 1, beyond the band: 0; internal/edge_coverage.h). With an exposure, the band grows
+//     over a streak's fading tail (the ball's own motion), and the streak's length then inflates the
+//     covariance (step 5) as the eye's sweep does.
 //  4. Cone: the cap fitted to the coverages on rays (perception/cap_fit.h), started from the moments
 //     (solid-angle-weighted mean ray; angular radius from the solid angle Omega = 2 pi (1 - cos rho)):
 //     direction = its axis, range = R / sin(rho).

@@ -70,11 +70,14 @@ namespace {
 
 // One pixel's coverage from p = a c + beta g (least squares; a = alpha L with L the ball's brightness
 // there, free since shading varies over the ball): alpha = 1 - beta.
-std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vector3f& c) {
+std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vector3f& c,
+                           float* ball = nullptr) {
   const float cg = c.dot(g), gg = g.squaredNorm();
   const float det = gg - cg * cg;  // |c| = 1
   if (!(det > 1e-4f * gg)) return std::nullopt;  // the background has the ball's colour
-  return 1.0f - (g.dot(p) - cg * c.dot(p)) / det;
+  const float beta = (g.dot(p) - cg * c.dot(p)) / det;
+  if (ball) *ball = c.dot(p) - beta * cg;  // a: the ball's part of the pixel's radiance
+  return 1.0f - beta;
 }
 
 // The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
@@ -99,37 +102,113 @@ std::optional<Eigen::Vector3f> MedianBackground(const std::vector<Eigen::Vector3
 
 EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
                              const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                             const ChromaClassifier& chroma) {
+                             const ChromaClassifier& chroma, int max_growth) {
   EdgeCoverage c;
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  c.outside = ChessboardDistance(blob, w, h, false);
   std::vector<std::uint8_t> not_blob(n);
   for (std::size_t i = 0; i < n; ++i) not_blob[i] = !blob[i];
   c.inside = ChessboardDistance(not_blob, w, h, true);
   const auto& lin = chroma.linear_table();
   const Eigen::Vector3f cb = chroma.ball_direction();
-  std::vector<std::uint8_t> background(n);
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  int count = 0;
-  c.resolved = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    background[i] = c.outside[i] >= 2 && c.outside[i] <= 4 && !other[i];
-    c.resolved = c.resolved || c.Interior(i);
-    if (blob[i]) centroid += Eigen::Vector2d(static_cast<double>(i % w), static_cast<double>(i / w)), ++count;
-  }
-  centroid /= std::max(1, count);
-  const BoxMeans bg(rgb, x0, y0, w, h, background, lin);
   std::vector<Eigen::Vector3f> colour(n);  // linear RGB of the region, once
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
     for (int x = 0; x < w; ++x, p += 3) colour[y * w + x] = Eigen::Vector3f(lin[p[0]], lin[p[1]], lin[p[2]]);
   }
-  const std::optional<Eigen::Vector3f> g_all = bg.All();
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  int count = 0;
+  float ball_ref = 0.0f;  // the blob's mean radiance along the ball's colour
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!blob[i]) continue;
+    centroid += Eigen::Vector2d(static_cast<double>(i % w), static_cast<double>(i / w)), ++count;
+    ball_ref += cb.dot(colour[i]);
+  }
+  centroid /= std::max(1, count);
+  ball_ref /= static_cast<float>(std::max(1, count));
+  // The background ring of a set (2-4 px outside it, not another blob) and, for a pixel, the nearest
+  // side of it outwards from the blob's centroid.
+  auto ring_of = [&](const std::vector<std::uint8_t>& outside) {
+    std::vector<std::uint8_t> ring(n);
+    for (std::size_t i = 0; i < n; ++i) ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
+    return ring;
+  };
+  auto background_for = [&](const std::vector<std::uint8_t>& ring, const BoxMeans& means, int x, int y) {
+    Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
+    out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
+    std::optional<Eigen::Vector3f> g;
+    for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
+      g = MedianBackground(colour, w, h, ring, static_cast<int>(std::lround(x + step * out.x())),
+                           static_cast<int>(std::lround(y + step * out.y())));
+    }
+    if (!g) g = means.Mean(x, y, 3);
+    if (!g) g = means.All();
+    return g;
+  };
+
+  // The soft blob: a streak's tail (the ball swept over the exposure covers its pixels only part of
+  // the time, too little to pass the chroma test) reaches beyond the edge band; unmixed against a ring
+  // that lies on it, the band's coverage would be too low and the tail's lost. Grown from the band
+  // outwards, one pixel at a time, by the pixels that unmix to a clear share of the ball (alpha over
+  // kTail, with the ball's radiance behind it at least half the blob's: a dark texture unmixes to some
+  // alpha with no ball in it) that fades (no more than kRise above its neighbours in the set: a tail
+  // fades outwards, a texture does not), each against the ring beyond the set so far. A sharp edge
+  // does not grow (its band ends the coverage), so then nothing changes.
+  constexpr float kTail = 0.15f, kRise = 0.1f;
+  std::vector<std::uint8_t> soft = blob;
+  std::vector<std::uint8_t> outside = ChessboardDistance(blob, w, h, false);
+  if (max_growth > 0 && ball_ref > 0.0f) {
+    std::vector<std::uint8_t> set(n);
+    std::vector<float> grown_alpha(n, 1.0f);  // the band's counts as 1
+    for (std::size_t i = 0; i < n; ++i) set[i] = outside[i] <= 1;
+    bool grown = false;
+    for (int pass = 0; pass < max_growth; ++pass) {
+      const std::vector<std::uint8_t> d = ChessboardDistance(set, w, h, false);
+      const std::vector<std::uint8_t> ring = ring_of(d);
+      const BoxMeans means(rgb, x0, y0, w, h, ring, lin);
+      std::vector<std::pair<std::size_t, float>> added;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+          if (d[i] != 1 || other[i]) continue;
+          float parent = 0.0f;
+          for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+            for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+              if (set[yy * w + xx]) parent = std::max(parent, grown_alpha[yy * w + xx]);
+            }
+          }
+          const auto g = background_for(ring, means, x, y);
+          float ball = 0.0f;
+          const auto a = g ? Unmix(colour[i], *g, cb, &ball) : std::nullopt;
+          if (a && *a > kTail && *a < parent + kRise && ball > 0.5f * *a * ball_ref) added.push_back({i, *a});
+        }
+      }
+      if (added.empty()) break;
+      for (const auto& [i, a] : added) set[i] = 1, grown_alpha[i] = a;
+      grown = true;
+    }
+    if (grown) {
+      soft = set;
+      outside = ChessboardDistance(soft, w, h, false);
+      c.grown = true;
+      for (int y = 0; y < h && !c.reaches_region_edge; ++y) {
+        for (int x = 0; x < w; ++x) {
+          if (soft[y * w + x] && (x < 5 || y < 5 || x >= w - 5 || y >= h - 5)) {
+            c.reaches_region_edge = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  c.outside = outside;
+  const std::vector<std::uint8_t> background = ring_of(c.outside);
+  c.resolved = false;
+  for (std::size_t i = 0; i < n; ++i) c.resolved = c.resolved || c.Interior(i);
+  const BoxMeans bg(rgb, x0, y0, w, h, background, lin);
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
   for (int y = 0; y < h; ++y) {
-    const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
-    for (int x = 0; x < w; ++x, p += 3) {
+    for (int x = 0; x < w; ++x) {
       const int i = y * w + x;
       if (!c.Near(i)) continue;
       if (c.Interior(i)) {
@@ -138,15 +217,7 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       }
       c.band[i] = 1;
       // The background: the nearest side of the ring, outwards from the blob's centroid.
-      Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
-      out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
-      std::optional<Eigen::Vector3f> g;
-      for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
-        g = MedianBackground(colour, w, h, background, static_cast<int>(std::lround(x + step * out.x())),
-                             static_cast<int>(std::lround(y + step * out.y())));
-      }
-      if (!g) g = bg.Mean(x, y, 3);
-      if (!g) g = g_all;
+      const std::optional<Eigen::Vector3f> g = background_for(background, bg, x, y);
       std::optional<float> a;
       if (g) a = Unmix(colour[i], *g, cb);
       c.alpha[i] = a ? std::clamp(*a, -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);

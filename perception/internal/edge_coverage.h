@@ -33,12 +33,17 @@ struct EdgeCoverage {
   bool Near(std::size_t i) const { return outside[i] <= 1; }     // dilated by one pixel
   bool Interior(std::size_t i) const { return inside[i] >= 2; }  // eroded by one pixel
   bool resolved = false;                   // the blob has interior pixels (pure ball colour)
+  bool grown = false;                      // a streak's tail was taken in (see MeasureCoverage)
+  bool reaches_region_edge = false;        // ... up to 5 px from the region's edge (it may go on)
 };
 
 // blob and other: w x h masks of the chosen blob and of other ball-coloured blobs, over the region
-// at (x0, y0) of the image.
+// at (x0, y0) of the image. max_growth > 0: a motion-blurred ball's streak fades out over more than
+// the band, its tail too mixed to pass the chroma test; the band is then grown outwards (up to
+// max_growth pixels) over the pixels that still unmix to a clear share of the ball, the ring and
+// `outside` taken from the grown set (`inside` stays the chroma blob's). A sharp edge does not grow.
 EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
                              const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                             const ChromaClassifier& chroma);
+                             const ChromaClassifier& chroma, int max_growth = 0);
 
 }  // namespace eyecatch::perception::internal
