@@ -63,12 +63,16 @@ ordered_json ReadJson(const fs::path& p) {
   }
 }
 
-ordered_json Identity(const scenes::Scene& base, int trials, const Shard& shard) {
+// What makes two runs the same batch: the scene, the trial count, the shard and what each trial writes
+// (eye frames; a dataset's frames every K ticks), so a resume never mixes outputs of another kind.
+ordered_json Identity(const scenes::Scene& base, const BatchOptions& o) {
   ordered_json j;
   j["scene"] = base.name;
   j["scene_sha256"] = Sha256Hex(scenes::ToYaml(base));
-  j["trials"] = trials;
-  j["shard"] = shard.ToString();
+  j["trials"] = o.trials;
+  j["shard"] = o.shard.ToString();
+  j["eye_frames"] = o.eye_frames;
+  if (o.dataset) j["dataset_every"] = o.dataset_every;
   return j;
 }
 
@@ -91,11 +95,12 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
   for (int i = begin; i < end; ++i) TrialScene(base, i, o.eye_frames);
   const fs::path dir(o.out_dir), trials_dir = dir / "trials";
   EnsureDirectory(trials_dir.string());
-  const ordered_json identity = Identity(base, o.trials, o.shard);
+  const ordered_json identity = Identity(base, o);
   const fs::path id_path = dir / "batch.json";
   if (fs::exists(id_path)) {
     if (ReadJson(id_path) != identity) {
-      throw InputError(dir.string(), "", "holds a different batch (scene, trial count or shard differ): use another --out");
+      throw InputError(dir.string(), "",
+                       "holds a different batch (scene, trial count, shard or outputs differ): use another --out");
     }
   } else {
     WriteFileAtomic(id_path.string(), identity.dump(2) + "\n");
@@ -248,13 +253,13 @@ void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string&
     if (!fs::exists(id)) throw InputError(d, "", "not a batch directory (no batch.json)");
     ordered_json j = ReadJson(id);
     const Shard shard = Shard::Parse(j.at("shard").get<std::string>(), id.string());
-    j.erase("shard");
+    j["shard"] = "0/1";  // in place: the merged identity keeps the key order of an unsharded run
     if (first.is_null()) {
       first = j;
       trials = j.at("trials").get<int>();
       owner.assign(trials, "");
     } else if (j != first) {
-      throw InputError(d, "", "is a shard of another batch than " + shard_dirs.front() + " (scene or trial count differ)");
+      throw InputError(d, "", "is a shard of another batch than " + shard_dirs.front() + " (scene, trial count or outputs differ)");
     }
     for (int i = shard.Begin(trials); i < shard.End(trials); ++i) {
       if (!fs::exists(fs::path(d) / "trials" / TrialName(i) / "trial.json")) continue;
@@ -271,9 +276,15 @@ void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string&
   if (!gaps.empty()) throw InputError("merge", "", "trials missing from every shard: " + gaps);
 
   const fs::path out(out_text);
+  const ordered_json& identity = first;
+  // Into an empty directory, or one holding (part of) this very merge: never over another batch.
+  if (fs::exists(out / "batch.json") && ReadJson(out / "batch.json") != identity) {
+    throw InputError(out_text, "", "holds another batch: merge into a new --out");
+  }
+  if (!fs::exists(out / "batch.json") && fs::exists(out) && !fs::is_empty(out)) {
+    throw InputError(out_text, "", "is not empty and holds no batch: merge into a new --out");
+  }
   EnsureDirectory((out / "trials").string());
-  ordered_json identity = first;
-  identity["shard"] = "0/1";
   WriteFileAtomic((out / "batch.json").string(), identity.dump(2) + "\n");
   for (int i = 0; i < trials; ++i) {
     const fs::path src = fs::path(owner[i]) / "trials" / TrialName(i), dst = out / "trials" / TrialName(i);

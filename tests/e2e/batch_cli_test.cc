@@ -138,6 +138,12 @@ TEST_F(BatchCli, ShardsMergeIntoTheUnshardedBatch) {
   EXPECT_EQ(Eyecatch("merge " + shards + " " + (root_ / "shard0").string() + " --out " + (root_ / "overlap").string()), 2);
   EXPECT_FALSE(fs::exists(root_ / "gap" / "manifest.json"));
   EXPECT_EQ(Eyecatch("batch " + kScene + " --trials 4 --shard 3/3 --out " + (root_ / "bad").string()), 2);
+  // Never over another batch (here one of 2 trials), nor into a directory of other files.
+  ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 2 --out " + (root_ / "other").string()), 0);
+  const std::string before = Tree(root_ / "other");
+  EXPECT_EQ(Eyecatch("merge " + shards + " --out " + (root_ / "other").string()), 2);
+  EXPECT_EQ(Tree(root_ / "other"), before);
+  EXPECT_EQ(Eyecatch("merge " + shards + " --out " + (root_ / "other" / "trials").string()), 2);
 }
 
 TEST_F(BatchCli, VerifyFindsAChangedFile) {
@@ -201,6 +207,10 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
   EXPECT_GT(coco["annotations"].size(), 0u);
   EXPECT_EQ(coco["categories"][0]["name"], "ball");
   EXPECT_EQ(coco["annotations"][0]["bbox"].size(), 4u);
+  // A dataset is another batch than the plain one, and frames every 4 ticks another than every 8:
+  // neither resumes into the other's directory.
+  EXPECT_EQ(Eyecatch("dataset " + kScene + " --trials 1 --every 8 --out " + dir.string()), 2);
+  EXPECT_EQ(Eyecatch("dataset " + kScene + " --trials 4 --out " + (root_ / "ref").string()), 2);
 }
 
 }  // namespace
