@@ -143,12 +143,20 @@ struct Distractor {
   Eigen::Vector3d color{1.0, 0.45, 0.05};  // linear RGB
 };
 
+// The static world's look (render/internal/textures.h): the procedural ground tiles and wall bricks
+// keep their pattern, these scale its colours and size. The defaults are the textures as they are.
+// The schema's ranges, which vary.* clamps its draws to.
+inline constexpr double kMaxWorldColor = 2.0;  // the brightest mortar then has albedo 1
+inline constexpr double kMinTextureScale = 0.1, kMaxTextureScale = 10.0;
 struct WorldOptions {
   std::vector<Distractor> distractors;
+  Eigen::Vector3d ground_color{1.0, 1.0, 1.0};  // linear RGB multiplier of the ground's albedo
+  Eigen::Vector3d wall_color{1.0, 1.0, 1.0};    // linear RGB multiplier of the walls' albedo (bricks and mortar)
+  double texture_scale = 1.0;                   // size of tiles, grain and bricks: 2 = twice as large
 };
 
 // Trial-to-trial variation for batches, sweeps and datasets (scenes/trial_variation.h): each trial
-// draws its throw, ball and light uniformly from these ranges around the scene's values. Zero
+// draws its throw, ball, light and world look uniformly from these ranges around the scene's values. Zero
 // half-widths and empty ranges mean no variation.
 struct VaryOptions {
   Eigen::Vector3d launch_offset_m = Eigen::Vector3d::Zero();  // half-widths around ball.launch.position
@@ -159,6 +167,9 @@ struct VaryOptions {
   std::vector<double> sun_intensity;     // [min, max] or empty
   std::vector<double> ambient;           // [min, max] or empty
   double sun_azimuth_deg = 0.0;          // +- rotation of the sun about the vertical
+  double ground_color_jitter = 0.0;      // +- on each channel of world.ground_color
+  double wall_color_jitter = 0.0;        // +- on each channel of world.wall_color
+  std::vector<double> texture_scale;     // [min, max] of world.texture_scale or empty
 };
 
 struct OutputOptions {

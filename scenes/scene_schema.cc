@@ -518,6 +518,15 @@ std::vector<KeyEntry> BuildKeys() {
   // World.
   k.push_back(Distractors("world.distractors", "static spheres: [{position: [x, y, z], radius_m: r, color: [r, g, b]}]",
                           [](Scene& s) -> std::vector<Distractor>& { return s.world.distractors; }));
+  k.push_back(Vec3("world.ground_color", Closed(0.0, kMaxWorldColor),
+                   "linear RGB multiplier of the ground's albedo (tiles and grain); [1, 1, 1] = as textured",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.world.ground_color; }));
+  k.push_back(Vec3("world.wall_color", Closed(0.0, kMaxWorldColor),
+                   "linear RGB multiplier of the walls' albedo (bricks and mortar); [1, 1, 1] = as textured",
+                   [](Scene& s) -> Eigen::Vector3d& { return s.world.wall_color; }));
+  k.push_back(Number("world.texture_scale", Closed(kMinTextureScale, kMaxTextureScale),
+                     "size multiplier of the ground tiles, grain and bricks: 2 = twice as large",
+                     [](Scene& s) -> double& { return s.world.texture_scale; }));
   // Variation between trials.
   k.push_back(Vec3("vary.launch_offset_m", Closed(0.0, 10.0), "half-widths of the launch point's variation",
                    [](Scene& s) -> Eigen::Vector3d& { return s.vary.launch_offset_m; }));
@@ -535,6 +544,15 @@ std::vector<KeyEntry> BuildKeys() {
                        [](Scene& s) -> std::vector<double>& { return s.vary.ambient; }));
   k.push_back(Number("vary.sun_azimuth_deg", Closed(0.0, 180.0), "+- rotation of the sun about the vertical",
                      [](Scene& s) -> double& { return s.vary.sun_azimuth_deg; }));
+  k.push_back(Number("vary.ground_color_jitter", Closed(0.0, 1.0),
+                     "+- on each channel of world.ground_color (clamped to its range)",
+                     [](Scene& s) -> double& { return s.vary.ground_color_jitter; }));
+  k.push_back(Number("vary.wall_color_jitter", Closed(0.0, 1.0),
+                     "+- on each channel of world.wall_color (clamped to its range)",
+                     [](Scene& s) -> double& { return s.vary.wall_color_jitter; }));
+  k.push_back(RangeKey("vary.texture_scale", Closed(kMinTextureScale, kMaxTextureScale),
+                       "[min, max] of world.texture_scale, or []",
+                       [](Scene& s) -> std::vector<double>& { return s.vary.texture_scale; }));
   // Output.
   k.push_back(Bool("output.eye_frames", "write DIR/eye/*.png", [](Scene& s) -> bool& { return s.output.eye_frames; }));
   k.push_back(Bool("output.video", "write DIR/view.mp4", [](Scene& s) -> bool& { return s.output.video; }));

@@ -51,6 +51,14 @@ Scene VaryScene(const Scene& base, std::uint64_t trial) {
   s.light.sun_intensity = in(v.sun_intensity, s.light.sun_intensity);
   s.light.ambient = in(v.ambient, s.light.ambient);
   s.light.sun_direction = RotZ(DegToRad(sym(v.sun_azimuth_deg))) * s.light.sun_direction;
+  // The world's look, drawn after the older keys so that their draws stay what they were.
+  for (int k = 0; k < 3; ++k) {
+    s.world.ground_color[k] = std::clamp(s.world.ground_color[k] + sym(v.ground_color_jitter), 0.0, kMaxWorldColor);
+  }
+  for (int k = 0; k < 3; ++k) {
+    s.world.wall_color[k] = std::clamp(s.world.wall_color[k] + sym(v.wall_color_jitter), 0.0, kMaxWorldColor);
+  }
+  s.world.texture_scale = in(v.texture_scale, s.world.texture_scale);
 
   launch.target = target;
   launch.velocity = SolveLaunchVelocity(launch.position, target, launch.flight_time_s, BallFlight::Model(s.ball));

@@ -1,9 +1,9 @@
 #pragma once
-// The scene of trial i of a batch: the base scene with its throw, ball and light drawn from the ranges
-// of `vary` (scenes/scene.h), from a random stream keyed by (base seed, trial index) only. So trial i is
-// the same throw in every batch, shard and sweep setting built on the same base (paired comparisons),
-// whatever else the settings change. The trial's own seed (its renderer's streams) is derived the same
-// way.
+// The scene of trial i of a batch: the base scene with its throw, ball, light and world look drawn from
+// the ranges of `vary` (scenes/scene.h), from a random stream keyed by (base seed, trial index) only.
+// So trial i is the same throw in every batch, shard and sweep setting built on the same base (paired
+// comparisons), whatever else the settings change. The trial's own seed (its renderer's streams) is
+// derived the same way.
 
 #include <cstdint>
 

@@ -33,7 +33,7 @@ RTCGeometry MakeTriangleGeometry(RTCDevice device, const std::vector<Eigen::Vect
 }  // namespace
 
 SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, const scenes::Humanoid& body)
-    : device_(device), top_(device) {
+    : device_(device), top_(device), texture_frequency_(static_cast<float>(1.0 / scene.world.texture_scale)) {
   // Rebuilt every frame over a few dozen instances: the binned SAH builder (medium) is both the
   // better tree and, measured, three times faster than the Morton one (low) at this size.
   rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_MEDIUM);
@@ -43,12 +43,16 @@ SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, c
     std::vector<Shape> shapes;
     std::vector<std::vector<Eigen::Vector3f>> pos;
     std::vector<std::vector<Eigen::Vector3i>> tri;
+    // A textured shape's albedo multiplies its texture.
+    const Eigen::Vector3f ground_color = scene.world.ground_color.cast<float>();
+    const Eigen::Vector3f wall_color = scene.world.wall_color.cast<float>();
     auto quad = [&](Texture texture, int wall, Eigen::Vector3f c0, Eigen::Vector3f c1, Eigen::Vector3f c2,
                     Eigen::Vector3f c3) {
       const Mesh m = MakeQuad(c0, c1, c2, c3);
       Shape s;
       s.kind = ShapeKind::kPlane;
       s.texture = texture;
+      s.albedo = texture == Texture::kGround ? ground_color : wall_color;
       s.wall_index = static_cast<std::uint8_t>(wall);
       s.a = m.normals[0];
       shapes.push_back(s);
@@ -237,6 +241,7 @@ ShadeTables SceneGeometry::tables() const {
   t.kind = kind_.data(), t.texture = texture_.data(), t.wall = wall_.data(), t.moving = moving_.data();
   t.albedo_r = albedo_r_.data(), t.albedo_g = albedo_g_.data(), t.albedo_b = albedo_b_.data();
   t.offset = offset_.data();
+  t.texture_frequency = texture_frequency_;
   return t;
 }
 

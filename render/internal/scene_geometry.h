@@ -41,7 +41,7 @@ struct Shape {
   Texture texture = Texture::kNone;
   std::uint8_t wall_index = 0;
   ObjectId id = ObjectId::kBackground;
-  Eigen::Vector3f albedo{0.5f, 0.5f, 0.5f};
+  Eigen::Vector3f albedo{0.5f, 0.5f, 0.5f};  // of a textured shape: the multiplier of its texture
   Eigen::Vector3f a{0, 0, 1}, b{0, 0, 0};
   float radius = 0.0f;
 };
@@ -89,6 +89,7 @@ class SceneGeometry {
   std::vector<Shape> shapes_;
   std::vector<int> first_shape_;  // by instID
   int num_triangles_ = 0;
+  float texture_frequency_ = 1.0f;  // 1 / world.texture_scale
   // Per shape (structure of arrays): kind, texture, wall, albedo and shadow-ray offset; and for the
   // current exposure its world a and b at each of keys_ keyframes (at least 2: a still shape repeats).
   std::vector<std::int32_t> kind_, texture_, wall_, moving_;

@@ -87,6 +87,7 @@ template <int kKind, int kTexture>
                                              const float* __restrict tt, const std::int32_t* __restrict shape,
                                              ShadeOut* __restrict out) {
   const float sun_x = T.sun_x, sun_y = T.sun_y, sun_z = T.sun_z, sun = T.sun, ambient = T.ambient;
+  const float freq = T.texture_frequency;
   for (int l = 0; l < kPacketLanes; ++l) {
     const bool hit = shape[l] >= 0;
     const float t = fmath::Select(hit, tt[l], 0.0f);
@@ -112,21 +113,27 @@ template <int kKind, int kTexture>
     }
     const bool behind = nx * dx[l] + ny * dy[l] + nz * dz[l] > 0.0f;  // a wall seen from outside the room
     nx = fmath::FlipSign(behind, nx), ny = fmath::FlipSign(behind, ny), nz = fmath::FlipSign(behind, nz);
+    // A textured shape's albedo multiplies its texture (1 and a frequency of 1 by default: exact).
     float ar = S->albedo_r[l], ag = S->albedo_g[l], ab = S->albedo_b[l];
+    const float qx = px * freq, qy = py * freq, qz = pz * freq;
     if constexpr (kTexture == kGround) {
-      GroundAlbedo(px, py, &ar, &ag, &ab);
+      float tr, tg, tb;
+      GroundAlbedo(qx, qy, &tr, &tg, &tb);
+      ar *= tr, ag *= tg, ab *= tb;
     } else if constexpr (kTexture == kWall) {
       const std::int32_t wall = S->wall[l];
-      WallAlbedo(fmath::Select(wall == 0, py, px), pz, wall, &ar, &ag, &ab);
+      float tr, tg, tb;
+      WallAlbedo(fmath::Select(wall == 0, qy, qx), qz, wall, &tr, &tg, &tb);
+      ar *= tr, ag *= tg, ab *= tb;
     } else if constexpr (kTexture == kAnyTexture) {
       float gr, gg, gb, wr, wg, wb;
-      GroundAlbedo(px, py, &gr, &gg, &gb);
+      GroundAlbedo(qx, qy, &gr, &gg, &gb);
       const std::int32_t wall = S->wall[l];
-      WallAlbedo(fmath::Select(wall == 0, py, px), pz, wall, &wr, &wg, &wb);
+      WallAlbedo(fmath::Select(wall == 0, qy, qx), qz, wall, &wr, &wg, &wb);
       const std::int32_t tex = S->texture[l];
-      ar = fmath::Select(tex == kGround, gr, fmath::Select(tex == kWall, wr, ar));
-      ag = fmath::Select(tex == kGround, gg, fmath::Select(tex == kWall, wg, ag));
-      ab = fmath::Select(tex == kGround, gb, fmath::Select(tex == kWall, wb, ab));
+      ar *= fmath::Select(tex == kGround, gr, fmath::Select(tex == kWall, wr, 1.0f));
+      ag *= fmath::Select(tex == kGround, gg, fmath::Select(tex == kWall, wg, 1.0f));
+      ab *= fmath::Select(tex == kGround, gb, fmath::Select(tex == kWall, wb, 1.0f));
     }
     float sr, sg, sb;
     SkyRadiance(dz[l], &sr, &sg, &sb);

@@ -17,7 +17,8 @@ inline constexpr int kPacketLanes = 16;
 
 // The per-frame shape tables, structure of arrays. Shape s at keyframe k is at index s * keys + k
 // (keys >= 2: still shapes repeat their one pose). kind: 0 plane (normal in a), 1 sphere or capsule
-// (axis a-b, equal for spheres). texture: 0 none (albedo), 1 ground, 2 wall. moving: 1 when the
+// (axis a-b, equal for spheres). texture: 0 none (albedo), 1 ground, 2 wall (the texture times albedo).
+// moving: 1 when the
 // shape's keyframes differ in this exposure.
 struct ShadeTables {
   int keys = 2;
@@ -25,6 +26,9 @@ struct ShadeTables {
   const std::int32_t *kind, *texture, *wall, *moving;  // by shape
   const float *albedo_r, *albedo_g, *albedo_b, *offset;
   float sun_x, sun_y, sun_z, sun, ambient;
+  // The ground and wall textures are evaluated at the hit point times this (1 / world.texture_scale);
+  // their albedo is then multiplied by the shape's albedo (world.ground_color, world.wall_color).
+  float texture_frequency = 1.0f;
 };
 
 // One packet: rays (origin, direction, time), hit distance and shape index (-1: no hit or inactive),

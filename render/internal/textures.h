@@ -3,7 +3,9 @@
 // grain, walls of brick courses, so the background is never flat (the detector must cope with edges),
 // and the sky's radiance by direction. The random parts are value noise over an integer lattice whose
 // values are hashes (core/float_math.h). Written without branches or table reads, so that the shading
-// kernel's loop over a packet vectorises with them inlined.
+// kernel's loop over a packet vectorises with them inlined. Sizes are at world.texture_scale 1: shading
+// passes the hit point divided by the scale and multiplies the albedo by world.ground_color or
+// world.wall_color.
 
 #include <algorithm>
 #include <cstdint>

@@ -115,6 +115,35 @@ TEST(SceneLoader, Distractors) {
   EXPECT_EQ(LoadError("world:\n  distractors:\n    - {radius_m: 0.05}\n").key(), "world.distractors[0].position");
 }
 
+TEST(SceneLoader, WorldAppearance) {
+  const Scene d = DefaultScene();  // the textures as they are
+  EXPECT_EQ(d.world.ground_color, Eigen::Vector3d::Ones());
+  EXPECT_EQ(d.world.wall_color, Eigen::Vector3d::Ones());
+  EXPECT_EQ(d.world.texture_scale, 1.0);
+  const Scene s = LoadSceneText(
+      "world:\n  ground_color: [0.5, 1, 2]\n  wall_color: [0, 0.3, 1.5]\n  texture_scale: 2.5\n"
+      "vary:\n  ground_color_jitter: 0.2\n  wall_color_jitter: 0.1\n  texture_scale: [0.5, 2]\n",
+      "w.yaml");
+  EXPECT_EQ(s.world.ground_color, Eigen::Vector3d(0.5, 1, 2));
+  EXPECT_EQ(s.world.wall_color, Eigen::Vector3d(0, 0.3, 1.5));
+  EXPECT_EQ(s.world.texture_scale, 2.5);
+  EXPECT_EQ(s.vary.ground_color_jitter, 0.2);
+  EXPECT_EQ(s.vary.wall_color_jitter, 0.1);
+  EXPECT_EQ(s.vary.texture_scale, (std::vector<double>{0.5, 2}));
+  EXPECT_EQ(ToYaml(LoadSceneText(ToYaml(s), "echo.yaml")), ToYaml(s));
+  InputError e = LoadError("world:\n  wall_color: [1, 3, 1]\n");
+  EXPECT_EQ(e.key(), "world.wall_color");
+  EXPECT_EQ(e.where(), "bad.yaml:2:19");
+  EXPECT_EQ(LoadError("world:\n  ground_color: [1, -0.1, 1]\n").key(), "world.ground_color");
+  EXPECT_EQ(LoadError("world:\n  texture_scale: 0\n").key(), "world.texture_scale");
+  EXPECT_EQ(LoadError("vary:\n  ground_color_jitter: 1.5\n").key(), "vary.ground_color_jitter");
+  EXPECT_EQ(LoadError("vary:\n  wall_color_jitter: -0.1\n").key(), "vary.wall_color_jitter");
+  e = LoadError("vary:\n  texture_scale: [2, 1]\n");
+  EXPECT_EQ(e.key(), "vary.texture_scale");
+  EXPECT_NE(std::string(e.what()).find("min must not exceed max"), std::string::npos);
+  EXPECT_EQ(LoadError("vary:\n  texture_scale: [0.01, 1]\n").key(), "vary.texture_scale");
+}
+
 TEST(SceneLoader, ResolvedSceneReloadsToTheSameScene) {
   const Scene s = DefaultScene();
   const std::string yaml = ToYaml(s);

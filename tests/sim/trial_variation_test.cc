@@ -1,3 +1,6 @@
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "scenes/ball_flight.h"
@@ -25,6 +28,56 @@ TEST(TrialVariation, DrawsFromTheRangesAsAPureFunctionOfSeedAndIndex) {
   Scene other = base;
   other.perception.acuity_arcmin = 8;
   EXPECT_EQ(*VaryScene(other, 3).ball.launch.velocity, *a.ball.launch.velocity);
+}
+
+TEST(TrialVariation, WorldAppearanceIsDrawnPerTrialWithinItsRanges) {
+  const std::string throw_yaml =
+      "ball:\n  launch:\n    target: [0.3, -0.2, 1.1]\nvary:\n  flight_time_s: [1.0, 1.4]\n"
+      "  ball_color_jitter: 0.1\n  sun_intensity: [0.4, 1.1]\n";
+  const Scene plain = LoadSceneText(throw_yaml, "v.yaml");
+  const Scene base = LoadSceneText(
+      throw_yaml + "  ground_color_jitter: 0.3\n  wall_color_jitter: 0.5\n  texture_scale: [0.5, 2.0]\n"
+                   "world:\n  wall_color: [1.8, 0.2, 1.0]\n",
+      "v.yaml");
+  bool ground_differs = false, wall_differs = false, scale_differs = false;
+  const Scene first = VaryScene(base, 0);
+  for (std::uint64_t i = 0; i < 40; ++i) {
+    const Scene a = VaryScene(base, i);
+    // A pure function of (seed, index).
+    EXPECT_EQ(ToYaml(a), ToYaml(VaryScene(base, i)));
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(std::abs(a.world.ground_color[k] - 1.0), 0.3);
+      // +- 0.5 around the scene's colour, clamped to the key's range [0, 2].
+      EXPECT_LE(std::abs(a.world.wall_color[k] - base.world.wall_color[k]), 0.5);
+      EXPECT_GE(a.world.wall_color[k], 0.0);
+      EXPECT_LE(a.world.wall_color[k], 2.0);
+    }
+    EXPECT_GE(a.world.texture_scale, 0.5);
+    EXPECT_LE(a.world.texture_scale, 2.0);
+    ground_differs |= a.world.ground_color != first.world.ground_color;
+    wall_differs |= a.world.wall_color != first.world.wall_color;
+    scale_differs |= a.world.texture_scale != first.world.texture_scale;
+    // The draws are echoed in the trial's scene.yaml: it reloads to them.
+    const Scene echo = LoadSceneText(ToYaml(a), "trial.yaml");
+    EXPECT_EQ(echo.world.ground_color, a.world.ground_color);
+    EXPECT_EQ(echo.world.wall_color, a.world.wall_color);
+    EXPECT_EQ(echo.world.texture_scale, a.world.texture_scale);
+    // The new ranges do not reshuffle the older draws: the same throw, ball and light.
+    const Scene p = VaryScene(plain, i);
+    EXPECT_EQ(*a.ball.launch.velocity, *p.ball.launch.velocity);
+    EXPECT_EQ(a.ball.color, p.ball.color);
+    EXPECT_EQ(a.light.sun_intensity, p.light.sun_intensity);
+    EXPECT_EQ(a.seed, p.seed);
+    // Without world ranges, the world is the scene's.
+    EXPECT_EQ(p.world.ground_color, plain.world.ground_color);
+    EXPECT_EQ(p.world.wall_color, plain.world.wall_color);
+    EXPECT_EQ(p.world.texture_scale, plain.world.texture_scale);
+  }
+  EXPECT_TRUE(ground_differs && wall_differs && scale_differs);
+  // Clamped at the range's ends: the red channel starts at 1.8, +-0.5 reaches 2 in some trial.
+  bool clamped = false;
+  for (std::uint64_t i = 0; i < 40; ++i) clamped |= VaryScene(base, i).world.wall_color[0] == 2.0;
+  EXPECT_TRUE(clamped);
 }
 
 }  // namespace
