@@ -140,7 +140,7 @@ TEST_F(BatchCli, ShardsMergeIntoTheUnshardedBatch) {
   EXPECT_EQ(Eyecatch("batch " + kScene + " --trials 4 --shard 3/3 --out " + (root_ / "bad").string()), 2);
   // Never over another batch (here one of 2 trials), nor into a directory of other files.
   ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 2 --out " + (root_ / "other").string()), 0);
-  const std::string before = Tree(root_ / "other");
+  const auto before = Tree(root_ / "other");
   EXPECT_EQ(Eyecatch("merge " + shards + " --out " + (root_ / "other").string()), 2);
   EXPECT_EQ(Tree(root_ / "other"), before);
   EXPECT_EQ(Eyecatch("merge " + shards + " --out " + (root_ / "other" / "trials").string()), 2);

@@ -58,7 +58,8 @@ class Labels {
     const std::string name = std::filesystem::path(image).filename().string();
     if (auto it = by_name_.find(name); it != by_name_.end()) return it->second;
     // The timeline's row at the frame's time (written with 6 decimals).
-    const auto it = std::lower_bound(by_time_.begin(), by_time_.end(), std::make_pair(t_s - 2e-6, Eigen::Vector3d()),
+    const std::pair<double, Eigen::Vector3d> key(t_s - 2e-6, Eigen::Vector3d::Zero());
+    const auto it = std::lower_bound(by_time_.begin(), by_time_.end(), key,
                                      [](const auto& a, const auto& b) { return a.first < b.first; });
     if (it != by_time_.end() && std::abs(it->first - t_s) < 2e-6) return Truth{it->second, true};
     return std::nullopt;
