@@ -49,9 +49,10 @@ struct Model {
 // The cap and what every pixel's model needs of it.
 struct Cap {
   Eigen::Vector3d a, t_az, t_el;
-  double rho, sin_rho, cos_rho, cot_rho;
+  double rho, sin_rho, cos_rho, cot_rho, half_inv_sin2;
   Cap(const Eigen::Vector3d& axis, double r) : a(axis), rho(r), sin_rho(std::sin(r)), cos_rho(std::cos(r)) {
     cot_rho = cos_rho / sin_rho;
+    half_inv_sin2 = 0.5 / (sin_rho * sin_rho);
     AzElTangents(a, &t_az, &t_el);
   }
 };
@@ -70,25 +71,27 @@ Model EvaluateFootprint(const Eigen::Vector3d& c, const Eigen::Vector3d& du, con
   Model m{};
   double wu, wv, m_t, ds_daz = 0.0, ds_del = 0.0;
   if (sin_phi > 1e-12) {
-    const Eigen::Vector3d g = (cos_phi * c - a) / sin_phi;  // unit tangent at c along increasing phi
-    const Eigen::Vector3d t = axc / sin_phi;                // along the edge: c x g
-    wu = std::abs(g.dot(du)), wv = std::abs(g.dot(dv));
-    const double tu = t.dot(du), tv = t.dot(dv);
-    m_t = (tu * tu + tv * tv) / 12.0;
-    ds_daz = cap.t_az.dot(c) / sin_phi;
-    ds_del = cap.t_el.dot(c) / sin_phi;
+    // One division: the unit tangents g (along increasing phi) and t = c x g (along the edge) are
+    // (cos_phi c - a) / sin_phi and axc / sin_phi, and only their dot products are needed.
+    const double inv = 1.0 / sin_phi;
+    const Eigen::Vector3d g = cos_phi * c - a;
+    wu = std::abs(g.dot(du)) * inv, wv = std::abs(g.dot(dv)) * inv;
+    const double tu = axc.dot(du) * inv, tv = axc.dot(dv) * inv;
+    m_t = (tu * tu + tv * tv) * (1.0 / 12.0);
+    ds_daz = cap.t_az.dot(c) * inv;
+    ds_del = cap.t_el.dot(c) * inv;
   } else {
     wu = du.norm(), wv = dv.norm();
     m_t = (wu * wu + wv * wv) / 24.0;
   }
-  const double sin_rho = cap.sin_rho, cot_rho = cap.cot_rho;
+  const double cot_rho = cap.cot_rho;
   const double s = rho_minus_phi - 0.5 * cot_rho * m_t;
   double F, f;
   Trapezoid(s, wu, wv, &F, &f);
   m.alpha = F;
   m.grad[0] = f * ds_daz;
   m.grad[1] = f * ds_del;
-  m.grad[2] = f * (1.0 + 0.5 * m_t / (sin_rho * sin_rho));
+  m.grad[2] = f * (1.0 + m_t * cap.half_inv_sin2);
   m.transitional = f > 0.0;
   return m;
 }
@@ -99,7 +102,9 @@ Model EvaluateFootprint(const Eigen::Vector3d& c, const Eigen::Vector3d& du, con
 Model Evaluate(const CoverageSample& px, const Cap& cap) {
   const Eigen::Vector3d c = px.ray.cast<double>();
   const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
-  const double size = std::max(du.norm(), dv.norm());
+  const double size2 = std::max(du.squaredNorm(), dv.squaredNorm());
+  if (4.0 * size2 <= cap.rho * cap.rho) return EvaluateFootprint(c, du, dv, cap);  // k = 1, without a root
+  const double size = std::sqrt(size2);
   const int k = std::clamp(static_cast<int>(std::ceil(2.0 * size / cap.rho)), 1, 4);
   if (k == 1) return EvaluateFootprint(c, du, dv, cap);
   // Skip the split where the cap is far: the whole pixel is outside (or inside) it.

@@ -49,15 +49,19 @@ std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& ma
     for (int x = 0; x < w; ++x) d[(y + 1) * W + x + 1] = mask[y * w + x] ? 0 : kFar;
   }
   auto relax = [](std::uint8_t a, std::uint8_t b) { return std::min<std::uint8_t>(a, static_cast<std::uint8_t>(b + 1)); };
+  // Each pass: first the previous row's three neighbours (independent across the row, so it
+  // vectorises), then the running minimum along the row (the only serial part). The same minima.
   for (int y = 1; y <= h; ++y) {
     std::uint8_t* r = &d[y * W];
     const std::uint8_t* up = r - W;
-    for (int x = 1; x <= w; ++x) r[x] = relax(relax(relax(relax(r[x], r[x - 1]), up[x - 1]), up[x]), up[x + 1]);
+    for (int x = 1; x <= w; ++x) r[x] = relax(relax(relax(r[x], up[x - 1]), up[x]), up[x + 1]);
+    for (int x = 1; x <= w; ++x) r[x] = relax(r[x], r[x - 1]);
   }
   for (int y = h; y >= 1; --y) {
     std::uint8_t* r = &d[y * W];
     const std::uint8_t* down = r + W;
-    for (int x = w; x >= 1; --x) r[x] = relax(relax(relax(relax(r[x], r[x + 1]), down[x + 1]), down[x]), down[x - 1]);
+    for (int x = w; x >= 1; --x) r[x] = relax(relax(relax(r[x], down[x + 1]), down[x]), down[x - 1]);
+    for (int x = w; x >= 1; --x) r[x] = relax(r[x], r[x + 1]);
   }
   std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * h);
   for (int y = 0; y < h; ++y) {
