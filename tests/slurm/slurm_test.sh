@@ -2,7 +2,8 @@
 # A real Slurm test: installs Debian's slurm-wlm and munge when absent, starts a single-node Slurm on
 # localhost (state under a temporary directory), submits tools/slurm's array script for a small batch,
 # waits for the merge job, checks that the merged batch equals a local unsharded run byte for byte,
-# and stops the daemons it started. Exit 77 (skipped) when it cannot run here (not root).
+# and stops the daemons it started. Exit 77 (skipped) when it cannot run here (not root, or slurmd
+# cannot start).
 # Usage: slurm_test.sh EYECATCH_BIN SOURCE_DIR
 set -euo pipefail
 bin=$(realpath "$1"); src=$(realpath "$2")
@@ -70,16 +71,25 @@ CONF
 export SLURM_CONF="$tmp/slurm.conf"
 slurmctld -i -f "$SLURM_CONF" && started+=("$(cat "$tmp/slurmctld.pid" 2>/dev/null || pgrep -n slurmctld)")
 sleep 1
-slurmd -N localhost -f "$SLURM_CONF" && sleep 1 && started+=("$(cat "$tmp/slurmd.pid" 2>/dev/null || pgrep -n slurmd)")
+# slurmd needs a cgroup filesystem (absent in a bare chroot or some containers): without it, skip.
+if ! slurmd -N localhost -f "$SLURM_CONF"; then
+  echo "slurmd cannot start on this machine: skipped"; tail -3 "$tmp/slurmd.log" 2>/dev/null; exit 77
+fi
+sleep 1
+started+=("$(cat "$tmp/slurmd.pid" 2>/dev/null || pgrep -n slurmd)")
+# Every client call is bounded: a broken munge or controller fails the test instead of hanging it.
 for _ in $(seq 100); do
-  sinfo -h -o %T 2>/dev/null | grep -q idle && break
+  timeout 5 sinfo -h -o %T 2>/dev/null | grep -q idle && break
   sleep 0.2
 done
-sinfo -h -o %T | grep -q idle || { echo "the node did not come up"; cat "$tmp/slurmctld.log" "$tmp/slurmd.log" | tail -30; exit 1; }
+if ! timeout 5 sinfo -h -o %T 2>/dev/null | grep -q idle && grep -q "slurmd initialization failed" "$tmp/slurmd.log" 2>/dev/null; then
+  echo "slurmd cannot start on this machine: skipped"; grep error "$tmp/slurmd.log" | tail -3; exit 77
+fi
+timeout 5 sinfo -h -o %T | grep -q idle || { echo "the node did not come up"; cat "$tmp/slurmctld.log" "$tmp/slurmd.log" | tail -30; exit 1; }
 
 EYECATCH_BIN="$bin" "$src/tools/slurm/submit" "$scene" "$trials" "$shards" "$tmp/out/cluster"
 for _ in $(seq 1200); do
-  queue=$(squeue -h -o "%i %T %r" 2>/dev/null)
+  queue=$(timeout 10 squeue -h -o "%i %T %r" 2>/dev/null) || queue="(squeue failed)"
   [ -z "$queue" ] && break
   if grep -q DependencyNeverSatisfied <<<"$queue"; then echo "a shard failed:"; tail -5 "$tmp/out/cluster/logs/"*.out; exit 1; fi
   sleep 0.5
