@@ -87,7 +87,9 @@ if ! timeout 5 sinfo -h -o %T 2>/dev/null | grep -q idle && grep -q "slurmd init
 fi
 timeout 5 sinfo -h -o %T | grep -q idle || { echo "the node did not come up"; cat "$tmp/slurmctld.log" "$tmp/slurmd.log" | tail -30; exit 1; }
 
-EYECATCH_BIN="$bin" "$src/tools/slurm/submit" "$scene" "$trials" "$shards" "$tmp/out/cluster"
+# Extra arguments with spaces (inline YAML) must reach every task intact.
+vary='{flight_time_s: [1.1, 1.3]}'
+EYECATCH_BIN="$bin" "$src/tools/slurm/submit" "$scene" "$trials" "$shards" "$tmp/out/cluster" --vary "$vary"
 for _ in $(seq 1200); do
   queue=$(timeout 10 squeue -h -o "%i %T %r" 2>/dev/null) || queue="(squeue failed)"
   [ -z "$queue" ] && break
@@ -97,7 +99,7 @@ done
 [ -f "$tmp/out/cluster/merged/manifest.json" ] || {
   echo "no merged batch"; squeue; tail -20 "$tmp/out/cluster/logs/"*.out "$tmp/slurmctld.log"; exit 1; }
 
-"$bin" batch "$scene" --trials "$trials" --jobs 2 --out "$tmp/out/local" --quiet --no-plots >/dev/null
+"$bin" batch "$scene" --trials "$trials" --jobs 2 --out "$tmp/out/local" --quiet --no-plots --vary "$vary" >/dev/null
 if diff -r -x timing.json "$tmp/out/local" "$tmp/out/cluster/merged" >/dev/null; then
   echo "Slurm array ($shards shards) + merge == local unsharded batch, byte for byte"
 else
