@@ -1,5 +1,7 @@
 #include "perception/ball_detector.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -42,105 +44,13 @@ struct Blob {
 struct Components {
   Window window;
   Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
-  std::vector<int> labels;  // labelled-sized, row-major; 0 = not ball-coloured
+  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured
   int LabelAt(int x, int y) const {
     x -= labelled.x, y -= labelled.y;
-    return x < 0 || y < 0 || x >= labelled.width || y >= labelled.height
-               ? 0
-               : labels[static_cast<std::size_t>(y) * labelled.width + x];
+    return x < 0 || y < 0 || x >= labelled.width || y >= labelled.height ? 0 : labels.at<int>(y, x);
   }
   std::vector<Blob> blobs;
 };
-
-// 8-connected components of a mask (non-zero = set; rows `stride` apart), sequentially (OpenCV's
-// labelling hands even a small box to its thread pool). Labels 1..n in the order of each component's
-// first 2x2 block in raster order of blocks, as cv::connectedComponentsWithStats numbers them.
-void LabelComponents(const std::uint8_t* mask, int stride, int w, int h, int ox, int oy, std::vector<int>* labels_out,
-                     std::vector<Blob>* blobs) {
-  std::vector<int>& L = *labels_out;
-  L.assign(static_cast<std::size_t>(w) * h, 0);
-  std::vector<int> parent{0};  // union-find over provisional labels; a root is its set's smallest
-  auto find = [&](int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a), b = find(b);
-    if (a == b) return a;
-    if (a > b) std::swap(a, b);
-    parent[b] = a;
-    return a;
-  };
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* m = mask + static_cast<std::ptrdiff_t>(y) * stride;
-    int* row = &L[static_cast<std::size_t>(y) * w];
-    const int* up = y > 0 ? row - w : nullptr;
-    for (int x = 0; x < w; ++x) {
-      if (!m[x]) continue;
-      int lab = 0;
-      auto take = [&](int n) {
-        if (n) lab = lab ? unite(lab, n) : n;
-      };
-      if (x > 0) take(row[x - 1]);
-      if (up) {
-        if (x > 0) take(up[x - 1]);
-        take(up[x]);
-        if (x + 1 < w) take(up[x + 1]);
-      }
-      if (!lab) {
-        lab = static_cast<int>(parent.size());
-        parent.push_back(lab);
-      }
-      row[x] = lab;
-    }
-  }
-  // Roots, and each one's first block (y / 2, x / 2) in raster order of blocks.
-  const int bw = (w + 1) / 2;
-  const int np = static_cast<int>(parent.size());
-  std::vector<int> first(np, INT32_MAX);
-  for (int y = 0; y < h; ++y) {
-    int* row = &L[static_cast<std::size_t>(y) * w];
-    for (int x = 0; x < w; ++x) {
-      if (!row[x]) continue;
-      const int r = find(row[x]);
-      row[x] = r;
-      first[r] = std::min(first[r], (y / 2) * bw + x / 2);
-    }
-  }
-  std::vector<std::pair<int, int>> roots;  // (first block, root)
-  for (int k = 1; k < np; ++k) {
-    if (parent[k] == k) roots.push_back({first[k], k});
-  }
-  std::sort(roots.begin(), roots.end());
-  std::vector<int> final_label(np, 0);
-  for (std::size_t i = 0; i < roots.size(); ++i) final_label[roots[i].second] = static_cast<int>(i) + 1;
-  struct Stats {
-    int x0 = INT32_MAX, y0 = INT32_MAX, x1 = -1, y1 = -1, n = 0;
-    std::uint64_t sx = 0, sy = 0;
-  };
-  std::vector<Stats> st(roots.size() + 1);
-  for (int y = 0; y < h; ++y) {
-    int* row = &L[static_cast<std::size_t>(y) * w];
-    for (int x = 0; x < w; ++x) {
-      if (!row[x]) continue;
-      const int l = row[x] = final_label[row[x]];
-      Stats& t = st[l];
-      t.x0 = std::min(t.x0, x), t.x1 = std::max(t.x1, x), t.y0 = std::min(t.y0, y), t.y1 = std::max(t.y1, y);
-      ++t.n, t.sx += x, t.sy += y;
-    }
-  }
-  blobs->clear();
-  blobs->reserve(roots.size());
-  for (std::size_t l = 1; l < st.size(); ++l) {
-    const Stats& t = st[l];
-    Blob b;
-    b.label = static_cast<int>(l);
-    b.x0 = ox + t.x0, b.y0 = oy + t.y0, b.x1 = ox + t.x1 + 1, b.y1 = oy + t.y1 + 1;
-    b.pixels = t.n;
-    b.centroid = Eigen::Vector2d(ox + static_cast<double>(t.sx) / t.n, oy + static_cast<double>(t.sy) / t.n);
-    blobs->push_back(b);
-  }
-}
 
 // cos and sin of 2 pi k / 32, k = 0..31 (the cap's edge is probed at these angles).
 const std::array<std::array<double, 2>, 32> kCircle32 = [] {
@@ -264,13 +174,26 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
   Components c;
   c.window = w;
   if (w.area() == 0) return c;
-  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w.area()));
-  const Window set = chroma_.Classify(rgb, w, mask.data());
+  cv::Mat mask(w.height, w.width, CV_8U);
+  const Window set = chroma_.Classify(rgb, w, mask.ptr<std::uint8_t>(0));
   if (set.area() == 0) return c;
   // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
   c.labelled = {w.x + set.x, w.y + set.y, set.width, set.height};
-  LabelComponents(mask.data() + static_cast<std::ptrdiff_t>(set.y) * w.width + set.x, w.width, set.width, set.height,
-                  c.labelled.x, c.labelled.y, &c.labels, &c.blobs);
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask(cv::Rect(set.x, set.y, set.width, set.height)), c.labels, stats,
+                                                 centroids, 8, CV_32S);
+  const int ox = w.x + set.x, oy = w.y + set.y;
+  for (int i = 1; i < n; ++i) {
+    Blob b;
+    b.label = i;
+    b.x0 = ox + stats.at<int>(i, cv::CC_STAT_LEFT);
+    b.y0 = oy + stats.at<int>(i, cv::CC_STAT_TOP);
+    b.x1 = b.x0 + stats.at<int>(i, cv::CC_STAT_WIDTH);
+    b.y1 = b.y0 + stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    b.pixels = stats.at<int>(i, cv::CC_STAT_AREA);
+    b.centroid = Eigen::Vector2d(ox + centroids.at<double>(i, 0), oy + centroids.at<double>(i, 1));
+    c.blobs.push_back(b);
+  }
   return c;
 }
 
