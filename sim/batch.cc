@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -20,6 +19,7 @@
 #include "sim/atomic_file.h"
 #include "sim/internal/batch_report.h"
 #include "sim/build_info.h"
+#include "sim/read_file.h"
 #include "sim/sha256.h"
 #include "sim/trial_runner.h"
 
@@ -47,21 +47,7 @@ std::string TrialName(int i) {
   return buf;
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string(), "", "cannot read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-ordered_json ReadJson(const fs::path& p) {
-  try {
-    return ordered_json::parse(ReadText(p));
-  } catch (const ordered_json::exception& e) {
-    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
-  }
-}
+ordered_json ReadJson(const fs::path& p) { return ReadJsonFile(p.string()); }
 
 // What makes two runs the same batch: the scene, the trial count, the shard and what each trial writes
 // (eye frames; a dataset's frames every K ticks), so a resume never mixes outputs of another kind.

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -22,6 +21,7 @@
 #include "render/image_io.h"
 #include "scenes/humanoid.h"
 #include "sim/atomic_file.h"
+#include "sim/read_file.h"
 #include "sim/stage_options.h"
 #include "sim/trial_runner.h"
 #include "sim/trial_writer.h"
@@ -186,11 +186,7 @@ std::string CompareTimelines(const std::string& now, const std::string& ref, con
 }
 
 std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string(), "", "no reference here (run eyecatch regress --update to create it)");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return ReadFileText(p.string(), "no reference here (run eyecatch regress --update to create it)");
 }
 
 struct FrameReport {
@@ -254,7 +250,10 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   RegressResult result;
   if (o.update) EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
   ordered_json ref_json;
-  if (!o.update) ref_json = ordered_json::parse(ReadText(golden / "regress.json"));
+  if (!o.update) {
+    ref_json = ReadJsonFile((golden / "regress.json").string(),
+                            "no reference here (run eyecatch regress --update to create it)");
+  }
   ordered_json out_json;
   out_json["tolerances"] = {{"image_fail", o.image.fail},     {"image_fail_percent", o.image.fail_percent},
                             {"image_hard_fail", o.image.hard_fail}, {"detection_px", o.detection_px},

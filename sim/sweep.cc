@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +10,7 @@
 #include "sim/atomic_file.h"
 #include "sim/batch.h"
 #include "sim/internal/batch_report.h"
+#include "sim/read_file.h"
 
 namespace eyecatch::sim {
 
@@ -51,12 +50,7 @@ SweepAxis ParseSweepAxis(const std::string& argument) {
 
 namespace {
 
-ordered_json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return ordered_json::parse(s.str());
-}
+ordered_json ReadJson(const fs::path& p) { return ReadJsonFile(p.string()); }
 
 struct SettingStats {
   std::vector<int> caught;      // per trial (index order)

@@ -3,12 +3,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "core/error.h"
 #include "sim/batch.h"
+#include "sim/read_file.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/plots.h"
 #include "tools/eyecatch/progress.h"
@@ -34,10 +33,7 @@ sim::Shard ShardFrom(const std::string& flag) {
 scenes::Override VaryOverride(const std::string& spec) {
   std::string text = spec;
   if (fs::is_regular_file(spec)) {
-    std::ifstream in(spec);
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
+    text = sim::ReadFileText(spec);
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(spec, "vary", "empty variation file");
   }
   return {"vary", text};

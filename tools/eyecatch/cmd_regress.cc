@@ -8,12 +8,11 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "core/error.h"
 #include "sim/atomic_file.h"
+#include "sim/read_file.h"
 #include "sim/regression.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/scene_args.h"
@@ -52,15 +51,7 @@ int RunImages(const Args& a) {
   o.quiet = a.quiet;
   ordered_json ref;
   if (!a.options.update) {  // a missing reference is bad input before any work
-    std::ifstream in(reference);
-    if (!in) throw InputError(reference, "", "no stored results here (run eyecatch regress --images DIR --update)");
-    std::stringstream text;
-    text << in.rdbuf();
-    try {
-      ref = ordered_json::parse(text.str());
-    } catch (const std::exception& e) {
-      throw InputError(reference, "", std::string("not JSON: ") + e.what());
-    }
+    ref = sim::ReadJsonFile(reference, "no stored results here (run eyecatch regress --images DIR --update)");
     if (!ref.contains("detections") || !ref["detections"].is_array()) {
       throw InputError(reference, "detections", "not a file written by eyecatch regress --images --update");
     }
