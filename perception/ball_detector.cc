@@ -1,11 +1,13 @@
 #include "perception/ball_detector.h"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -45,10 +47,6 @@ struct Components {
   Window window;
   Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
   cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured
-  int LabelAt(int x, int y) const {
-    x -= labelled.x, y -= labelled.y;
-    return x < 0 || y < 0 || x >= labelled.width || y >= labelled.height ? 0 : labels.at<int>(y, x);
-  }
   std::vector<Blob> blobs;
 };
 
@@ -138,6 +136,11 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
       W_(camera.width()), H_(camera.height()), c_ball_(options.ball_color.normalized().cast<float>()) {
   std::string why;
   EYECATCH_CHECK(options.IsValid(&why), why);
+  // OpenCV would split the labelling of a few hundred pixels over its thread pool, whose wake-ups cost
+  // more than the labelling (8% of a gated detection); the simulator parallelises over tiles and
+  // trials instead. Set once per process, before the first detection (the call is not thread-safe).
+  static std::once_flag sequential_opencv;
+  std::call_once(sequential_opencv, [] { cv::setNumThreads(0); });
   px_.resize(static_cast<std::size_t>(W_) * H_);
   for (int y = 0; y < H_; ++y) {
     for (int x = 0; x < W_; ++x) {
@@ -332,11 +335,15 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
     w = x1 - x0, h = y1 - y0;
     std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int lab = comps.LabelAt(x0 + x, y0 + y);
-        in_blob[y * w + x] = lab == blob.label;
-        other[y * w + x] = lab != 0 && lab != blob.label;
+    const Window& lw = comps.labelled;  // the labels exist in this box only (0 beyond)
+    const int lx0 = std::max(x0, lw.x), lx1 = std::min(x0 + w, lw.x + lw.width);
+    for (int y = std::max(y0, lw.y); y < std::min(y0 + h, lw.y + lw.height); ++y) {
+      const int* row = comps.labels.ptr<int>(y - lw.y);
+      for (int x = lx0; x < lx1; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y - y0) * w + (x - x0);
+        const int lab = row[x - lw.x];
+        in_blob[i] = lab == blob.label;
+        other[i] = lab != 0 && lab != blob.label;
       }
     }
     cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth);

@@ -126,14 +126,18 @@ Model Evaluate(const CoverageSample& px, const Cap& cap) {
   return sum;
 }
 
-// Whether a pixel lies wholly inside (+1) or outside (-1) the cap, with its footprint's reach m, from
-// the cosine alone (no trigonometry): cos(rho - m) <= cos rho + m sin rho and cos(rho + m) >= cos rho
-// - m sin rho - m^2 / 2. 0 when it may straddle the edge.
+// Whether the model gives a pixel exactly 1 (+1, wholly inside the cap) or 0 (-1, wholly outside), from
+// the cosine alone (no trigonometry): 0 when it may straddle the edge. A footprint (and each of its
+// sub-pixels) lies within m = reach / 2 of its centre, and the model's edge offset is at most
+// A + cot(rho) m_t / 2 with A <= reach / 2 and m_t <= reach^2 / 12; a margin of 1e-3 m covers the
+// arcsine's series. Then phi < rho - m_in by cos phi > cos rho + m_in sin rho (as cos(rho - m) <=
+// cos rho + m sin rho), and phi > rho + m_out by cos phi < cos rho - m_out sin rho - m_out^2 / 2.
 int Side(const CoverageSample& px, const Cap& cap) {
   const double cos_phi = cap.a.dot(px.ray.cast<double>());
-  const double m = px.reach;
-  if (cos_phi > cap.cos_rho + m * cap.sin_rho && cap.rho > m) return 1;
-  if (cos_phi < cap.cos_rho - m * cap.sin_rho - 0.5 * m * m) return -1;
+  const double reach = px.reach;
+  const double m_out = 0.5005 * reach, m_in = m_out + cap.cot_rho * reach * reach * (1.0 / 24.0);
+  if (cap.rho > m_in && cos_phi > cap.cos_rho + m_in * cap.sin_rho) return 1;
+  if (cos_phi < cap.cos_rho - m_out * cap.sin_rho - 0.5 * m_out * m_out) return -1;
   return 0;
 }
 

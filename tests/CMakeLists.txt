@@ -1,10 +1,12 @@
 include(GoogleTest)
 
-# eyecatch_test(<name> SOURCES ... DEPS ... [WHOLE]): one GoogleTest binary per module. Unit tests are
-# discovered one by one; WHOLE registers the binary as one test (suites sharing an expensive fixture,
-# such as closed-loop trials, run it once).
+# eyecatch_test(<name> SOURCES ... DEPS ... [WHOLE] [TIMEOUT s] [COST s]): one GoogleTest binary per
+# module. Unit tests are discovered one by one; WHOLE registers the binary as one test (suites sharing
+# an expensive fixture, such as closed-loop trials, run it once). COST (about the seconds a test takes
+# under the sanitizers) lets ctest start the long ones first even without the timings of a previous
+# run (a clean clone), so that the suite does not end on one long test and one idle core.
 function(eyecatch_test name)
-  cmake_parse_arguments(T "WHOLE" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} eyecatch::flags GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -12,11 +14,14 @@ function(eyecatch_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
+  if(NOT T_COST)
+    set(T_COST 0)
+  endif()
   if(T_WHOLE)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} COST ${T_COST})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} COST ${T_COST})
   endif()
 endfunction()
 
@@ -36,7 +41,7 @@ eyecatch_test(perception_test SOURCES
   perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chroma_classifier_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc
   DEPS eyecatch::perception eyecatch::render)
-eyecatch_test(perception_trial_test WHOLE SOURCES perception/distractor_trial_test.cc DEPS eyecatch::sim)
+eyecatch_test(perception_trial_test WHOLE COST 5 SOURCES perception/distractor_trial_test.cc DEPS eyecatch::sim)
 eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc
@@ -46,12 +51,12 @@ eyecatch_test(motor_test SOURCES
   motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
-eyecatch_test(sim_test WHOLE SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render)
-eyecatch_test(batch_cli_test WHOLE SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
+eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render)
+eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)
-eyecatch_test(regress_test SOURCES e2e/regress_test.cc DEPS eyecatch::core)
+eyecatch_test(regress_test COST 20 SOURCES e2e/regress_test.cc DEPS eyecatch::core)
 foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test)
   add_dependencies(${t} eyecatch)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 namespace eyecatch::perception::internal {
 namespace {
@@ -41,33 +43,49 @@ class BoxMeans {
 }  // namespace
 
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set) {
-  constexpr std::uint8_t kFar = 254;  // +1 stays below 255
-  // A one-pixel frame holding what lies beyond the region spares the bounds checks.
-  const int W = w + 2;
-  std::vector<std::uint8_t> d(static_cast<std::size_t>(W) * (h + 2), outside_set ? 0 : kFar);
+  // Bit-parallel: a row's pixels are the bits of 64-bit words, and the set within distance k is the
+  // set within k - 1 dilated by the 3x3 square (ORs of shifted rows), so each level costs a few
+  // operations per 64 pixels; a pixel is written once, when a level first reaches it.
+  const int words = (w + 63) / 64;
+  const std::uint64_t last_word = w % 64 == 0 ? ~0ull : (1ull << (w % 64)) - 1;  // valid bits of a row's last word
+  std::vector<std::uint8_t> d(static_cast<std::size_t>(w) * h, kChessboardFar);
+  std::vector<std::uint64_t> cur(static_cast<std::size_t>(words) * h, 0), next(cur.size());
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) d[(y + 1) * W + x + 1] = mask[y * w + x] ? 0 : kFar;
+    for (int x = 0; x < w; ++x) {
+      if (!mask[y * w + x]) continue;
+      cur[y * words + x / 64] |= 1ull << (x % 64);
+      d[y * w + x] = 0;
+    }
   }
-  auto relax = [](std::uint8_t a, std::uint8_t b) { return std::min<std::uint8_t>(a, static_cast<std::uint8_t>(b + 1)); };
-  // Each pass: first the previous row's three neighbours (independent across the row, so it
-  // vectorises), then the running minimum along the row (the only serial part). The same minima.
-  for (int y = 1; y <= h; ++y) {
-    std::uint8_t* r = &d[y * W];
-    const std::uint8_t* up = r - W;
-    for (int x = 1; x <= w; ++x) r[x] = relax(relax(relax(r[x], up[x - 1]), up[x]), up[x + 1]);
-    for (int x = 1; x <= w; ++x) r[x] = relax(r[x], r[x - 1]);
+  const std::uint64_t beyond = outside_set ? ~0ull : 0ull;  // what lies past the region's edge
+  std::vector<std::uint64_t> col(words);
+  for (int level = 1; level < kChessboardFar; ++level) {
+    bool grew = false;
+    for (int y = 0; y < h; ++y) {
+      // The vertical OR of the three rows, then the horizontal one (carrying across words).
+      for (int k = 0; k < words; ++k) {
+        const std::uint64_t up = y > 0 ? cur[(y - 1) * words + k] : beyond;
+        const std::uint64_t down = y + 1 < h ? cur[(y + 1) * words + k] : beyond;
+        col[k] = up | cur[y * words + k] | down;
+        if (k == words - 1 && outside_set) col[k] |= ~last_word;  // the pixel right of the row's end
+      }
+      for (int k = 0; k < words; ++k) {
+        const std::uint64_t left_in = k > 0 ? col[k - 1] >> 63 : beyond & 1ull;         // the pixel at x - 1 of bit 0
+        const std::uint64_t right_in = k + 1 < words ? col[k + 1] << 63 : beyond << 63;  // at x + 1 of bit 63
+        std::uint64_t grown = col[k] | (col[k] << 1) | left_in | (col[k] >> 1) | right_in;
+        if (k == words - 1) grown &= last_word;
+        const std::size_t i = static_cast<std::size_t>(y) * words + k;
+        next[i] = grown;
+        for (std::uint64_t fresh = grown & ~cur[i]; fresh; fresh &= fresh - 1) {
+          d[static_cast<std::size_t>(y) * w + 64 * k + std::countr_zero(fresh)] = static_cast<std::uint8_t>(level);
+          grew = true;
+        }
+      }
+    }
+    if (!grew) break;
+    cur.swap(next);
   }
-  for (int y = h; y >= 1; --y) {
-    std::uint8_t* r = &d[y * W];
-    const std::uint8_t* down = r + W;
-    for (int x = w; x >= 1; --x) r[x] = relax(relax(relax(r[x], down[x + 1]), down[x]), down[x - 1]);
-    for (int x = w; x >= 1; --x) r[x] = relax(r[x], r[x + 1]);
-  }
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) out[y * w + x] = d[(y + 1) * W + x + 1];
-  }
-  return out;
+  return d;
 }
 
 namespace {
@@ -85,9 +103,9 @@ std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, c
 }
 
 // The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
-// (a median, since bright mortar lines or a checker edge would pull a mean).
-std::optional<Eigen::Vector3f> MedianBackground(const std::vector<Eigen::Vector3f>& colour, int w, int h,
-                                                const std::vector<std::uint8_t>& background, int cx, int cy) {
+// (a median, since bright mortar lines or a checker edge would pull a mean): its index, or -1.
+int MedianBackground(const std::vector<Eigen::Vector3f>& colour, int w, int h, const std::vector<std::uint8_t>& background,
+                     int cx, int cy) {
   std::array<std::pair<float, int>, 9> v;
   int n = 0;
   for (int yy = cy - 1; yy <= cy + 1; ++yy) {
@@ -96,11 +114,56 @@ std::optional<Eigen::Vector3f> MedianBackground(const std::vector<Eigen::Vector3
       v[n++] = {colour[yy * w + xx].sum(), yy * w + xx};
     }
   }
-  if (n < 3) return std::nullopt;
+  if (n < 3) return -1;
   std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n,
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  return colour[v[n / 2].second];
+  return v[n / 2].second;
 }
+
+// std::lround without the library call (ties away from zero).
+int RoundHalfAway(double v) {
+  const double a = std::abs(v);
+  const int r = static_cast<int>(a);  // a - r is exact
+  const int k = a - r >= 0.5 ? r + 1 : r;
+  return v < 0 ? -k : k;
+}
+
+// The medians of one ring, each box's computed once (neighbouring band pixels probe the same boxes),
+// and the box means, built only if a probe finds no median.
+class RingBackground {
+ public:
+  RingBackground(const ImageView<const std::uint8_t>& rgb, int x0, int y0, const std::vector<Eigen::Vector3f>& colour,
+                 int w, int h, std::vector<std::uint8_t> ring, const std::array<float, 256>& lin)
+      : rgb_(rgb), x0_(x0), y0_(y0), colour_(colour), w_(w), h_(h), ring_(std::move(ring)), lin_(lin),
+        median_(static_cast<std::size_t>(w) * h, kUnknown) {}
+  std::optional<Eigen::Vector3f> Median(int cx, int cy) {
+    int k;
+    if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) {
+      k = MedianBackground(colour_, w_, h_, ring_, cx, cy);
+    } else {
+      int& memo = median_[static_cast<std::size_t>(cy) * w_ + cx];
+      if (memo == kUnknown) memo = MedianBackground(colour_, w_, h_, ring_, cx, cy);
+      k = memo;
+    }
+    if (k < 0) return std::nullopt;
+    return colour_[k];
+  }
+  const BoxMeans& means() {
+    if (!means_) means_.emplace(rgb_, x0_, y0_, w_, h_, ring_, lin_);
+    return *means_;
+  }
+
+ private:
+  static constexpr int kUnknown = -2;
+  const ImageView<const std::uint8_t>& rgb_;
+  int x0_, y0_;
+  const std::vector<Eigen::Vector3f>& colour_;
+  int w_, h_;
+  std::vector<std::uint8_t> ring_;
+  const std::array<float, 256>& lin_;
+  std::vector<int> median_;
+  std::optional<BoxMeans> means_;
+};
 
 }  // namespace
 
@@ -122,10 +185,13 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   int count = 0;
   float ball_ref = 0.0f;  // the blob's mean radiance along the ball's colour
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!blob[i]) continue;
-    centroid += Eigen::Vector2d(static_cast<double>(i % w), static_cast<double>(i / w)), ++count;
-    ball_ref += cb.dot(colour[i]);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (!blob[i]) continue;
+      centroid += Eigen::Vector2d(static_cast<double>(x), static_cast<double>(y)), ++count;
+      ball_ref += cb.dot(colour[i]);
+    }
   }
   centroid /= std::max(1, count);
   ball_ref /= static_cast<float>(std::max(1, count));
@@ -136,16 +202,15 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
     for (std::size_t i = 0; i < n; ++i) ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
     return ring;
   };
-  auto background_for = [&](const std::vector<std::uint8_t>& ring, const BoxMeans& means, int x, int y) {
+  auto background_for = [&](RingBackground& ring, int x, int y) {
     Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
     out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
     std::optional<Eigen::Vector3f> g;
     for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
-      g = MedianBackground(colour, w, h, ring, static_cast<int>(std::lround(x + step * out.x())),
-                           static_cast<int>(std::lround(y + step * out.y())));
+      g = ring.Median(RoundHalfAway(x + step * out.x()), RoundHalfAway(y + step * out.y()));
     }
-    if (!g) g = means.Mean(x, y, 3);
-    if (!g) g = means.All();
+    if (!g) g = ring.means().Mean(x, y, 3);
+    if (!g) g = ring.means().All();
     return g;
   };
 
@@ -167,8 +232,7 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
     bool grown = false;
     for (int pass = 0; pass < max_growth; ++pass) {
       const std::vector<std::uint8_t> d = ChessboardDistance(set, w, h, false);
-      const std::vector<std::uint8_t> ring = ring_of(d);
-      const BoxMeans means(rgb, x0, y0, w, h, ring, lin);
+      RingBackground ring(rgb, x0, y0, colour, w, h, ring_of(d), lin);
       std::vector<std::pair<std::size_t, float>> added;
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -180,7 +244,7 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
               if (set[yy * w + xx]) parent = std::max(parent, grown_alpha[yy * w + xx]);
             }
           }
-          const auto g = background_for(ring, means, x, y);
+          const auto g = background_for(ring, x, y);
           float ball = 0.0f;
           const auto a = g ? Unmix(colour[i], *g, cb, &ball) : std::nullopt;
           if (a && *a > kTail && *a < parent + kRise && ball > 0.5f * *a * ball_ref) added.push_back({i, *a});
@@ -205,10 +269,9 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
     }
   }
   c.outside = outside;
-  const std::vector<std::uint8_t> background = ring_of(c.outside);
+  RingBackground background(rgb, x0, y0, colour, w, h, ring_of(c.outside), lin);
   c.resolved = false;
   for (std::size_t i = 0; i < n; ++i) c.resolved = c.resolved || c.Interior(i);
-  const BoxMeans bg(rgb, x0, y0, w, h, background, lin);
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
   for (int y = 0; y < h; ++y) {
@@ -221,7 +284,7 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       }
       c.band[i] = 1;
       // The background: the nearest side of the ring, outwards from the blob's centroid.
-      const std::optional<Eigen::Vector3f> g = background_for(background, bg, x, y);
+      const std::optional<Eigen::Vector3f> g = background_for(background, x, y);
       std::optional<float> a;
       if (g) a = Unmix(colour[i], *g, cb);
       c.alpha[i] = a ? std::clamp(*a, -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);

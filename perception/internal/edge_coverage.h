@@ -20,9 +20,12 @@
 namespace eyecatch::perception::internal {
 
 // Chessboard (8-neighbour) distance of every pixel of a w x h mask to the nearest set pixel (0 on
-// them), by two raster passes; beyond the region counts as unset. Dilating by r keeps d <= r; eroding
-// by r keeps the set pixels whose distance to the unset ones (the transform of the complement, with
-// beyond the region counting as set, so a blob cut by the region is not shrunk there) exceeds r.
+// them), exact up to kChessboardFar - 1 and kChessboardFar beyond (the detector looks no further than
+// 4 pixels from an edge); beyond the region counts as unset, or with outside_set as set. Dilating by r
+// keeps d <= r; eroding by r keeps the set pixels whose distance to the unset ones (the transform of
+// the complement, with beyond the region counting as set, so a blob cut by the region is not shrunk
+// there) exceeds r.
+inline constexpr std::uint8_t kChessboardFar = 8;
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set);
 
 struct EdgeCoverage {

@@ -56,7 +56,11 @@ void FetchLanes(const ShadeTables& T, const std::int32_t* __restrict shape, cons
   const std::int32_t *__restrict kind = T.kind, *__restrict texture = T.texture, *__restrict wall = T.wall;
   const int keys = T.keys;
   // The gathers read the tables, the stores write this packet's lanes: no lane depends on another.
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
 #pragma GCC ivdep
+#endif
   for (int l = 0; l < kPacketLanes; ++l) {
     const std::int32_t s = fmath::SelectInt(shape[l] >= 0, shape[l], 0);
     float f;
