@@ -10,7 +10,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(EYECATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(EYECATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(EYECATCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(EYECATCH_FUZZ "Build only the libFuzzer harnesses (clang), with the sanitizers" OFF)
+option(EYECATCH_FUZZ "Also build the libFuzzer harnesses (clang, with EYECATCH_SANITIZE)" OFF)
 
 # Third-party libraries, all Debian 12 packages (tools/debian-packages.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -24,14 +24,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 include(cmake/EyecatchFlags.cmake)
-
-if(EYECATCH_FUZZ)
-  # The fuzz build holds only what the harnesses exercise (tests/fuzz/README.md).
-  add_subdirectory(core)
-  add_subdirectory(scenes)
-  add_subdirectory(tests/fuzz)
-  return()
-endif()
 
 # Modules, in dependency order (DESIGN.md): each is a library target eyecatch::<name>.
 add_subdirectory(core)
@@ -47,6 +39,9 @@ if(EYECATCH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EYECATCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(EYECATCH_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -55,14 +55,9 @@ struct Setup {
       X.linear() = RotationFromAzEl(DegToRad(5), DegToRad(5));
       const Eigen::Vector3d p_E(std::cos(DegToRad(k.ecc_deg)), std::sin(DegToRad(k.ecc_deg)), 0.0);
       const Eigen::Vector3d p_W = X * (k.range * p_E);
-      render::Exposure e;
-      e.X_WC_open = e.X_WC_close = X;
-      e.open.p_WBall = p_W;
-      e.open.X_WL = pose.X_WL;
-      e.close = e.open;
       render::FrameRequest r;
       Case c;
-      c.frame = renderer.Render(camera, e, r);
+      c.frame = renderer.Render(camera, render::Exposure::Still(X, {p_W, true, pose.X_WL}), r);
       c.X_WE = X;
       c.estimate.x << p_W + Eigen::Vector3d(0.01, -0.01, 0.01), Eigen::Vector3d(-3, 0, 1);
       c.estimate.P = Matrix6d::Identity() * 1e-4;

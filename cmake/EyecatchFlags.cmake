@@ -11,13 +11,13 @@ target_include_directories(eyecatch_flags INTERFACE ${PROJECT_SOURCE_DIR})
 
 # Sanitizers: for the whole project (third-party libraries stay uninstrumented). Any report aborts, so
 # a test that triggers one fails.
-if(EYECATCH_SANITIZE OR EYECATCH_FUZZ)
+if(EYECATCH_SANITIZE)
   set(EYECATCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
   target_link_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
 endif()
-if(EYECATCH_FUZZ)
-  target_compile_options(eyecatch_flags INTERFACE -fsanitize=fuzzer-no-link)
+if(EYECATCH_FUZZ AND NOT (EYECATCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  message(FATAL_ERROR "EYECATCH_FUZZ needs clang and EYECATCH_SANITIZE (the asan preset)")
 endif()
 target_compile_definitions(eyecatch_flags INTERFACE EIGEN_MPL2_ONLY)
 

@@ -154,15 +154,19 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
   Pass p;
   for (const CoverageSample& px : pixels) {
     p.seen += static_cast<double>(px.alpha) * px.solid_angle;
-    // Known 0 or 1 and predicted the same: no information, and no need to evaluate the model.
-    if (!px.edge) {
-      const int side = Side(px, cap);
-      if (side != 0 && (side > 0) == (px.alpha > 0.5f)) {
-        if (side > 0) p.predicted += px.solid_angle;
-        continue;
-      }
+    // Wholly inside or outside: the model is exactly 1 or 0 with no gradient, without evaluating it.
+    // Known 0 or 1 as well and predicted the same: no information.
+    const int side = Side(px, cap);
+    if (!px.edge && side != 0 && (side > 0) == (px.alpha > 0.5f)) {
+      if (side > 0) p.predicted += px.solid_angle;
+      continue;
     }
-    const Model m = Evaluate(px, cap);
+    Model m{};
+    if (side != 0) {
+      m.alpha = side > 0 ? 1.0 : 0.0;
+    } else {
+      m = Evaluate(px, cap);
+    }
     p.predicted += m.alpha * px.solid_angle;
     const double r = px.alpha - m.alpha;
     if (!px.edge && r < -trim) {
@@ -170,9 +174,11 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
       continue;
     }
     if (!m.transitional && !px.edge) continue;  // known 0 or 1, predicted the same: no information
-    const Eigen::Vector3d J(m.grad[0], m.grad[1], m.grad[2]);
-    p.H += J * J.transpose();
-    p.b += J * r;
+    if (m.transitional) {  // else the gradient is zero
+      const Eigen::Vector3d J(m.grad[0], m.grad[1], m.grad[2]);
+      p.H += J * J.transpose();
+      p.b += J * r;
+    }
     p.ssr += r * r;
     ++p.n;
   }

@@ -56,6 +56,14 @@ struct Exposure {
   SceneState open, close;
   std::vector<Eigen::Isometry3d> X_WC_inner;
   std::vector<SceneState> inner;
+
+  // Camera and scene the same at shutter open and close: a still frame.
+  static Exposure Still(const Eigen::Isometry3d& X_WC, const SceneState& state) {
+    Exposure e;
+    e.X_WC_open = e.X_WC_close = X_WC;
+    e.open = e.close = state;
+    return e;
+  }
 };
 
 enum class View {

@@ -524,13 +524,10 @@ FrameMetadata ClosedLoop::eye_metadata() const {
 render::Frame ClosedLoop::RenderThirdPerson() {
   const auto& tp = impl_->scene_.third_person;
   const PinholeCamera camera = render::ThirdPersonCamera(tp);
-  render::Exposure e;
-  e.X_WC_open = e.X_WC_close = render::ThirdPersonPose(tp);
   // The state of the last tick (t_prev_), which is what eye_frame() shows.
-  const double t = impl_->t_prev_;
-  const double saved_t = impl_->t_;
-  e.open = e.close = impl_->SceneStateAt(std::min(t, saved_t));
-  e.close.ball_visible = e.open.ball_visible = true;
+  render::SceneState state = impl_->SceneStateAt(std::min(impl_->t_prev_, impl_->t_));
+  state.ball_visible = true;
+  const render::Exposure e = render::Exposure::Still(render::ThirdPersonPose(tp), state);
   render::FrameRequest r;
   r.view = render::View::kThirdPerson;
   r.samples_per_pixel = tp.samples_per_pixel;

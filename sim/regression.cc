@@ -59,12 +59,7 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
   auto pinhole = [&] { return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(160, 120, DegToRad(60))); };
   const Eigen::Vector3d ball = eye + 3.0 * DirectionFromAzEl(0.05, 0.1);
   auto still = [&](const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball, const scenes::HumanoidPose& pose) {
-    render::Exposure e;
-    e.X_WC_open = e.X_WC_close = X_WE;
-    e.open.p_WBall = p_ball;
-    e.open.X_WL = pose.X_WL;
-    e.close = e.open;
-    return e;
+    return render::Exposure::Still(X_WE, {p_ball, true, pose.X_WL});
   };
   auto off_axis = [&](double ecc_deg) {  // the gaze turned away from the ball by ecc_deg
     const Eigen::Vector2d d = AzElFromDirection(ball - eye);

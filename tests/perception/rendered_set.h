@@ -61,12 +61,7 @@ struct TestWorld {
   }
 
   render::Exposure Still(const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball) const {
-    render::Exposure e;
-    e.X_WC_open = e.X_WC_close = X_WE;
-    e.open.p_WBall = p_ball;
-    e.open.X_WL = pose.X_WL;
-    e.close = e.open;
-    return e;
+    return render::Exposure::Still(X_WE, {p_ball, true, pose.X_WL});
   }
 };
 

@@ -231,11 +231,8 @@ TEST(Renderer, DistractorsAreDrawnWithTheirOwnId) {
   fx.scene.world.distractors.push_back({Eigen::Vector3d(3.0, -0.3, 1.6), 0.05, Eigen::Vector3d(1, 0.45, 0.05)});
   Renderer renderer(fx.scene, fx.body);
   const PinholeCamera camera = PinholeCamera::FromFieldOfView(96, 96, DegToRad(40));
-  Exposure e;
-  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(Eigen::Vector3d(3.0, 0.0, 1.6));
-  e.open.p_WBall = Eigen::Vector3d(3.0, 0.3, 1.6);
-  e.open.X_WL = fx.pose.X_WL;
-  e.close = e.open;
+  const Exposure e =
+      Exposure::Still(fx.EyeLookingAt(Eigen::Vector3d(3.0, 0.0, 1.6)), {Eigen::Vector3d(3.0, 0.3, 1.6), true, fx.pose.X_WL});
   FrameRequest r;
   r.aovs = true;
   const Frame f = renderer.Render(camera, e, r);
@@ -271,12 +268,9 @@ TEST(Renderer, GroundShadingIsLambert) {
   fx.scene.light.sun_intensity = 0.5;
   Renderer with_sun(fx.scene, fx.body);
   const PinholeCamera camera = PinholeCamera::FromFieldOfView(32, 32, DegToRad(10));
-  Exposure e;
   // Open ground over the left hand, out of every shadow (walls and body: the sun is behind, left).
-  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(Eigen::Vector3d(3.5, 1.0, 0.0));
-  e.open.p_WBall = Eigen::Vector3d(50, 50, 50);
-  e.open.X_WL = fx.pose.X_WL;
-  e.close = e.open;
+  const Exposure e =
+      Exposure::Still(fx.EyeLookingAt(Eigen::Vector3d(3.5, 1.0, 0.0)), {Eigen::Vector3d(50, 50, 50), true, fx.pose.X_WL});
   FrameRequest r;
   const Frame a = ambient_only.Render(camera, e, r), b = with_sun.Render(camera, e, r);
   const double expected = (0.3 + 0.5 * fx.scene.light.sun_direction.normalized().z()) / 0.3;
@@ -434,14 +428,7 @@ class MotionBlur : public ::testing::Test {
     X_WE = fx.EyeLookingAt(fx.EyePosition() + DirectionFromAzEl(0.0, DegToRad(20)));
     request.samples_per_pixel = 64;
   }
-  Exposure Still(const Eigen::Vector3d& ball) const {
-    Exposure e;
-    e.X_WC_open = e.X_WC_close = X_WE;
-    e.open.p_WBall = ball;
-    e.open.X_WL = fx.pose.X_WL;
-    e.close = e.open;
-    return e;
-  }
+  Exposure Still(const Eigen::Vector3d& ball) const { return Exposure::Still(X_WE, {ball, true, fx.pose.X_WL}); }
   Coverage Measure(const Exposure& e) {
     Exposure none = e;
     none.open.ball_visible = none.close.ball_visible = false;
@@ -526,11 +513,7 @@ TEST(Renderer, RecordedRaysAreTheRenderedOnes) {
   RenderFixture fx;
   const auto camera = FoveatedCamera::FromFieldOfView(64, 48, DegToRad(90), DegToRad(2.5));
   const Eigen::Vector3d ball(3.0, 0.1, 1.8);
-  Exposure e;
-  e.X_WC_open = e.X_WC_close = fx.EyeLookingAt(ball);
-  e.open.p_WBall = ball;
-  e.open.X_WL = fx.pose.X_WL;
-  e.close = e.open;
+  const Exposure e = Exposure::Still(fx.EyeLookingAt(ball), {ball, true, fx.pose.X_WL});
   FrameRequest r;
   RecordedRays rays;
   const Frame recorded = fx.renderer.RecordRays(camera, e, r, &rays);

@@ -32,12 +32,7 @@ struct RenderFixture {
 
   render::Frame Render(const CameraModel& camera, const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball,
                        render::View view = render::View::kEye, bool ball_visible = true, int spp = 4) {
-    render::Exposure e;
-    e.X_WC_open = e.X_WC_close = X_WE;
-    e.open.p_WBall = p_ball;
-    e.open.ball_visible = ball_visible;
-    e.open.X_WL = pose.X_WL;
-    e.close = e.open;
+    const render::Exposure e = render::Exposure::Still(X_WE, {p_ball, ball_visible, pose.X_WL});
     render::FrameRequest r;
     r.view = view;
     r.samples_per_pixel = spp;
