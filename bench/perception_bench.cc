@@ -3,7 +3,8 @@
 // renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
 // (r ~ 45 px, just before the catch) and 20 degrees out (r ~ 1.5 px, before the first saccade).
 //
-//   build/release/bin/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/release/bin/perception_bench --benchmark_repetitions=8 --benchmark_enable_random_interleaving=true
+// (on a shared machine, compare the least time of each against BM_InRange's).
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
