@@ -47,7 +47,6 @@ std::string TrialName(int i) {
   return buf;
 }
 
-ordered_json ReadJson(const fs::path& p) { return ReadJsonFile(p.string()); }
 
 // What makes two runs the same batch: the scene, the trial count, the shard and what each trial writes
 // (eye frames; a dataset's frames every K ticks), so a resume never mixes outputs of another kind.
@@ -84,7 +83,7 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
   const ordered_json identity = Identity(base, o);
   const fs::path id_path = dir / "batch.json";
   if (fs::exists(id_path)) {
-    if (ReadJson(id_path) != identity) {
+    if (ReadJsonFile(id_path) != identity) {
       throw InputError(dir.string(), "",
                        "holds a different batch (scene, trial count, shard or outputs differ): use another --out");
     }
@@ -150,7 +149,7 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
 
 void WriteBatchIndex(const std::string& dir_text) {
   const fs::path dir(dir_text), trials_dir = dir / "trials";
-  const ordered_json identity = ReadJson(dir / "batch.json");
+  const ordered_json identity = ReadJsonFile(dir / "batch.json");
   const int trials = identity.at("trials").get<int>();
   const Shard shard = Shard::Parse(identity.at("shard").get<std::string>(), (dir / "batch.json").string());
   const BuildInfo& build = GetBuildInfo();
@@ -165,7 +164,7 @@ void WriteBatchIndex(const std::string& dir_text) {
   for (int i = shard.Begin(trials); i < shard.End(trials); ++i) {
     const fs::path t = trials_dir / TrialName(i);
     if (!fs::exists(t / "trial.json")) continue;
-    const ordered_json trial = ReadJson(t / "trial.json");
+    const ordered_json trial = ReadJsonFile(t / "trial.json");
     if (manifest["eyecatch"]["embree_isa"].is_null()) manifest["eyecatch"]["embree_isa"] = trial.value("embree_isa", "");
     ordered_json files = ordered_json::object();
     std::vector<std::string> names;
@@ -198,7 +197,7 @@ namespace eyecatch::sim {
 bool VerifyBatch(const std::string& dir_text, std::vector<std::string>* problems, int* files_checked) {
   const fs::path dir(dir_text);
   if (!fs::exists(dir / "manifest.json")) throw InputError(dir_text, "", "not a batch directory (no manifest.json)");
-  const ordered_json manifest = ReadJson(dir / "manifest.json");
+  const ordered_json manifest = ReadJsonFile(dir / "manifest.json");
   int checked = 0;
   auto check = [&](const fs::path& p, const std::string& want) {
     ++checked;
@@ -237,7 +236,7 @@ void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string&
   for (const auto& d : shard_dirs) {
     const fs::path id = fs::path(d) / "batch.json";
     if (!fs::exists(id)) throw InputError(d, "", "not a batch directory (no batch.json)");
-    ordered_json j = ReadJson(id);
+    ordered_json j = ReadJsonFile(id);
     const Shard shard = Shard::Parse(j.at("shard").get<std::string>(), id.string());
     j["shard"] = "0/1";  // in place: the merged identity keeps the key order of an unsharded run
     if (first.is_null()) {
@@ -264,7 +263,7 @@ void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string&
   const fs::path out(out_text);
   const ordered_json& identity = first;
   // Into an empty directory, or one holding (part of) this very merge: never over another batch.
-  if (fs::exists(out / "batch.json") && ReadJson(out / "batch.json") != identity) {
+  if (fs::exists(out / "batch.json") && ReadJsonFile(out / "batch.json") != identity) {
     throw InputError(out_text, "", "holds another batch: merge into a new --out");
   }
   if (!fs::exists(out / "batch.json") && fs::exists(out) && !fs::is_empty(out)) {

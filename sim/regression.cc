@@ -180,9 +180,7 @@ std::string CompareTimelines(const std::string& now, const std::string& ref, con
   return "";
 }
 
-std::string ReadText(const fs::path& p) {
-  return ReadFileText(p.string(), "no reference here (run eyecatch regress --update to create it)");
-}
+constexpr const char* kNoReference = "no reference here (run eyecatch regress --update to create it)";
 
 struct FrameReport {
   std::string name, description, status, detail;
@@ -246,8 +244,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   if (o.update) EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
   ordered_json ref_json;
   if (!o.update) {
-    ref_json = ReadJsonFile((golden / "regress.json").string(),
-                            "no reference here (run eyecatch regress --update to create it)");
+    ref_json = ReadJsonFile(golden / "regress.json", kNoReference);
   }
   ordered_json out_json;
   out_json["tolerances"] = {{"image_fail", o.image.fail},     {"image_fail_percent", o.image.fail_percent},
@@ -341,7 +338,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
           why = std::string(k) + " " + summary[k].dump() + ", was " + ref[k].dump();
         }
       }
-      if (why.empty()) why = CompareTimelines(subset, ReadText(ref_csv), o);
+      if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), o);
       if (!why.empty()) {
         tr.status = "FAILED";
         tr.detail = why;

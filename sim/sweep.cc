@@ -50,7 +50,6 @@ SweepAxis ParseSweepAxis(const std::string& argument) {
 
 namespace {
 
-ordered_json ReadJson(const fs::path& p) { return ReadJsonFile(p.string()); }
 
 struct SettingStats {
   std::vector<int> caught;      // per trial (index order)
@@ -60,11 +59,11 @@ struct SettingStats {
 
 SettingStats Collect(const fs::path& batch_dir) {
   SettingStats s;
-  const ordered_json manifest = ReadJson(batch_dir / "manifest.json");
+  const ordered_json manifest = ReadJsonFile(batch_dir / "manifest.json");
   for (const auto& t : manifest.at("trials")) {
     char name[16];
     std::snprintf(name, sizeof name, "%06d", t.at("index").get<int>());
-    const ordered_json trial = ReadJson(batch_dir / "trials" / name / "trial.json");
+    const ordered_json trial = ReadJsonFile(batch_dir / "trials" / name / "trial.json");
     s.caught.push_back(trial.value("caught", false) ? 1 : 0);
     const auto& est = trial["estimator"];
     s.rmse.push_back(est.is_object() && est["position_rmse_m"].is_number() ? est["position_rmse_m"].get<double>() : NAN);

@@ -36,7 +36,6 @@ TEST(ChessboardDistance, EqualsTheDefinitionOnRandomMasksAcrossWordBoundaries) {
   // Widths on both sides of the 64-pixel words; densities from a lone pixel to mostly set.
   const int sizes[][2] = {{1, 1}, {5, 3}, {63, 4}, {64, 5}, {65, 7}, {130, 9}, {20, 40}};
   const double densities[] = {0.0, 0.002, 0.02, 0.2, 0.7};
-  int cases = 0;
   for (const auto& s : sizes) {
     const int w = s[0], h = s[1];
     for (double density : densities) {
@@ -47,11 +46,9 @@ TEST(ChessboardDistance, EqualsTheDefinitionOnRandomMasksAcrossWordBoundaries) {
         for (auto& m : mask) m = rng.Uniform() < density;
         EXPECT_EQ(ChessboardDistance(mask, w, h, outside_set), ByDefinition(mask, w, h, outside_set))
             << w << " x " << h << ", density " << density << (outside_set ? ", outside set" : "");
-        ++cases;
       }
     }
   }
-  EXPECT_EQ(cases, 70);
 }
 
 TEST(ChessboardDistance, OnePixelGrowsSquareRingsUpToTheCap) {
