@@ -128,6 +128,7 @@ class BallDetector::Impl {
   std::vector<PixelGeometry> px_;
   const Eigen::Vector3f c_ball_;
   std::optional<NeuralNoise> neural_;
+  double inscribed_rad_ = 0.0;  // every direction this close to the visual axis lands on a valid pixel
 };
 
 BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& options)
@@ -158,6 +159,22 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
     }
   }
   if (options.noise_model == NoiseModel::kNeural) neural_.emplace(options.neural);
+  // The cone about the visual axis that the image holds: the least angle of its border, sampled every
+  // quarter pixel, less two of its pixels for the gaps between samples. Exact for the models here,
+  // whose image is star-shaped about the axis; past its last valid pixel the foveated retina sees
+  // nothing further out.
+  if (const auto centre = camera.RayToPixel(Eigen::Vector3d::UnitX()); centre && camera.IsValidPixel(*centre)) {
+    double least = 0.5 * kPi;
+    auto probe = [&](double u, double v) {
+      const Eigen::Vector2d uv(u, v);
+      if (!camera.IsValidPixel(uv)) return;
+      const double angle = std::acos(std::clamp(camera.PixelToRay(uv).x(), -1.0, 1.0));
+      least = std::min(least, angle - 2.0 * camera.PixelAngularSize(uv));
+    };
+    for (int i = 0; i <= 4 * W_; ++i) probe(-0.5 + 0.25 * i, -0.5), probe(-0.5 + 0.25 * i, H_ - 0.5);
+    for (int j = 0; j <= 4 * H_; ++j) probe(-0.5, -0.5 + 0.25 * j), probe(W_ - 0.5, -0.5 + 0.25 * j);
+    inscribed_rad_ = std::max(0.0, least);
+  }
 }
 
 Window BallDetector::Impl::GateWindow(const Gate& gate) const {
@@ -262,9 +279,12 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
 }
 
 bool BallDetector::Impl::CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const {
+  const double r = std::min(0.5 * kPi, rho + 1.5 * pixel);
+  // Wholly inside the cone the image holds, so are the probes (each within r of the axis).
+  if (std::acos(std::clamp(axis.x(), -1.0, 1.0)) + r < inscribed_rad_) return true;
   Eigen::Vector3d t1, t2;
   AzElTangents(axis, &t1, &t2);
-  const double r = std::min(0.5 * kPi, rho + 1.5 * pixel), cos_r = std::cos(r), sin_r = std::sin(r);
+  const double cos_r = std::cos(r), sin_r = std::sin(r);
   for (int k = 0; k < 32; ++k) {
     const auto uv = camera_.RayToPixel(cos_r * axis + sin_r * (kCircle32[k][0] * t1 + kCircle32[k][1] * t2));
     if (!uv || !camera_.IsValidPixel(*uv)) return false;

@@ -2,43 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 #include "core/units.h"
+#include "perception/internal/footprint_model.h"
 
 namespace eyecatch::perception {
 namespace {
-
-// CDF F and density f at x of the sum of U(-a/2, a/2) and U(-b/2, b/2): a trapezoid of half-widths
-// A = (a + b) / 2 (support) and B = |a - b| / 2 (flat top).
-void Trapezoid(double x, double a, double b, double* F, double* f) {
-  const double A = 0.5 * (a + b), B = 0.5 * std::abs(a - b);
-  if (!(A > 1e-15)) {
-    *F = x > 0 ? 1.0 : x < 0 ? 0.0 : 0.5;
-    *f = 0.0;
-    return;
-  }
-  if (x <= -A) {
-    *F = 0.0, *f = 0.0;
-    return;
-  }
-  if (x >= A) {
-    *F = 1.0, *f = 0.0;
-    return;
-  }
-  const double h = 1.0 / (A + B), ax = std::abs(x);
-  if (ax <= B) {
-    *F = 0.5 + h * x;
-    *f = h;
-    return;
-  }
-  const double tail = h * (A - ax) * (A - ax) / (2.0 * (A - B));
-  *F = x < 0 ? tail : 1.0 - tail;
-  *f = h * (A - ax) / (A - B);
-}
 
 struct Model {
   double alpha;   // predicted coverage
@@ -48,77 +22,49 @@ struct Model {
 
 // The cap and what every pixel's model needs of it.
 struct Cap {
-  Eigen::Vector3d a, t_az, t_el;
-  double rho, sin_rho, cos_rho, cot_rho, half_inv_sin2;
-  Cap(const Eigen::Vector3d& axis, double r) : a(axis), rho(r), sin_rho(std::sin(r)), cos_rho(std::cos(r)) {
-    cot_rho = cos_rho / sin_rho;
-    half_inv_sin2 = 0.5 / (sin_rho * sin_rho);
-    AzElTangents(a, &t_az, &t_el);
-  }
+  Eigen::Vector3d a;
+  internal::CapTerms terms;
+  Cap(const Eigen::Vector3d& axis, double r) : a(axis), terms(axis, r) {}
 };
 
-// The straight-edge model on one footprint (centre c, axes du, dv).
-Model EvaluateFootprint(const Eigen::Vector3d& c, const Eigen::Vector3d& du, const Eigen::Vector3d& dv, const Cap& cap) {
-  const Eigen::Vector3d& a = cap.a;
-  const double cos_phi = a.dot(c);
-  const Eigen::Vector3d axc = a.cross(c);
-  const double sin_phi = axc.norm();
-  // rho - phi without an arctangent: x = sin(rho - phi), and asin x = x + x^3 / 6 to 1e-11 rad for
-  // |x| < 0.01; beyond, the footprint (far smaller) is wholly in or out, so the clamp is harmless.
-  const double x = cap.sin_rho * cos_phi - cap.cos_rho * sin_phi;
-  const bool behind = cap.cos_rho * cos_phi + cap.sin_rho * sin_phi < 0;  // |rho - phi| > pi / 2
-  const double rho_minus_phi = behind ? -0.5 * kPi : std::clamp(x + x * x * x / 6.0, -0.5, 0.5);
-  Model m{};
-  double wu, wv, m_t, ds_daz = 0.0, ds_del = 0.0;
-  if (sin_phi > 1e-12) {
-    // One division: the unit tangents g (along increasing phi) and t = c x g (along the edge) are
-    // (cos_phi c - a) / sin_phi and axc / sin_phi, and only their dot products are needed.
-    const double inv = 1.0 / sin_phi;
-    const Eigen::Vector3d g = cos_phi * c - a;
-    wu = std::abs(g.dot(du)) * inv, wv = std::abs(g.dot(dv)) * inv;
-    const double tu = axc.dot(du) * inv, tv = axc.dot(dv) * inv;
-    m_t = (tu * tu + tv * tv) * (1.0 / 12.0);
-    ds_daz = cap.t_az.dot(c) * inv;
-    ds_del = cap.t_el.dot(c) * inv;
-  } else {
-    wu = du.norm(), wv = dv.norm();
-    m_t = (wu * wu + wv * wv) / 24.0;
-  }
-  const double cot_rho = cap.cot_rho;
-  const double s = rho_minus_phi - 0.5 * cot_rho * m_t;
-  double F, f;
-  Trapezoid(s, wu, wv, &F, &f);
-  m.alpha = F;
-  m.grad[0] = f * ds_daz;
-  m.grad[1] = f * ds_del;
-  m.grad[2] = f * (1.0 + m_t * cap.half_inv_sin2);
-  m.transitional = f > 0.0;
-  return m;
-}
-
-// A pixel's coverage: on a cap smaller than a few pixels the straight edge is a poor model of the
+// A pixel's footprints: on a cap smaller than a few pixels the straight edge is a poor model of the
 // pixel's share, so the footprint is split into k x k sub-pixels (k up to 4, by the cap's size in
-// pixels), each modelled alike, and averaged.
-Model Evaluate(const CoverageSample& px, const Cap& cap) {
+// pixels), each modelled alike and averaged. Appends them, returns k.
+int AddFootprints(const CoverageSample& px, const Cap& cap, internal::Footprints* out) {
   const Eigen::Vector3d c = px.ray.cast<double>();
   const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
   const double size2 = std::max(du.squaredNorm(), dv.squaredNorm());
-  if (4.0 * size2 <= cap.rho * cap.rho) return EvaluateFootprint(c, du, dv, cap);  // k = 1, without a root
-  const double size = std::sqrt(size2);
-  const int k = std::clamp(static_cast<int>(std::ceil(2.0 * size / cap.rho)), 1, 4);
-  if (k == 1) return EvaluateFootprint(c, du, dv, cap);
-  // Skip the split where the cap is far: the whole pixel is outside (or inside) it.
-  const double phi = std::atan2(cap.a.cross(c).norm(), cap.a.dot(c));
-  if (phi > cap.rho + size || phi < cap.rho - size) return EvaluateFootprint(c, du, dv, cap);
-  Model sum{};
+  int k = 1;
+  if (4.0 * size2 > cap.terms.rho * cap.terms.rho) {  // else k = 1, without a root
+    const double size = std::sqrt(size2);
+    k = std::clamp(static_cast<int>(std::ceil(2.0 * size / cap.terms.rho)), 1, 4);
+    // Skip the split where the cap is far: the whole pixel is outside (or inside) it.
+    if (k > 1) {
+      const double phi = std::atan2(cap.a.cross(c).norm(), cap.a.dot(c));
+      if (phi > cap.terms.rho + size || phi < cap.terms.rho - size) k = 1;
+    }
+  }
+  if (k == 1) {
+    out->push_back(c, du, dv);
+    return 1;
+  }
   for (int i = 0; i < k; ++i) {
     for (int j = 0; j < k; ++j) {
       const double x = (i + 0.5) / k - 0.5, y = (j + 0.5) / k - 0.5;
-      const Model m = EvaluateFootprint((c + x * du + y * dv).normalized(), du / k, dv / k, cap);
-      sum.alpha += m.alpha;
-      for (int q = 0; q < 3; ++q) sum.grad[q] += m.grad[q];
-      sum.transitional = sum.transitional || m.transitional;
+      out->push_back((c + x * du + y * dv).normalized(), du / k, dv / k);
     }
+  }
+  return k;
+}
+
+// The mean of a pixel's k x k footprint models, from `first` on.
+Model Average(const internal::FootprintModels& m, std::size_t first, int k) {
+  if (k == 1) return {m.alpha[first], {m.grad0[first], m.grad1[first], m.grad2[first]}, m.f[first] > 0.0};
+  Model sum{};
+  for (std::size_t e = first; e < first + static_cast<std::size_t>(k * k); ++e) {
+    sum.alpha += m.alpha[e];
+    sum.grad[0] += m.grad0[e], sum.grad[1] += m.grad1[e], sum.grad[2] += m.grad2[e];
+    sum.transitional = sum.transitional || m.f[e] > 0.0;
   }
   const double n = k * k;
   sum.alpha /= n;
@@ -126,19 +72,13 @@ Model Evaluate(const CoverageSample& px, const Cap& cap) {
   return sum;
 }
 
-// Whether the model gives a pixel exactly 1 (+1, wholly inside the cap) or 0 (-1, wholly outside), from
-// the cosine alone (no trigonometry): 0 when it may straddle the edge. A footprint (and each of its
-// sub-pixels) lies within m = reach / 2 of its centre, and the model's edge offset is at most
-// A + cot(rho) m_t / 2 with A <= reach / 2 and m_t <= reach^2 / 12; a margin of 1e-3 m covers the
-// arcsine's series. Then phi < rho - m_in by cos phi > cos rho + m_in sin rho (as cos(rho - m) <=
-// cos rho + m sin rho), and phi > rho + m_out by cos phi < cos rho - m_out sin rho - m_out^2 / 2.
-int Side(const CoverageSample& px, const Cap& cap) {
-  const double cos_phi = cap.a.dot(px.ray.cast<double>());
-  const double reach = px.reach;
-  const double m_out = 0.5005 * reach, m_in = m_out + cap.cot_rho * reach * reach * (1.0 / 24.0);
-  if (cap.rho > m_in && cos_phi > cap.cos_rho + m_in * cap.sin_rho) return 1;
-  if (cos_phi < cap.cos_rho - m_out * cap.sin_rho - 0.5 * m_out * m_out) return -1;
-  return 0;
+// One pixel's model (what the fit's passes compute in a batch).
+Model Evaluate(const CoverageSample& px, const Cap& cap) {
+  internal::Footprints f;
+  const int k = AddFootprints(px, cap, &f);
+  internal::FootprintModels m;
+  internal::EvaluateFootprints(cap.terms, f, &m);
+  return Average(m, 0, k);
 }
 
 struct Pass {
@@ -149,14 +89,47 @@ struct Pass {
   double seen = 0.0, predicted = 0.0;  // sum alpha Omega, sum alpha_hat Omega
 };
 
-Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a, double rho, double trim) {
+// A fit's scratch, kept across its passes: the pixels' centres, and per pass each pixel's side of the
+// edge, its footprints to model (k x k from `first` on; k = 0: decided by the side alone) and their
+// models.
+struct Scratch {
+  explicit Scratch(std::span<const CoverageSample> pixels) : k(pixels.size()), first(pixels.size()) {
+    for (auto* v : {&rays.cx, &rays.cy, &rays.cz, &rays.reach}) v->reserve(pixels.size());
+    for (const CoverageSample& px : pixels) {
+      rays.cx.push_back(px.ray.x()), rays.cy.push_back(px.ray.y()), rays.cz.push_back(px.ray.z());
+      rays.reach.push_back(px.reach);
+      seen += static_cast<double>(px.alpha) * px.solid_angle;
+    }
+    footprints.reserve(pixels.size());
+  }
+  internal::Rays rays;  // the pixels' centres, in double
+  double seen = 0.0;    // sum alpha Omega (the same in every pass)
+  std::vector<std::int32_t> side;
+  std::vector<int> k;
+  std::vector<std::size_t> first;
+  internal::Footprints footprints;
+  internal::FootprintModels models;
+};
+
+Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a, double rho, double trim,
+                Scratch* scratch) {
   const Cap cap(a, rho);
+  Scratch& s = *scratch;
+  // First which pixels need the model (wholly inside or outside: exactly 1 or 0 with no gradient,
+  // without evaluating it), then all their models at once, then the sums in the pixels' order.
+  internal::FootprintSides(cap.terms, s.rays, &s.side);
+  s.footprints.clear();
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    s.first[i] = s.footprints.size();
+    s.k[i] = s.side[i] == 0 ? AddFootprints(pixels[i], cap, &s.footprints) : 0;
+  }
+  internal::EvaluateFootprints(cap.terms, s.footprints, &s.models);
   Pass p;
-  for (const CoverageSample& px : pixels) {
-    p.seen += static_cast<double>(px.alpha) * px.solid_angle;
-    // Wholly inside or outside: the model is exactly 1 or 0 with no gradient, without evaluating it.
+  p.seen = s.seen;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const CoverageSample& px = pixels[i];
+    const int side = s.side[i];
     // Known 0 or 1 as well and predicted the same: no information.
-    const int side = Side(px, cap);
     if (!px.edge && side != 0 && (side > 0) == (px.alpha > 0.5f)) {
       if (side > 0) p.predicted += px.solid_angle;
       continue;
@@ -165,7 +138,7 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
     if (side != 0) {
       m.alpha = side > 0 ? 1.0 : 0.0;
     } else {
-      m = Evaluate(px, cap);
+      m = Average(s.models, s.first[i], s.k[i]);
     }
     p.predicted += m.alpha * px.solid_angle;
     const double r = px.alpha - m.alpha;
@@ -214,7 +187,8 @@ std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen
                              const CapFitOptions& o) {
   Eigen::Vector3d a = axis0.normalized();
   double rho = rho0;
-  Pass p = Accumulate(pixels, a, rho, o.trim);
+  Scratch scratch(pixels);
+  Pass p = Accumulate(pixels, a, rho, o.trim, &scratch);
   auto moved = [](const Eigen::Vector3d& axis, const Eigen::Vector3d& step) {
     Eigen::Vector3d t_az, t_el;
     AzElTangents(axis, &t_az, &t_el);
@@ -237,7 +211,7 @@ std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen
     for (int half = 0; half < 5 && !accepted; ++half) {
       if (rho + step[2] > 0.0 && rho + step[2] < 0.5 * kPi) {
         const Eigen::Vector3d a_new = moved(a, step);
-        const Pass q = Accumulate(pixels, a_new, rho + step[2], o.trim);
+        const Pass q = Accumulate(pixels, a_new, rho + step[2], o.trim, &scratch);
         // Compare like with like: a trimmed pixel counts as a residual of size `trim`.
         const double cost_old = p.ssr + p.hidden * o.trim * o.trim, cost_new = q.ssr + q.hidden * o.trim * o.trim;
         if (cost_new <= cost_old * (1 + 1e-12)) {

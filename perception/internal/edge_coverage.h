@@ -25,7 +25,7 @@ namespace eyecatch::perception::internal {
 // keeps d <= r; eroding by r keeps the set pixels whose distance to the unset ones (the transform of
 // the complement, with beyond the region counting as set, so a blob cut by the region is not shrunk
 // there) exceeds r.
-inline constexpr std::uint8_t kChessboardFar = 8;
+inline constexpr std::uint8_t kChessboardFar = 5;
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set);
 
 struct EdgeCoverage {

@@ -59,7 +59,8 @@ TEST(ChessboardDistance, OnePixelGrowsSquareRingsUpToTheCap) {
   EXPECT_EQ(d[10 * w + 10], 0);
   EXPECT_EQ(d[10 * w + 13], 3);
   EXPECT_EQ(d[7 * w + 12], 3);   // max(2, 3)
-  EXPECT_EQ(d[3 * w + 3], 7);
+  EXPECT_EQ(d[6 * w + 7], 4);   // max(3, 4): the last exact level
+  EXPECT_EQ(d[5 * w + 12], kChessboardFar);  // 5 away: the cap
   EXPECT_EQ(d[0 * w + 0], kChessboardFar);  // 10 away: beyond the cap
 }
 
