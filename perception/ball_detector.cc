@@ -371,13 +371,23 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     if (!cov_px.reaches_region_edge || whole_window || pad > max_growth) break;
   }
   const std::vector<float>& alpha = cov_px.alpha;
+  // Everything below looks within 2 px of the blob (coverage is 0 beyond the band): that box only.
+  int bx0 = w, by0 = h, bx1 = 0, by1 = 0;
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = cov_px.outside.data() + static_cast<std::size_t>(y) * w;
+    int first = 0, last = w - 1;
+    while (first < w && row[first] > 2) ++first;
+    if (first == w) continue;
+    while (row[last] > 2) --last;
+    bx0 = std::min(bx0, first), bx1 = std::max(bx1, last + 1), by0 = std::min(by0, y), by1 = y + 1;
+  }
 
   // (4) Moments of the coverage.
   double omega = 0.0, area = 0.0;
   Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
   Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  for (int y = by0; y < by1; ++y) {
+    for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
       if (alpha[i] == 0.0f) continue;
       const PixelGeometry& g = At(x0 + x, y0 + y);
@@ -404,24 +414,27 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
   Eigen::Vector3d t_az, t_el;
   AzElTangents(axis0, &t_az, &t_el);
-  Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+  double m00 = 0.0, m01 = 0.0, m11 = 0.0;
   double edge_omega2 = 0.0;  // sum of the edge pixels' squared solid angles: the seen area's noise
   std::vector<CoverageSample> samples;
   std::vector<internal::OutlineRay> outline, inner;
   samples.reserve(static_cast<std::size_t>(4 * (w + h)));
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  for (int y = by0; y < by1; ++y) {
+    for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
       const PixelGeometry& g = At(x0 + x, y0 + y);
       if (g.solid_angle == 0.0f) continue;
       if (alpha[i] != 0.0f) {
-        // The pixel's centre and, since a pixel is not a point, its footprint's own spread.
+        // The pixel's centre and, since a pixel is not a point, its footprint's own spread (element by
+        // element in scalars: Eigen's outer products would go through temporaries on the stack).
         const Eigen::Vector3d r = g.ray.cast<double>();
-        const Eigen::Vector2d q(t_az.dot(r) / axis0.dot(r), t_el.dot(r) / axis0.dot(r));
-        const Eigen::Vector2d fu(t_az.dot(g.d_du.cast<double>()), t_el.dot(g.d_du.cast<double>()));
-        const Eigen::Vector2d fv(t_az.dot(g.d_dv.cast<double>()), t_el.dot(g.d_dv.cast<double>()));
-        M += static_cast<double>(alpha[i]) * g.solid_angle *
-             (q * q.transpose() + (fu * fu.transpose() + fv * fv.transpose()) / 12.0);
+        const double q0 = t_az.dot(r) / axis0.dot(r), q1 = t_el.dot(r) / axis0.dot(r);
+        const Eigen::Vector3d du = g.d_du.cast<double>(), dv = g.d_dv.cast<double>();
+        const double fu0 = t_az.dot(du), fu1 = t_el.dot(du), fv0 = t_az.dot(dv), fv1 = t_el.dot(dv);
+        const double wa = static_cast<double>(alpha[i]) * g.solid_angle;
+        m00 += wa * (q0 * q0 + (fu0 * fu0 + fv0 * fv0) / 12.0);
+        m01 += wa * (q0 * q1 + (fu0 * fu1 + fv0 * fv1) / 12.0);
+        m11 += wa * (q1 * q1 + (fu1 * fu1 + fv1 * fv1) / 12.0);
         if (cov_px.band[i]) edge_omega2 += static_cast<double>(g.solid_angle) * g.solid_angle;
       }
       // The fit's pixels: within 2 px of the blob's edge on either side.
@@ -432,6 +445,8 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
       if (cov_px.inside[i] == 2) inner.push_back({g.ray.cast<double>(), g.size});
     }
   }
+  Eigen::Matrix2d M;
+  M << m00, m01, m01, m11;
   M /= omega;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
   const double lmin = std::max(0.0, eig.eigenvalues()[0]), lmax = std::max(0.0, eig.eigenvalues()[1]);

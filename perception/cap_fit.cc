@@ -58,7 +58,7 @@ int AddFootprints(const CoverageSample& px, const Cap& cap, internal::Footprints
 }
 
 // The mean of a pixel's k x k footprint models, from `first` on.
-Model Average(const internal::FootprintModels& m, std::size_t first, int k) {
+inline Model Average(const internal::FootprintModels& m, std::size_t first, int k) {
   if (k == 1) return {m.alpha[first], {m.grad0[first], m.grad1[first], m.grad2[first]}, m.f[first] > 0.0};
   Model sum{};
   for (std::size_t e = first; e < first + static_cast<std::size_t>(k * k); ++e) {
@@ -99,11 +99,16 @@ struct Scratch {
       rays.cx.push_back(px.ray.x()), rays.cy.push_back(px.ray.y()), rays.cz.push_back(px.ray.z());
       rays.reach.push_back(px.reach);
       seen += static_cast<double>(px.alpha) * px.solid_angle;
+      const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
+      whole.push_back(px.ray.cast<double>(), du, dv);
+      size2.push_back(std::max(du.squaredNorm(), dv.squaredNorm()));
     }
     footprints.reserve(pixels.size());
   }
-  internal::Rays rays;  // the pixels' centres, in double
-  double seen = 0.0;    // sum alpha Omega (the same in every pass)
+  internal::Rays rays;           // the pixels' centres, in double
+  double seen = 0.0;             // sum alpha Omega (the same in every pass)
+  internal::Footprints whole;    // each pixel's whole footprint
+  std::vector<double> size2;     // and its largest squared axis
   std::vector<std::int32_t> side;
   std::vector<int> k;
   std::vector<std::size_t> first;
@@ -121,17 +126,28 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
   s.footprints.clear();
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     s.first[i] = s.footprints.size();
-    s.k[i] = s.side[i] == 0 ? AddFootprints(pixels[i], cap, &s.footprints) : 0;
+    s.k[i] = 0;
+    if (s.side[i] != 0) continue;
+    // A pixel small on the cap is one footprint (AddFootprints' first test), copied as it is.
+    if (4.0 * s.size2[i] <= cap.terms.rho * cap.terms.rho) {
+      s.footprints.push_back(s.whole, i);
+      s.k[i] = 1;
+    } else {
+      s.k[i] = AddFootprints(pixels[i], cap, &s.footprints);
+    }
   }
   internal::EvaluateFootprints(cap.terms, s.footprints, &s.models);
-  Pass p;
-  p.seen = s.seen;
+  // The sums in scalar locals (Eigen's J J^T would go through a temporary on the stack, and the
+  // returned Pass would keep them in memory): the same products and sums, element by element.
+  double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0, b0 = 0, b1 = 0, b2 = 0;
+  double ssr = 0.0, predicted = 0.0;
+  int n = 0, hidden = 0;
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     const CoverageSample& px = pixels[i];
     const int side = s.side[i];
     // Known 0 or 1 as well and predicted the same: no information.
     if (!px.edge && side != 0 && (side > 0) == (px.alpha > 0.5f)) {
-      if (side > 0) p.predicted += px.solid_angle;
+      if (side > 0) predicted += px.solid_angle;
       continue;
     }
     Model m{};
@@ -140,21 +156,27 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
     } else {
       m = Average(s.models, s.first[i], s.k[i]);
     }
-    p.predicted += m.alpha * px.solid_angle;
+    predicted += m.alpha * px.solid_angle;
     const double r = px.alpha - m.alpha;
     if (!px.edge && r < -trim) {
-      ++p.hidden;  // known to show no ball where the cap predicts much: hidden by something in front
+      ++hidden;  // known to show no ball where the cap predicts much: hidden by something in front
       continue;
     }
     if (!m.transitional && !px.edge) continue;  // known 0 or 1, predicted the same: no information
     if (m.transitional) {  // else the gradient is zero
-      const Eigen::Vector3d J(m.grad[0], m.grad[1], m.grad[2]);
-      p.H += J * J.transpose();
-      p.b += J * r;
+      const double j0 = m.grad[0], j1 = m.grad[1], j2 = m.grad[2];
+      h00 += j0 * j0, h01 += j0 * j1, h02 += j0 * j2, h11 += j1 * j1, h12 += j1 * j2, h22 += j2 * j2;
+      b0 += j0 * r, b1 += j1 * r, b2 += j2 * r;
     }
-    p.ssr += r * r;
-    ++p.n;
+    ssr += r * r;
+    ++n;
   }
+  Eigen::Matrix3d H;
+  H << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+  const Eigen::Vector3d b(b0, b1, b2);
+  Pass p;
+  p.H = H, p.b = b, p.ssr = ssr, p.n = n, p.hidden = hidden;
+  p.seen = s.seen, p.predicted = predicted;
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/float_math.h"
 
 namespace eyecatch::perception::internal {
 namespace {
@@ -12,6 +13,21 @@ double SrgbToLinear(double s) { return s <= 0.04045 ? s / 12.92 : std::pow((s + 
 
 // Distance from x to the interval [lo, hi].
 double Outside(double x, double lo, double hi) { return x < lo ? lo - x : x > hi ? x - hi : 0.0; }
+
+// The table's verdict on each pixel of a row (1: may pass), and whether any may: a gather per pixel,
+// so it vectorises where the machine gathers.
+EYECATCH_SIMD_CLONES
+std::uint32_t TableBits(const std::uint8_t* __restrict row, int n, const std::uint32_t* __restrict maybe,
+                        std::uint8_t* __restrict m) {
+  std::uint32_t any = 0;
+  for (int x = 0; x < n; ++x) {
+    const std::uint32_t r = row[3 * x], g = row[3 * x + 1], b = row[3 * x + 2];
+    const std::uint32_t bit = (maybe[((r >> 3) << 5) | (g >> 3)] >> (b >> 3)) & 1u;
+    m[x] = static_cast<std::uint8_t>(bit);
+    any |= bit;
+  }
+  return any;
+}
 
 }  // namespace
 
@@ -66,14 +82,7 @@ Window ChromaClassifier::Classify(const ImageView<const std::uint8_t>& rgb, cons
     std::uint8_t* m = mask + static_cast<std::ptrdiff_t>(y) * w.width;
     // First the table, without branches (it rules out almost every pixel), then the exact test on the
     // few it leaves.
-    std::uint32_t any = 0;
-    for (int x = 0; x < w.width; ++x) {
-      const std::uint8_t* p = row + 3 * x;
-      const std::uint32_t bit = (maybe[((p[0] >> 3) << 5) | (p[1] >> 3)] >> (p[2] >> 3)) & 1u;
-      m[x] = static_cast<std::uint8_t>(bit);
-      any |= bit;
-    }
-    if (!any) continue;
+    if (!TableBits(row, w.width, maybe, m)) continue;
     bool found = false;
     for (int x = 0; x < w.width; ++x) {
       if (!m[x]) continue;

@@ -1,5 +1,7 @@
 #include "perception/internal/footprint_model.h"
 
+#include <algorithm>
+
 #include "core/float_math.h"
 #include "perception/cap_fit.h"
 
@@ -15,18 +17,12 @@ CapTerms::CapTerms(const Eigen::Vector3d& axis, double rho_)
   half_inv_sin2 = 0.5 / (sin_rho * sin_rho);
 }
 
-void Footprints::clear() {
-  for (auto* v : {&cx, &cy, &cz, &ux, &uy, &uz, &vx, &vy, &vz}) v->clear();
-}
-
 void Footprints::reserve(std::size_t n) {
-  for (auto* v : {&cx, &cy, &cz, &ux, &uy, &uz, &vx, &vy, &vz}) v->reserve(n);
-}
-
-void Footprints::push_back(const Eigen::Vector3d& c, const Eigen::Vector3d& du, const Eigen::Vector3d& dv) {
-  cx.push_back(c.x()), cy.push_back(c.y()), cz.push_back(c.z());
-  ux.push_back(du.x()), uy.push_back(du.y()), uz.push_back(du.z());
-  vx.push_back(dv.x()), vy.push_back(dv.y()), vz.push_back(dv.z());
+  if (n <= capacity_) return;
+  std::vector<double> data(9 * n);
+  for (int j = 0; j < 9; ++j) std::copy_n(data_.data() + j * capacity_, n_, data.data() + j * n);
+  data_.swap(data);
+  capacity_ = n;
 }
 
 namespace {
@@ -62,8 +58,8 @@ void FootprintSides(const CapTerms& cap, const Rays& rays, std::vector<std::int3
 void EvaluateFootprints(const CapTerms& cap, const Footprints& in, FootprintModels* out) {
   const std::size_t n = in.size();
   for (auto* v : {&out->alpha, &out->grad0, &out->grad1, &out->grad2, &out->f}) v->resize(n);
-  Kernel(static_cast<int>(n), cap, in.cx.data(), in.cy.data(), in.cz.data(), in.ux.data(), in.uy.data(), in.uz.data(),
-         in.vx.data(), in.vy.data(), in.vz.data(), out->alpha.data(), out->grad0.data(), out->grad1.data(),
+  Kernel(static_cast<int>(n), cap, in.plane(0), in.plane(1), in.plane(2), in.plane(3), in.plane(4), in.plane(5),
+         in.plane(6), in.plane(7), in.plane(8), out->alpha.data(), out->grad0.data(), out->grad1.data(),
          out->grad2.data(), out->f.data());
 }
 

@@ -121,14 +121,32 @@ struct Rays {
 // side[i] = FootprintSide(cap, rays[i]).
 void FootprintSides(const CapTerms& cap, const Rays& rays, std::vector<std::int32_t>* side);
 
-// Footprints as arrays (centre c, axes du, dv), and their models.
-struct Footprints {
-  std::vector<double> cx, cy, cz, ux, uy, uz, vx, vy, vz;
-  std::size_t size() const { return cx.size(); }
-  void clear();
+// Footprints as arrays (centre c, axes du, dv): nine planes of doubles.
+class Footprints {
+ public:
+  std::size_t size() const { return n_; }
+  void clear() { n_ = 0; }
   void reserve(std::size_t n);
-  void push_back(const Eigen::Vector3d& c, const Eigen::Vector3d& du, const Eigen::Vector3d& dv);
+  void push_back(const Eigen::Vector3d& c, const Eigen::Vector3d& du, const Eigen::Vector3d& dv) {
+    if (n_ == capacity_) reserve(capacity_ < 8 ? 16 : 2 * capacity_);
+    double* d = data_.data() + n_++;
+    const double v[9] = {c.x(), c.y(), c.z(), du.x(), du.y(), du.z(), dv.x(), dv.y(), dv.z()};
+    for (int j = 0; j < 9; ++j) d[j * capacity_] = v[j];
+  }
+  void push_back(const Footprints& from, std::size_t i) {  // a copy of from's i-th
+    if (n_ == capacity_) reserve(capacity_ < 8 ? 16 : 2 * capacity_);
+    double* d = data_.data() + n_++;
+    const double* f = from.data_.data() + i;
+    for (int j = 0; j < 9; ++j) d[j * capacity_] = f[j * from.capacity_];
+  }
+  // Plane j: 0-2 the centres' x, y, z, 3-5 du's, 6-8 dv's.
+  const double* plane(int j) const { return data_.data() + j * capacity_; }
+
+ private:
+  std::vector<double> data_;
+  std::size_t n_ = 0, capacity_ = 0;
 };
+
 struct FootprintModels {
   std::vector<double> alpha, grad0, grad1, grad2, f;
 };
