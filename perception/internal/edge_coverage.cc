@@ -48,13 +48,16 @@ std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& ma
   // operations per 64 pixels; a pixel is written once, when a level first reaches it.
   const int words = (w + 63) / 64;
   const std::uint64_t last_word = w % 64 == 0 ? ~0ull : (1ull << (w % 64)) - 1;  // valid bits of a row's last word
-  std::vector<std::uint8_t> d(static_cast<std::size_t>(w) * h, kChessboardFar);
+  std::vector<std::uint8_t> d(static_cast<std::size_t>(w) * h);
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = mask[i] ? 0 : kChessboardFar;
   std::vector<std::uint64_t> cur(static_cast<std::size_t>(words) * h, 0), next(cur.size());
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (!mask[y * w + x]) continue;
-      cur[y * words + x / 64] |= 1ull << (x % 64);
-      d[y * w + x] = 0;
+    const std::uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
+    for (int k = 0; k < words; ++k) {
+      std::uint64_t bits = 0;
+      const int n = std::min(64, w - 64 * k);
+      for (int b = 0; b < n; ++b) bits |= static_cast<std::uint64_t>(row[64 * k + b] != 0) << b;
+      cur[static_cast<std::size_t>(y) * words + k] = bits;
     }
   }
   const std::uint64_t beyond = outside_set ? ~0ull : 0ull;  // what lies past the region's edge
@@ -104,20 +107,27 @@ std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, c
 
 // The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
 // (a median, since bright mortar lines or a checker edge would pull a mean): its index, or -1.
-int MedianBackground(const std::vector<Eigen::Vector3f>& colour, int w, int h, const std::vector<std::uint8_t>& background,
+// brightness: each background pixel's r + g + b. Of equal brightnesses, the first in row order.
+int MedianBackground(const std::vector<float>& brightness, int w, int h, const std::vector<std::uint8_t>& background,
                      int cx, int cy) {
-  std::array<std::pair<float, int>, 9> v;
-  int n = 0;
-  for (int yy = cy - 1; yy <= cy + 1; ++yy) {
-    for (int xx = cx - 1; xx <= cx + 1; ++xx) {
-      if (xx < 0 || yy < 0 || xx >= w || yy >= h || !background[yy * w + xx]) continue;
-      v[n++] = {colour[yy * w + xx].sum(), yy * w + xx};
+  float v[9];
+  int index[9], n = 0;
+  for (int yy = std::max(0, cy - 1); yy <= std::min(h - 1, cy + 1); ++yy) {
+    for (int xx = std::max(0, cx - 1); xx <= std::min(w - 1, cx + 1); ++xx) {
+      const int i = yy * w + xx;
+      v[n] = brightness[i], index[n] = i;
+      n += background[i] != 0;
     }
   }
   if (n < 3) return -1;
-  std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n,
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  return v[n / 2].second;
+  // The element of rank n / 2: fewer than n / 2 + 1 below it, at least that many at or below it.
+  const int rank = n / 2;
+  for (int i = 0; i < n; ++i) {
+    int below = 0, at_or_below = 0;
+    for (int j = 0; j < n; ++j) below += v[j] < v[i], at_or_below += v[j] <= v[i];
+    if (below <= rank && rank < at_or_below) return index[i];
+  }
+  return index[rank];  // not reached (NaN aside)
 }
 
 // std::lround without the library call (ties away from zero).
@@ -135,14 +145,16 @@ class RingBackground {
   RingBackground(const ImageView<const std::uint8_t>& rgb, int x0, int y0, const std::vector<Eigen::Vector3f>& colour,
                  int w, int h, std::vector<std::uint8_t> ring, const std::array<float, 256>& lin)
       : rgb_(rgb), x0_(x0), y0_(y0), colour_(colour), w_(w), h_(h), ring_(std::move(ring)), lin_(lin),
-        median_(static_cast<std::size_t>(w) * h, kUnknown) {}
+        brightness_(colour.size()), median_(static_cast<std::size_t>(w) * h, kUnknown) {
+    for (std::size_t i = 0; i < colour.size(); ++i) brightness_[i] = ring_[i] ? colour[i].sum() : 0.0f;
+  }
   std::optional<Eigen::Vector3f> Median(int cx, int cy) {
     int k;
     if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) {
-      k = MedianBackground(colour_, w_, h_, ring_, cx, cy);
+      k = MedianBackground(brightness_, w_, h_, ring_, cx, cy);
     } else {
       int& memo = median_[static_cast<std::size_t>(cy) * w_ + cx];
-      if (memo == kUnknown) memo = MedianBackground(colour_, w_, h_, ring_, cx, cy);
+      if (memo == kUnknown) memo = MedianBackground(brightness_, w_, h_, ring_, cx, cy);
       k = memo;
     }
     if (k < 0) return std::nullopt;
@@ -161,6 +173,7 @@ class RingBackground {
   int w_, h_;
   std::vector<std::uint8_t> ring_;
   const std::array<float, 256>& lin_;
+  std::vector<float> brightness_;
   std::vector<int> median_;
   std::optional<BoxMeans> means_;
 };
