@@ -50,8 +50,9 @@ inline double Dot(const double* x, double y0, double y1, double y2) { return (x[
 // U(-wv/2, wv/2), wu = |g . du|, wv = |g . dv|), whose CDF at the signed depth s = rho - phi inside the
 // edge, less the curvature's shift cot(rho) m_t / 2 (m_t: the footprint's second moment along the
 // edge), is the covered fraction.
-EYECATCH_FOOTPRINT_INLINE FootprintResult FootprintModel(const CapTerms& cap, double cx, double cy, double cz, double ux, double uy,
-                                      double uz, double vx, double vy, double vz) {
+EYECATCH_FOOTPRINT_INLINE FootprintResult FootprintModel(const CapTerms& cap, double cx, double cy, double cz,
+                                                         double ux, double uy, double uz, double vx, double vy,
+                                                         double vz) {
   using detail::Dot;
   using detail::Select;
   const double* a = cap.a;
