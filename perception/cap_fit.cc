@@ -89,15 +89,16 @@ struct Pass {
   double seen = 0.0, predicted = 0.0;  // sum alpha Omega, sum alpha_hat Omega
 };
 
-// A fit's scratch, kept across its passes: the pixels' centres, and per pass each pixel's side of the
+// A fit's scratch, kept across its passes: the pixels' footprints, and per pass each pixel's side of the
 // edge, its footprints to model (k x k from `first` on; k = 0: decided by the side alone) and their
 // models.
 struct Scratch {
   explicit Scratch(std::span<const CoverageSample> pixels) : k(pixels.size()), first(pixels.size()) {
-    for (auto* v : {&rays.cx, &rays.cy, &rays.cz, &rays.reach}) v->reserve(pixels.size());
+    whole.reserve(pixels.size());
+    reach.reserve(pixels.size());
+    size2.reserve(pixels.size());
     for (const CoverageSample& px : pixels) {
-      rays.cx.push_back(px.ray.x()), rays.cy.push_back(px.ray.y()), rays.cz.push_back(px.ray.z());
-      rays.reach.push_back(px.reach);
+      reach.push_back(px.reach);
       seen += static_cast<double>(px.alpha) * px.solid_angle;
       const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
       whole.push_back(px.ray.cast<double>(), du, dv);
@@ -105,9 +106,9 @@ struct Scratch {
     }
     footprints.reserve(pixels.size());
   }
-  internal::Rays rays;           // the pixels' centres, in double
   double seen = 0.0;             // sum alpha Omega (the same in every pass)
-  internal::Footprints whole;    // each pixel's whole footprint
+  internal::Footprints whole;    // each pixel's whole footprint, in double
+  std::vector<double> reach;     // its reach (|du| + |dv|)
   std::vector<double> size2;     // and its largest squared axis
   std::vector<std::int32_t> side;
   std::vector<int> k;
@@ -122,7 +123,7 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
   Scratch& s = *scratch;
   // First which pixels need the model (wholly inside or outside: exactly 1 or 0 with no gradient,
   // without evaluating it), then all their models at once, then the sums in the pixels' order.
-  internal::FootprintSides(cap.terms, s.rays, &s.side);
+  internal::FootprintSides(cap.terms, s.whole, s.reach, &s.side);
   s.footprints.clear();
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     s.first[i] = s.footprints.size();

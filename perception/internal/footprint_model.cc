@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/check.h"
 #include "core/float_math.h"
 #include "perception/cap_fit.h"
 
@@ -49,10 +50,11 @@ void SideKernel(int n, const CapTerms& cap, const double* __restrict cx, const d
 
 }  // namespace
 
-void FootprintSides(const CapTerms& cap, const Rays& rays, std::vector<std::int32_t>* side) {
-  side->resize(rays.cx.size());
-  SideKernel(static_cast<int>(rays.cx.size()), cap, rays.cx.data(), rays.cy.data(), rays.cz.data(), rays.reach.data(),
-             side->data());
+void FootprintSides(const CapTerms& cap, const Footprints& in, const std::vector<double>& reach,
+                    std::vector<std::int32_t>* side) {
+  EYECATCH_CHECK(reach.size() == in.size(), "one reach per footprint");
+  side->resize(in.size());
+  SideKernel(static_cast<int>(in.size()), cap, in.plane(0), in.plane(1), in.plane(2), reach.data(), side->data());
 }
 
 void EvaluateFootprints(const CapTerms& cap, const Footprints& in, FootprintModels* out) {

@@ -115,13 +115,6 @@ EYECATCH_FOOTPRINT_INLINE std::int32_t FootprintSide(const CapTerms& cap, double
   return static_cast<std::int32_t>(in) - static_cast<std::int32_t>(out & !in);
 }
 
-// Centre rays and reaches as arrays.
-struct Rays {
-  std::vector<double> cx, cy, cz, reach;
-};
-// side[i] = FootprintSide(cap, rays[i]).
-void FootprintSides(const CapTerms& cap, const Rays& rays, std::vector<std::int32_t>* side);
-
 // Footprints as arrays (centre c, axes du, dv): nine planes of doubles.
 class Footprints {
  public:
@@ -151,6 +144,10 @@ class Footprints {
 struct FootprintModels {
   std::vector<double> alpha, grad0, grad1, grad2, f;
 };
+
+// side[i] = FootprintSide(cap, centre of in[i], reach[i]) (reach: one per footprint).
+void FootprintSides(const CapTerms& cap, const Footprints& in, const std::vector<double>& reach,
+                    std::vector<std::int32_t>* side);
 
 // The models of all footprints: out[i] = FootprintModel(cap, in[i]).
 void EvaluateFootprints(const CapTerms& cap, const Footprints& in, FootprintModels* out);

@@ -78,15 +78,16 @@ TEST(FootprintModel, TheInOutTestDecidesOnlyWhatTheModelGivesExactly) {
   for (std::uint64_t seed = 100; seed < 160; ++seed) {
     const Case k = RandomCase(seed);
     const CapTerms cap(k.axis, k.rho);
-    Rays rays;
+    Footprints in;
+    std::vector<double> reach;
     for (std::size_t i = 0; i < k.c.size(); ++i) {
-      rays.cx.push_back(k.c[i].x()), rays.cy.push_back(k.c[i].y()), rays.cz.push_back(k.c[i].z());
-      rays.reach.push_back(static_cast<float>(k.du[i].norm() + k.dv[i].norm()));
+      in.push_back(k.c[i], k.du[i], k.dv[i]);
+      reach.push_back(static_cast<float>(k.du[i].norm() + k.dv[i].norm()));
     }
     std::vector<std::int32_t> side;
-    FootprintSides(cap, rays, &side);
+    FootprintSides(cap, in, reach, &side);
     for (std::size_t i = 0; i < k.c.size(); ++i, ++total) {
-      EXPECT_EQ(side[i], FootprintSide(cap, rays.cx[i], rays.cy[i], rays.cz[i], rays.reach[i]));
+      EXPECT_EQ(side[i], FootprintSide(cap, k.c[i].x(), k.c[i].y(), k.c[i].z(), reach[i]));
       if (side[i] == 0) continue;
       ++decided;
       // The footprint's own model, and the pixel's as the fit computes it (split into sub-pixels on a
@@ -97,7 +98,7 @@ TEST(FootprintModel, TheInOutTestDecidesOnlyWhatTheModelGivesExactly) {
       EXPECT_EQ(r.alpha, expected) << "seed " << seed << ", footprint " << i;
       EXPECT_EQ(r.f, 0.0);
       const CoverageSample px{k.c[i].cast<float>(), k.du[i].cast<float>(), k.dv[i].cast<float>(), 1.0f, 0.0f, false,
-                              static_cast<float>(rays.reach[i])};
+                              static_cast<float>(reach[i])};
       EXPECT_EQ(CapCoverage(px, k.axis, k.rho), expected) << "seed " << seed << ", footprint " << i;
     }
   }
