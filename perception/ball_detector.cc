@@ -350,7 +350,9 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   const int max_growth = frame.exposure_s > 0 ? std::min(64, static_cast<int>(std::ceil(o_.max_smear * blob_size)) + 2) : 0;
   int x0 = 0, y0 = 0, w = 0, h = 0;
   internal::EdgeCoverage cov_px;
-  for (int pad = 6;; pad *= 2) {
+  // The ring lies within 4 px of the blob; a tail is taken to go on when it comes within 5 px of the
+  // region's edge, so a region that may grow one starts with the band 5 px inside it.
+  for (int pad = max_growth > 0 ? 6 : 4;; pad *= 2) {
     x0 = std::max(win.x, blob.x0 - pad), y0 = std::max(win.y, blob.y0 - pad);
     const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
     w = x1 - x0, h = y1 - y0;

@@ -4,23 +4,44 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <optional>
+#include <span>
 #include <utility>
+
+#include "perception/internal/band_kernels.h"
 
 namespace eyecatch::perception::internal {
 namespace {
 
+// The region's linear colours, looked up where they are needed (most of the region never is).
+class RegionColour {
+ public:
+  RegionColour(const ImageView<const std::uint8_t>& rgb, int x0, int y0, const std::array<float, 256>& lin)
+      : rgb_(rgb), x0_(x0), y0_(y0), lin_(lin) {}
+  Eigen::Vector3f At(int x, int y) const {
+    const std::uint8_t* p = rgb_.row(y0_ + y) + 3 * (x0_ + x);
+    return {lin_[p[0]], lin_[p[1]], lin_[p[2]]};
+  }
+
+ private:
+  const ImageView<const std::uint8_t>& rgb_;
+  int x0_, y0_;
+  const std::array<float, 256>& lin_;
+};
+
 // Box sums of colour and count over a mask, by an integral image.
 class BoxMeans {
  public:
-  BoxMeans(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h, const std::vector<std::uint8_t>& mask,
-           const std::array<float, 256>& lin)
+  BoxMeans(const RegionColour& colour, int w, int h, const std::vector<std::uint8_t>& mask)
       : w_(w), h_(h), iw_(w + 1), sum_(static_cast<std::size_t>(iw_) * (h + 1), Eigen::Vector4f::Zero()) {
     for (int y = 0; y < h; ++y) {
       Eigen::Vector4f row = Eigen::Vector4f::Zero();
-      const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
-      for (int x = 0; x < w; ++x, p += 3) {
-        if (mask[y * w + x]) row += Eigen::Vector4f(lin[p[0]], lin[p[1]], lin[p[2]], 1.0f);
+      for (int x = 0; x < w; ++x) {
+        if (mask[y * w + x]) {
+          const Eigen::Vector3f c = colour.At(x, y);
+          row += Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f);
+        }
         sum_[(y + 1) * iw_ + x + 1] = sum_[y * iw_ + x + 1] + row;
       }
     }
@@ -40,23 +61,39 @@ class BoxMeans {
   std::vector<Eigen::Vector4f> sum_;
 };
 
+// Bit b: whether byte b of p[0, 8) is nonzero (little-endian). Each byte's top bit is set when it is
+// nonzero, and one multiply gathers the eight bits into the top byte (the partial products never
+// overlap, so nothing carries).
+std::uint64_t PackBytes8(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  v |= (v & 0x7f7f7f7f7f7f7f7full) + 0x7f7f7f7f7f7f7f7full;
+  return (((v >> 7) & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;
+}
+
 }  // namespace
 
-std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set) {
+std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set,
+                                             bool complement) {
   // Bit-parallel: a row's pixels are the bits of 64-bit words, and the set within distance k is the
   // set within k - 1 dilated by the 3x3 square (ORs of shifted rows), so each level costs a few
   // operations per 64 pixels; a pixel is written once, when a level first reaches it.
   const int words = (w + 63) / 64;
   const std::uint64_t last_word = w % 64 == 0 ? ~0ull : (1ull << (w % 64)) - 1;  // valid bits of a row's last word
   std::vector<std::uint8_t> d(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = mask[i] ? 0 : kChessboardFar;
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = (mask[i] != 0) != complement ? 0 : kChessboardFar;
   std::vector<std::uint64_t> cur(static_cast<std::size_t>(words) * h, 0), next(cur.size());
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
     for (int k = 0; k < words; ++k) {
       std::uint64_t bits = 0;
       const int n = std::min(64, w - 64 * k);
-      for (int b = 0; b < n; ++b) bits |= static_cast<std::uint64_t>(row[64 * k + b] != 0) << b;
+      int b = 0;
+      if constexpr (std::endian::native == std::endian::little) {
+        for (; b + 8 <= n; b += 8) bits |= PackBytes8(row + 64 * k + b) << b;
+      }
+      for (; b < n; ++b) bits |= static_cast<std::uint64_t>(row[64 * k + b] != 0) << b;
+      if (complement) bits ^= n == 64 ? ~0ull : (1ull << n) - 1;
       cur[static_cast<std::size_t>(y) * words + k] = bits;
     }
   }
@@ -93,43 +130,6 @@ std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& ma
 
 namespace {
 
-// One pixel's coverage from p = a c + beta g (least squares; a = alpha L with L the ball's brightness
-// there, free since shading varies over the ball): alpha = 1 - beta.
-std::optional<float> Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vector3f& c,
-                           float* ball = nullptr) {
-  const float cg = c.dot(g), gg = g.squaredNorm();
-  const float det = gg - cg * cg;  // |c| = 1
-  if (!(det > 1e-4f * gg)) return std::nullopt;  // the background has the ball's colour
-  const float beta = (g.dot(p) - cg * c.dot(p)) / det;
-  if (ball) *ball = c.dot(p) - beta * cg;  // a: the ball's part of the pixel's radiance
-  return 1.0f - beta;
-}
-
-// The background pixel of median brightness in the 3x3 box around (cx, cy), if it holds 3 or more
-// (a median, since bright mortar lines or a checker edge would pull a mean): its index, or -1.
-// brightness: each background pixel's r + g + b. Of equal brightnesses, the first in row order.
-int MedianBackground(const std::vector<float>& brightness, int w, int h, const std::vector<std::uint8_t>& background,
-                     int cx, int cy) {
-  float v[9];
-  int index[9], n = 0;
-  for (int yy = std::max(0, cy - 1); yy <= std::min(h - 1, cy + 1); ++yy) {
-    for (int xx = std::max(0, cx - 1); xx <= std::min(w - 1, cx + 1); ++xx) {
-      const int i = yy * w + xx;
-      v[n] = brightness[i], index[n] = i;
-      n += background[i] != 0;
-    }
-  }
-  if (n < 3) return -1;
-  // The element of rank n / 2: fewer than n / 2 + 1 below it, at least that many at or below it.
-  const int rank = n / 2;
-  for (int i = 0; i < n; ++i) {
-    int below = 0, at_or_below = 0;
-    for (int j = 0; j < n; ++j) below += v[j] < v[i], at_or_below += v[j] <= v[i];
-    if (below <= rank && rank < at_or_below) return index[i];
-  }
-  return index[rank];  // not reached (NaN aside)
-}
-
 // std::lround without the library call (ties away from zero).
 int RoundHalfAway(double v) {
   const double a = std::abs(v);
@@ -138,45 +138,105 @@ int RoundHalfAway(double v) {
   return v < 0 ? -k : k;
 }
 
-// The medians of one ring, each box's computed once (neighbouring band pixels probe the same boxes),
-// and the box means, built only if a probe finds no median.
+struct Pixel {
+  int x, y;
+};
+
+// The background of pixels near a blob from one ring: for each, the ring pixel of median brightness
+// in the 3x3 box around the first point outwards from the blob's centroid, 1.5 to 5 px in half-pixel
+// steps, whose box holds 3 or more ring pixels (a median, since bright mortar lines or a checker edge
+// would pull a mean; of equal brightnesses the first in row order); failing that, the mean of the ring
+// within 3 px, or of the whole ring.
 class RingBackground {
  public:
-  RingBackground(const ImageView<const std::uint8_t>& rgb, int x0, int y0, const std::vector<Eigen::Vector3f>& colour,
-                 int w, int h, std::vector<std::uint8_t> ring, const std::array<float, 256>& lin)
-      : rgb_(rgb), x0_(x0), y0_(y0), colour_(colour), w_(w), h_(h), ring_(std::move(ring)), lin_(lin),
-        brightness_(colour.size()), median_(static_cast<std::size_t>(w) * h, kUnknown) {
-    for (std::size_t i = 0; i < colour.size(); ++i) brightness_[i] = ring_[i] ? colour[i].sum() : 0.0f;
-  }
-  std::optional<Eigen::Vector3f> Median(int cx, int cy) {
-    int k;
-    if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) {
-      k = MedianBackground(brightness_, w_, h_, ring_, cx, cy);
-    } else {
-      int& memo = median_[static_cast<std::size_t>(cy) * w_ + cx];
-      if (memo == kUnknown) memo = MedianBackground(brightness_, w_, h_, ring_, cx, cy);
-      k = memo;
+  RingBackground(const RegionColour& colour, int w, int h, std::vector<std::uint8_t> ring)
+      : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), ring_(std::move(ring)),
+        brightness_(static_cast<std::size_t>(stride_) * (h + 2 * kPad), INFINITY) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (ring_[static_cast<std::size_t>(y) * w + x]) brightness_[Index(x, y)] = colour.At(x, y).sum();
+      }
     }
-    if (k < 0) return std::nullopt;
-    return colour_[k];
   }
-  const BoxMeans& means() {
-    if (!means_) means_.emplace(rgb_, x0_, y0_, w_, h_, ring_, lin_);
-    return *means_;
+
+  // Each pixel's colour unmixed against its background (band_kernels.h: Unmix); ok = 0 also where it
+  // has none.
+  void Unmix(std::span<const Pixel> pixels, const Eigen::Vector2d& centroid, const Eigen::Vector3f& c, float* alpha,
+             float* ball, std::uint8_t* ok) {
+    // The probe boxes first (which needs only the count of ring pixels in each), then their medians
+    // in a batch, then the fallbacks, then the unmixing in a batch.
+    centres_.clear(), probe_.clear(), of_.assign(pixels.size(), -1);
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      const auto [x, y] = pixels[k];
+      Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
+      out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
+      for (double step = 1.5; step <= 5.01; step += 0.5) {
+        const int cx = RoundHalfAway(x + step * out.x()), cy = RoundHalfAway(y + step * out.y());
+        if (cx < -1 || cy < -1 || cx > w_ || cy > h_) continue;  // its box holds no pixel of the region
+        if (RingCount(Index(cx, cy)) >= 3) {
+          of_[k] = static_cast<int>(centres_.size());
+          centres_.push_back(Index(cx, cy));
+          probe_.push_back({cx, cy});
+          break;
+        }
+      }
+    }
+    picks_.resize(centres_.size());
+    BoxMedianPicks(brightness_.data(), stride_, centres_, picks_.data());
+    pixel_colour_.clear(), background_.clear();
+    std::vector<std::uint8_t> found(pixels.size(), 1);
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      const auto [x, y] = pixels[k];
+      pixel_colour_.push_back(colour_.At(x, y));
+      std::optional<Eigen::Vector3f> g;
+      if (of_[k] >= 0) {
+        const int pick = picks_[static_cast<std::size_t>(of_[k])];  // >= 0: the box holds 3 or more
+        const Pixel& p = probe_[static_cast<std::size_t>(of_[k])];
+        g = colour_.At(p.x + pick % 3 - 1, p.y + pick / 3 - 1);
+      } else {
+        g = means().Mean(x, y, 3);
+        if (!g) g = means().All();
+      }
+      found[k] = g.has_value();
+      background_.push_back(g.value_or(Eigen::Vector3f::Zero()));
+    }
+    internal::Unmix(c, pixel_colour_, background_, alpha, ball, ok);
+    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && found[k];
   }
 
  private:
-  static constexpr int kUnknown = -2;
-  const ImageView<const std::uint8_t>& rgb_;
-  int x0_, y0_;
-  const std::vector<Eigen::Vector3f>& colour_;
-  int w_, h_;
+  static constexpr int kPad = 2;  // a box centred one pixel off the region still lies in the grid
+  int Index(int x, int y) const { return (y + kPad) * stride_ + x + kPad; }
+  int RingCount(int i) const {
+    const float* b = brightness_.data() + i;
+    int n = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) n += b[dy * stride_ + dx] < INFINITY;
+    }
+    return n;
+  }
+  const BoxMeans& means() {
+    if (!means_) means_.emplace(colour_, w_, h_, ring_);
+    return *means_;
+  }
+
+  const RegionColour& colour_;
+  int w_, h_, stride_;
   std::vector<std::uint8_t> ring_;
-  const std::array<float, 256>& lin_;
-  std::vector<float> brightness_;
-  std::vector<int> median_;
+  std::vector<float> brightness_;  // r + g + b of the ring's pixels, +inf elsewhere, with kPad around
   std::optional<BoxMeans> means_;
+  std::vector<std::int32_t> centres_, picks_;
+  std::vector<Pixel> probe_;
+  std::vector<int> of_;  // each pixel's probe box, or -1
+  ColourPlanes pixel_colour_, background_;
 };
+
+// The background ring of a set (2-4 px outside it, not another blob).
+std::vector<std::uint8_t> RingOf(const std::vector<std::uint8_t>& outside, const std::vector<std::uint8_t>& other) {
+  std::vector<std::uint8_t> ring(outside.size());
+  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
+  return ring;
+}
 
 }  // namespace
 
@@ -185,47 +245,22 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
                              const ChromaClassifier& chroma, int max_growth) {
   EdgeCoverage c;
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  std::vector<std::uint8_t> not_blob(n);
-  for (std::size_t i = 0; i < n; ++i) not_blob[i] = !blob[i];
-  c.inside = ChessboardDistance(not_blob, w, h, true);
-  const auto& lin = chroma.linear_table();
+  c.inside = ChessboardDistance(blob, w, h, true, /*complement=*/true);
+  const RegionColour colour(rgb, x0, y0, chroma.linear_table());
   const Eigen::Vector3f cb = chroma.ball_direction();
-  std::vector<Eigen::Vector3f> colour(n);  // linear RGB of the region, once
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* p = rgb.row(y0 + y) + 3 * x0;
-    for (int x = 0; x < w; ++x, p += 3) colour[y * w + x] = Eigen::Vector3f(lin[p[0]], lin[p[1]], lin[p[2]]);
-  }
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  std::int64_t sum_x = 0, sum_y = 0;  // exact, so the same as summing in double
   int count = 0;
   float ball_ref = 0.0f;  // the blob's mean radiance along the ball's colour
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (!blob[i]) continue;
-      centroid += Eigen::Vector2d(static_cast<double>(x), static_cast<double>(y)), ++count;
-      ball_ref += cb.dot(colour[i]);
+      if (!blob[static_cast<std::size_t>(y) * w + x]) continue;
+      sum_x += x, sum_y += y, ++count;
+      ball_ref += cb.dot(colour.At(x, y));
     }
   }
-  centroid /= std::max(1, count);
+  const Eigen::Vector2d centroid =
+      Eigen::Vector2d(static_cast<double>(sum_x), static_cast<double>(sum_y)) / std::max(1, count);
   ball_ref /= static_cast<float>(std::max(1, count));
-  // The background ring of a set (2-4 px outside it, not another blob) and, for a pixel, the nearest
-  // side of it outwards from the blob's centroid.
-  auto ring_of = [&](const std::vector<std::uint8_t>& outside) {
-    std::vector<std::uint8_t> ring(n);
-    for (std::size_t i = 0; i < n; ++i) ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
-    return ring;
-  };
-  auto background_for = [&](RingBackground& ring, int x, int y) {
-    Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
-    out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
-    std::optional<Eigen::Vector3f> g;
-    for (double step = 1.5; step <= 5.01 && !g; step += 0.5) {
-      g = ring.Median(RoundHalfAway(x + step * out.x()), RoundHalfAway(y + step * out.y()));
-    }
-    if (!g) g = ring.means().Mean(x, y, 3);
-    if (!g) g = ring.means().All();
-    return g;
-  };
 
   // The soft blob: a streak's tail (the ball swept over the exposure covers its pixels only part of
   // the time, too little to pass the chroma test) reaches beyond the edge band; unmixed against a ring
@@ -236,17 +271,24 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
   // fades outwards, a texture does not), each against the ring beyond the set so far. A sharp edge
   // does not grow (its band ends the coverage), so then nothing changes.
   constexpr float kTail = 0.15f, kRise = 0.1f;
-  std::vector<std::uint8_t> soft = blob;
   std::vector<std::uint8_t> outside = ChessboardDistance(blob, w, h, false);
+  std::vector<Pixel> pixels;
+  std::vector<float> alpha, ball;
+  std::vector<std::uint8_t> ok;
+  auto unmix = [&](RingBackground& ring) {
+    alpha.resize(pixels.size()), ball.resize(pixels.size()), ok.resize(pixels.size());
+    ring.Unmix(pixels, centroid, cb, alpha.data(), ball.data(), ok.data());
+  };
   if (max_growth > 0 && ball_ref > 0.0f) {
     std::vector<std::uint8_t> set(n);
     std::vector<float> grown_alpha(n, 1.0f);  // the band's counts as 1
     for (std::size_t i = 0; i < n; ++i) set[i] = outside[i] <= 1;
     bool grown = false;
+    std::vector<float> parents;
     for (int pass = 0; pass < max_growth; ++pass) {
       const std::vector<std::uint8_t> d = ChessboardDistance(set, w, h, false);
-      RingBackground ring(rgb, x0, y0, colour, w, h, ring_of(d), lin);
-      std::vector<std::pair<std::size_t, float>> added;
+      RingBackground ring(colour, w, h, RingOf(d, other));
+      pixels.clear(), parents.clear();
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
           const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -257,23 +299,27 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
               if (set[yy * w + xx]) parent = std::max(parent, grown_alpha[yy * w + xx]);
             }
           }
-          const auto g = background_for(ring, x, y);
-          float ball = 0.0f;
-          const auto a = g ? Unmix(colour[i], *g, cb, &ball) : std::nullopt;
-          if (a && *a > kTail && *a < parent + kRise && ball > 0.5f * *a * ball_ref) added.push_back({i, *a});
+          pixels.push_back({x, y}), parents.push_back(parent);
         }
       }
-      if (added.empty()) break;
-      for (const auto& [i, a] : added) set[i] = 1, grown_alpha[i] = a;
+      unmix(ring);
+      bool added = false;
+      for (std::size_t k = 0; k < pixels.size(); ++k) {
+        const float a = alpha[k];
+        if (ok[k] && a > kTail && a < parents[k] + kRise && ball[k] > 0.5f * a * ball_ref) {
+          const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
+          set[i] = 1, grown_alpha[i] = a, added = true;
+        }
+      }
+      if (!added) break;
       grown = true;
     }
     if (grown) {
-      soft = set;
-      outside = ChessboardDistance(soft, w, h, false);
+      outside = ChessboardDistance(set, w, h, false);
       c.grown = true;
       for (int y = 0; y < h && !c.reaches_region_edge; ++y) {
         for (int x = 0; x < w; ++x) {
-          if (soft[y * w + x] && (x < 5 || y < 5 || x >= w - 5 || y >= h - 5)) {
+          if (set[y * w + x] && (x < 5 || y < 5 || x >= w - 5 || y >= h - 5)) {
             c.reaches_region_edge = true;
             break;
           }
@@ -281,27 +327,29 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       }
     }
   }
-  c.outside = outside;
-  RingBackground background(rgb, x0, y0, colour, w, h, ring_of(c.outside), lin);
-  c.resolved = false;
-  for (std::size_t i = 0; i < n; ++i) c.resolved = c.resolved || c.Interior(i);
+  c.outside = std::move(outside);
+  RingBackground background(colour, w, h, RingOf(c.outside, other));
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
+  pixels.clear();
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const int i = y * w + x;
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
       if (!c.Near(i)) continue;
       if (c.Interior(i)) {
         c.alpha[i] = 1.0f;
+        c.resolved = true;
         continue;
       }
       c.band[i] = 1;
-      // The background: the nearest side of the ring, outwards from the blob's centroid.
-      const std::optional<Eigen::Vector3f> g = background_for(background, x, y);
-      std::optional<float> a;
-      if (g) a = Unmix(colour[i], *g, cb);
-      c.alpha[i] = a ? std::clamp(*a, -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
+      pixels.push_back({x, y});
     }
+  }
+  // The band's pixels against the nearest side of the ring, outwards from the blob's centroid.
+  unmix(background);
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
+    c.alpha[i] = ok[k] ? std::clamp(alpha[k], -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
   }
   return c;
 }
