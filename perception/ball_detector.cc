@@ -15,6 +15,7 @@
 
 #include "core/check.h"
 #include "core/eye_coordinates.h"
+#include "core/float_math.h"
 #include "core/units.h"
 #include "perception/internal/arc_search.h"
 #include "perception/internal/chroma_classifier.h"
@@ -59,6 +60,59 @@ const std::array<std::array<double, 2>, 32> kCircle32 = [] {
   }
   return t;
 }();
+
+struct ElongationTerms {
+  std::vector<double> t00, t01, t11;
+};
+
+// Each covered pixel's share of the second moments in the tangent plane (t_az, t_el) at the axis: its
+// weight alpha Omega times its centre's (gnomonic) position q q^T plus its footprint's own spread
+// (F F^T / 12, F its axes in the plane). A lane per pixel (the divisions are most of the work); the
+// same operations in the same order as with Eigen (x . y = (x0 y0 + x1 y1) + x2 y2).
+EYECATCH_SIMD_CLONES
+void ElongationKernel(int n, const double* __restrict a, const double* __restrict ta, const double* __restrict te,
+                      const float* __restrict const* plane, const double* __restrict wa, double* __restrict t00,
+                      double* __restrict t01, double* __restrict t11) {
+  const float *rx = plane[0], *ry = plane[1], *rz = plane[2], *ux = plane[3], *uy = plane[4], *uz = plane[5];
+  const float *vx = plane[6], *vy = plane[7], *vz = plane[8];
+  for (int k = 0; k < n; ++k) {
+    const double r0 = rx[k], r1 = ry[k], r2 = rz[k], u0 = ux[k], u1 = uy[k], u2 = uz[k];
+    const double v0 = vx[k], v1 = vy[k], v2 = vz[k];
+    const double ar = (a[0] * r0 + a[1] * r1) + a[2] * r2;
+    const double q0 = ((ta[0] * r0 + ta[1] * r1) + ta[2] * r2) / ar, q1 = ((te[0] * r0 + te[1] * r1) + te[2] * r2) / ar;
+    const double fu0 = (ta[0] * u0 + ta[1] * u1) + ta[2] * u2, fu1 = (te[0] * u0 + te[1] * u1) + te[2] * u2;
+    const double fv0 = (ta[0] * v0 + ta[1] * v1) + ta[2] * v2, fv1 = (te[0] * v0 + te[1] * v1) + te[2] * v2;
+    t00[k] = wa[k] * (q0 * q0 + (fu0 * fu0 + fv0 * fv0) / 12.0);
+    t01[k] = wa[k] * (q0 * q1 + (fu0 * fu1 + fv0 * fv1) / 12.0);
+    t11[k] = wa[k] * (q1 * q1 + (fu1 * fu1 + fv1 * fv1) / 12.0);
+  }
+}
+
+// The pixels the coverage covers, as planes for the kernel.
+struct CoveredPixels {
+  std::array<std::vector<float>, 9> plane;  // ray, d_du, d_dv: x, y, z of each
+  std::vector<double> wa;                   // alpha Omega
+  std::vector<float> omega;                 // Omega
+  std::vector<std::uint8_t> band;           // in the edge band
+  explicit CoveredPixels(std::size_t capacity) {
+    for (auto& p : plane) p.reserve(capacity);
+    wa.reserve(capacity), omega.reserve(capacity), band.reserve(capacity);
+  }
+  std::size_t size() const { return wa.size(); }
+  std::size_t capacity() const { return wa.capacity(); }
+  void push_back(const PixelGeometry& g, double weight, bool in_band) {
+    for (int c = 0; c < 3; ++c) plane[c].push_back(g.ray[c]), plane[3 + c].push_back(g.d_du[c]), plane[6 + c].push_back(g.d_dv[c]);
+    wa.push_back(weight), omega.push_back(g.solid_angle), band.push_back(in_band);
+  }
+  ElongationTerms Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el) const {
+    ElongationTerms t{std::vector<double>(size()), std::vector<double>(size()), std::vector<double>(size())};
+    const float* planes[9];
+    for (int c = 0; c < 9; ++c) planes[c] = plane[c].data();
+    ElongationKernel(static_cast<int>(size()), axis.data(), t_az.data(), t_el.data(), planes, wa.data(), t.t00.data(),
+                     t.t01.data(), t.t11.data());
+    return t;
+  }
+};
 
 bool SameWindow(const Window& a, const Window& b) {
   return a.x == b.x && a.y == b.y && a.width == b.width && a.height == b.height;
@@ -203,6 +257,7 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
   const int n = cv::connectedComponentsWithStats(mask(cv::Rect(set.x, set.y, set.width, set.height)), c.labels, stats,
                                                  centroids, 8, CV_32S);
   const int ox = w.x + set.x, oy = w.y + set.y;
+  c.blobs.reserve(static_cast<std::size_t>(n));
   for (int i = 1; i < n; ++i) {
     Blob b;
     b.label = i;
@@ -384,10 +439,12 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     bx0 = std::min(bx0, first), bx1 = std::max(bx1, last + 1), by0 = std::min(by0, y), by1 = y + 1;
   }
 
-  // (4) Moments of the coverage.
+  // (4) Moments of the coverage, over the pixels it covers (in the box's row order, which fixes the
+  // order of every sum below).
   double omega = 0.0, area = 0.0;
   Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
   Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
+  CoveredPixels covered(static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0)));
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
@@ -400,6 +457,7 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
       sum_ray += wa * g.ray.cast<double>();
       area += a;
       sum_px += a * Eigen::Vector2d(x0 + x, y0 + y);
+      covered.push_back(g, wa, cov_px.band[i] != 0);
     }
   }
   det->area_px = area;
@@ -416,29 +474,22 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
   Eigen::Vector3d t_az, t_el;
   AzElTangents(axis0, &t_az, &t_el);
+  const ElongationTerms terms = covered.Elongation(axis0, t_az, t_el);
   double m00 = 0.0, m01 = 0.0, m11 = 0.0;
   double edge_omega2 = 0.0;  // sum of the edge pixels' squared solid angles: the seen area's noise
+  for (std::size_t k = 0; k < covered.size(); ++k) {
+    m00 += terms.t00[k], m01 += terms.t01[k], m11 += terms.t11[k];
+    if (covered.band[k]) edge_omega2 += static_cast<double>(covered.omega[k]) * covered.omega[k];
+  }
   std::vector<CoverageSample> samples;
   std::vector<internal::OutlineRay> outline, inner;
-  samples.reserve(static_cast<std::size_t>(4 * (w + h)));
+  samples.reserve(covered.capacity());
+  outline.reserve(covered.capacity()), inner.reserve(covered.capacity());
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
       const PixelGeometry& g = At(x0 + x, y0 + y);
       if (g.solid_angle == 0.0f) continue;
-      if (alpha[i] != 0.0f) {
-        // The pixel's centre and, since a pixel is not a point, its footprint's own spread (element by
-        // element in scalars: Eigen's outer products would go through temporaries on the stack).
-        const Eigen::Vector3d r = g.ray.cast<double>();
-        const double q0 = t_az.dot(r) / axis0.dot(r), q1 = t_el.dot(r) / axis0.dot(r);
-        const Eigen::Vector3d du = g.d_du.cast<double>(), dv = g.d_dv.cast<double>();
-        const double fu0 = t_az.dot(du), fu1 = t_el.dot(du), fv0 = t_az.dot(dv), fv1 = t_el.dot(dv);
-        const double wa = static_cast<double>(alpha[i]) * g.solid_angle;
-        m00 += wa * (q0 * q0 + (fu0 * fu0 + fv0 * fv0) / 12.0);
-        m01 += wa * (q0 * q1 + (fu0 * fu1 + fv0 * fv1) / 12.0);
-        m11 += wa * (q1 * q1 + (fu1 * fu1 + fv1 * fv1) / 12.0);
-        if (cov_px.band[i]) edge_omega2 += static_cast<double>(g.solid_angle) * g.solid_angle;
-      }
       // The fit's pixels: within 2 px of the blob's edge on either side.
       if (cov_px.outside[i] <= 2 && cov_px.inside[i] <= 2) {
         samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, alpha[i], cov_px.band[i] != 0, g.reach});

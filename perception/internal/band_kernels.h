@@ -23,6 +23,7 @@ struct ColourPlanes {
   std::size_t size() const { return r.size(); }
   void push_back(const Eigen::Vector3f& v) { r.push_back(v.x()), g.push_back(v.y()), b.push_back(v.z()); }
   void clear() { r.clear(), g.clear(), b.clear(); }
+  void reserve(std::size_t n) { r.reserve(n), g.reserve(n), b.reserve(n); }
 };
 
 // Each pixel's colour p unmixed into the ball's colour direction c (unit) and its background g,

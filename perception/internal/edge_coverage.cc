@@ -166,6 +166,7 @@ class RingBackground {
     // The probe boxes first (which needs only the count of ring pixels in each), then their medians
     // in a batch, then the fallbacks, then the unmixing in a batch.
     centres_.clear(), probe_.clear(), of_.assign(pixels.size(), -1);
+    centres_.reserve(pixels.size()), probe_.reserve(pixels.size());
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const auto [x, y] = pixels[k];
       Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
@@ -184,6 +185,7 @@ class RingBackground {
     picks_.resize(centres_.size());
     BoxMedianPicks(brightness_.data(), stride_, centres_, picks_.data());
     pixel_colour_.clear(), background_.clear();
+    pixel_colour_.reserve(pixels.size()), background_.reserve(pixels.size());
     std::vector<std::uint8_t> found(pixels.size(), 1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const auto [x, y] = pixels[k];
@@ -272,7 +274,8 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
   // does not grow (its band ends the coverage), so then nothing changes.
   constexpr float kTail = 0.15f, kRise = 0.1f;
   std::vector<std::uint8_t> outside = ChessboardDistance(blob, w, h, false);
-  std::vector<Pixel> pixels;
+  std::vector<Pixel> pixels;  // those to unmix
+  pixels.reserve(n);
   std::vector<float> alpha, ball;
   std::vector<std::uint8_t> ok;
   auto unmix = [&](RingBackground& ring) {
