@@ -47,7 +47,7 @@ struct Blob {
 struct Components {
   Window window;
   Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
-  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured
+  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured (valid until the next Label)
   std::vector<Blob> blobs;
 };
 
@@ -94,23 +94,22 @@ struct CoveredPixels {
   std::vector<double> wa;                   // alpha Omega
   std::vector<float> omega;                 // Omega
   std::vector<std::uint8_t> band;           // in the edge band
-  explicit CoveredPixels(std::size_t capacity) {
-    for (auto& p : plane) p.reserve(capacity);
-    wa.reserve(capacity), omega.reserve(capacity), band.reserve(capacity);
+  void clear() {
+    for (auto& p : plane) p.clear();
+    wa.clear(), omega.clear(), band.clear();
   }
   std::size_t size() const { return wa.size(); }
-  std::size_t capacity() const { return wa.capacity(); }
   void push_back(const PixelGeometry& g, double weight, bool in_band) {
     for (int c = 0; c < 3; ++c) plane[c].push_back(g.ray[c]), plane[3 + c].push_back(g.d_du[c]), plane[6 + c].push_back(g.d_dv[c]);
     wa.push_back(weight), omega.push_back(g.solid_angle), band.push_back(in_band);
   }
-  ElongationTerms Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el) const {
-    ElongationTerms t{std::vector<double>(size()), std::vector<double>(size()), std::vector<double>(size())};
+  void Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el,
+                  ElongationTerms* t) const {
+    t->t00.resize(size()), t->t01.resize(size()), t->t11.resize(size());
     const float* planes[9];
     for (int c = 0; c < 9; ++c) planes[c] = plane[c].data();
-    ElongationKernel(static_cast<int>(size()), axis.data(), t_az.data(), t_el.data(), planes, wa.data(), t.t00.data(),
-                     t.t01.data(), t.t11.data());
-    return t;
+    ElongationKernel(static_cast<int>(size()), axis.data(), t_az.data(), t_el.data(), planes, wa.data(),
+                     t->t00.data(), t->t01.data(), t->t11.data());
   }
 };
 
@@ -248,12 +247,19 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
   Components c;
   c.window = w;
   if (w.area() == 0) return c;
-  cv::Mat mask(w.height, w.width, CV_8U);
-  const Window set = chroma_.Classify(rgb, w, mask.ptr<std::uint8_t>(0));
+  // The mask, labels and statistics in storage kept per thread across detections (allocating them
+  // cost more than labelling a few hundred pixels): the labels stay valid until the next Label.
+  thread_local std::vector<std::uint8_t> mask_store;
+  thread_local std::vector<std::int32_t> label_store;
+  thread_local cv::Mat stats, centroids;
+  mask_store.resize(static_cast<std::size_t>(w.area()));
+  cv::Mat mask(w.height, w.width, CV_8U, mask_store.data());
+  const Window set = chroma_.Classify(rgb, w, mask_store.data());
   if (set.area() == 0) return c;
   // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
   c.labelled = {w.x + set.x, w.y + set.y, set.width, set.height};
-  cv::Mat stats, centroids;
+  label_store.resize(static_cast<std::size_t>(set.area()));
+  c.labels = cv::Mat(set.height, set.width, CV_32S, label_store.data());
   const int n = cv::connectedComponentsWithStats(mask(cv::Rect(set.x, set.y, set.width, set.height)), c.labels, stats,
                                                  centroids, 8, CV_32S);
   const int ox = w.x + set.x, oy = w.y + set.y;
@@ -404,14 +410,16 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // Only a frame with an exposure has tails to look for (a still one keeps its sharp edges as before).
   const int max_growth = frame.exposure_s > 0 ? std::min(64, static_cast<int>(std::ceil(o_.max_smear * blob_size)) + 2) : 0;
   int x0 = 0, y0 = 0, w = 0, h = 0;
-  internal::EdgeCoverage cov_px;
+  // Kept per thread across detections, as the coverage's own scratch (internal/edge_coverage.h).
+  thread_local internal::EdgeCoverage cov_px;
+  thread_local std::vector<std::uint8_t> in_blob, other;
   // The ring lies within 4 px of the blob; a tail is taken to go on when it comes within 5 px of the
   // region's edge, so a region that may grow one starts with the band 5 px inside it.
   for (int pad = max_growth > 0 ? 6 : 4;; pad *= 2) {
     x0 = std::max(win.x, blob.x0 - pad), y0 = std::max(win.y, blob.y0 - pad);
     const int x1 = std::min(win.x + win.width, blob.x1 + pad), y1 = std::min(win.y + win.height, blob.y1 + pad);
     w = x1 - x0, h = y1 - y0;
-    std::vector<std::uint8_t> in_blob(static_cast<std::size_t>(w) * h), other(in_blob.size());
+    in_blob.assign(static_cast<std::size_t>(w) * h, 0), other.assign(in_blob.size(), 0);
     const Window& lw = comps.labelled;  // the labels exist in this box only (0 beyond)
     const int lx0 = std::max(x0, lw.x), lx1 = std::min(x0 + w, lw.x + lw.width);
     for (int y = std::max(y0, lw.y); y < std::min(y0 + h, lw.y + lw.height); ++y) {
@@ -423,7 +431,7 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
         other[i] = lab != 0 && lab != blob.label;
       }
     }
-    cov_px = internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth);
+    internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth, &cov_px);
     const bool whole_window = x0 == win.x && y0 == win.y && w == win.width && h == win.height;
     if (!cov_px.reaches_region_edge || whole_window || pad > max_growth) break;
   }
@@ -444,7 +452,8 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   double omega = 0.0, area = 0.0;
   Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
   Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
-  CoveredPixels covered(static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0)));
+  thread_local CoveredPixels covered;
+  covered.clear();
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
@@ -474,17 +483,17 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
   Eigen::Vector3d t_az, t_el;
   AzElTangents(axis0, &t_az, &t_el);
-  const ElongationTerms terms = covered.Elongation(axis0, t_az, t_el);
+  thread_local ElongationTerms terms;
+  covered.Elongation(axis0, t_az, t_el, &terms);
   double m00 = 0.0, m01 = 0.0, m11 = 0.0;
   double edge_omega2 = 0.0;  // sum of the edge pixels' squared solid angles: the seen area's noise
   for (std::size_t k = 0; k < covered.size(); ++k) {
     m00 += terms.t00[k], m01 += terms.t01[k], m11 += terms.t11[k];
     if (covered.band[k]) edge_omega2 += static_cast<double>(covered.omega[k]) * covered.omega[k];
   }
-  std::vector<CoverageSample> samples;
-  std::vector<internal::OutlineRay> outline, inner;
-  samples.reserve(covered.capacity());
-  outline.reserve(covered.capacity()), inner.reserve(covered.capacity());
+  thread_local std::vector<CoverageSample> samples;
+  thread_local std::vector<internal::OutlineRay> outline, inner;
+  samples.clear(), outline.clear(), inner.clear();
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;

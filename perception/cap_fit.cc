@@ -93,10 +93,11 @@ struct Pass {
 // edge, its footprints to model (k x k from `first` on; k = 0: decided by the side alone) and their
 // models.
 struct Scratch {
-  explicit Scratch(std::span<const CoverageSample> pixels) : k(pixels.size()), first(pixels.size()) {
+  void Reset(std::span<const CoverageSample> pixels) {
+    seen = 0.0;
+    whole.clear(), reach.clear(), size2.clear();
+    k.resize(pixels.size()), first.resize(pixels.size());
     whole.reserve(pixels.size());
-    reach.reserve(pixels.size());
-    size2.reserve(pixels.size());
     for (const CoverageSample& px : pixels) {
       reach.push_back(px.reach);
       seen += static_cast<double>(px.alpha) * px.solid_angle;
@@ -210,7 +211,9 @@ std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen
                              const CapFitOptions& o) {
   Eigen::Vector3d a = axis0.normalized();
   double rho = rho0;
-  Scratch scratch(pixels);
+  // Kept per thread across fits (a detection fits once or twice: allocating would cost more than a pass).
+  thread_local Scratch scratch;
+  scratch.Reset(pixels);
   Pass p = Accumulate(pixels, a, rho, o.trim, &scratch);
   auto moved = [](const Eigen::Vector3d& axis, const Eigen::Vector3d& step) {
     Eigen::Vector3d t_az, t_el;

@@ -75,14 +75,23 @@ std::uint64_t PackBytes8(const std::uint8_t* p) {
 
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set,
                                              bool complement) {
+  std::vector<std::uint8_t> d;
+  ChessboardDistance(mask, w, h, outside_set, complement, &d);
+  return d;
+}
+
+void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set, bool complement,
+                        std::vector<std::uint8_t>* distance) {
   // Bit-parallel: a row's pixels are the bits of 64-bit words, and the set within distance k is the
   // set within k - 1 dilated by the 3x3 square (ORs of shifted rows), so each level costs a few
   // operations per 64 pixels; a pixel is written once, when a level first reaches it.
   const int words = (w + 63) / 64;
   const std::uint64_t last_word = w % 64 == 0 ? ~0ull : (1ull << (w % 64)) - 1;  // valid bits of a row's last word
-  std::vector<std::uint8_t> d(static_cast<std::size_t>(w) * h);
+  std::vector<std::uint8_t>& d = *distance;
+  d.resize(static_cast<std::size_t>(w) * h);
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = (mask[i] != 0) != complement ? 0 : kChessboardFar;
-  std::vector<std::uint64_t> cur(static_cast<std::size_t>(words) * h, 0), next(cur.size());
+  thread_local std::vector<std::uint64_t> cur, next, col;  // kept across calls, as MeasureCoverage's scratch
+  cur.assign(static_cast<std::size_t>(words) * h, 0), next.resize(cur.size()), col.resize(words);
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* row = mask.data() + static_cast<std::size_t>(y) * w;
     for (int k = 0; k < words; ++k) {
@@ -98,7 +107,6 @@ std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& ma
     }
   }
   const std::uint64_t beyond = outside_set ? ~0ull : 0ull;  // what lies past the region's edge
-  std::vector<std::uint64_t> col(words);
   for (int level = 1; level < kChessboardFar; ++level) {
     bool grew = false;
     for (int y = 0; y < h; ++y) {
@@ -125,7 +133,6 @@ std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& ma
     if (!grew) break;
     cur.swap(next);
   }
-  return d;
 }
 
 namespace {
@@ -147,11 +154,24 @@ struct Pixel {
 // steps, whose box holds 3 or more ring pixels (a median, since bright mortar lines or a checker edge
 // would pull a mean; of equal brightnesses the first in row order); failing that, the mean of the ring
 // within 3 px, or of the whole ring.
+// Its working arrays, kept across calls (see MeasureCoverage).
+struct RingScratch {
+  std::vector<std::uint8_t> ring, found;
+  std::vector<float> brightness;
+  std::vector<std::int32_t> centres, picks;
+  std::vector<Pixel> probe;
+  std::vector<int> of;
+  ColourPlanes pixel_colour, background;
+};
+
 class RingBackground {
  public:
-  RingBackground(const RegionColour& colour, int w, int h, std::vector<std::uint8_t> ring)
-      : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), ring_(std::move(ring)),
-        brightness_(static_cast<std::size_t>(stride_) * (h + 2 * kPad), INFINITY) {
+  // s.ring: the ring, w x h.
+  RingBackground(const RegionColour& colour, int w, int h, RingScratch& s)
+      : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), ring_(s.ring), brightness_(s.brightness),
+        centres_(s.centres), picks_(s.picks), probe_(s.probe), of_(s.of), found_(s.found),
+        pixel_colour_(s.pixel_colour), background_(s.background) {
+    brightness_.assign(static_cast<std::size_t>(stride_) * (h + 2 * kPad), INFINITY);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         if (ring_[static_cast<std::size_t>(y) * w + x]) brightness_[Index(x, y)] = colour.At(x, y).sum();
@@ -186,7 +206,7 @@ class RingBackground {
     BoxMedianPicks(brightness_.data(), stride_, centres_, picks_.data());
     pixel_colour_.clear(), background_.clear();
     pixel_colour_.reserve(pixels.size()), background_.reserve(pixels.size());
-    std::vector<std::uint8_t> found(pixels.size(), 1);
+    found_.assign(pixels.size(), 1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const auto [x, y] = pixels[k];
       pixel_colour_.push_back(colour_.At(x, y));
@@ -199,11 +219,11 @@ class RingBackground {
         g = means().Mean(x, y, 3);
         if (!g) g = means().All();
       }
-      found[k] = g.has_value();
+      found_[k] = g.has_value();
       background_.push_back(g.value_or(Eigen::Vector3f::Zero()));
     }
     internal::Unmix(c, pixel_colour_, background_, alpha, ball, ok);
-    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && found[k];
+    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && found_[k];
   }
 
  private:
@@ -224,30 +244,43 @@ class RingBackground {
 
   const RegionColour& colour_;
   int w_, h_, stride_;
-  std::vector<std::uint8_t> ring_;
-  std::vector<float> brightness_;  // r + g + b of the ring's pixels, +inf elsewhere, with kPad around
+  const std::vector<std::uint8_t>& ring_;
+  std::vector<float>& brightness_;  // r + g + b of the ring's pixels, +inf elsewhere, with kPad around
   std::optional<BoxMeans> means_;
-  std::vector<std::int32_t> centres_, picks_;
-  std::vector<Pixel> probe_;
-  std::vector<int> of_;  // each pixel's probe box, or -1
-  ColourPlanes pixel_colour_, background_;
+  std::vector<std::int32_t>&centres_, &picks_;
+  std::vector<Pixel>& probe_;
+  std::vector<int>& of_;  // each pixel's probe box, or -1
+  std::vector<std::uint8_t>& found_;
+  ColourPlanes &pixel_colour_, &background_;
 };
 
 // The background ring of a set (2-4 px outside it, not another blob).
-std::vector<std::uint8_t> RingOf(const std::vector<std::uint8_t>& outside, const std::vector<std::uint8_t>& other) {
-  std::vector<std::uint8_t> ring(outside.size());
-  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
-  return ring;
+void RingOf(const std::vector<std::uint8_t>& outside, const std::vector<std::uint8_t>& other,
+            std::vector<std::uint8_t>* ring) {
+  ring->resize(outside.size());
+  for (std::size_t i = 0; i < ring->size(); ++i) (*ring)[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
 }
+
+// What MeasureCoverage works in, kept per thread across calls: a detection would otherwise spend a
+// tenth of its time allocating and freeing these.
+struct CoverageScratch {
+  RingScratch ring;
+  std::vector<std::uint8_t> set, d, ok;
+  std::vector<float> grown_alpha, parents, alpha, ball;
+  std::vector<Pixel> pixels;
+};
 
 }  // namespace
 
-EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
-                             const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                             const ChromaClassifier& chroma, int max_growth) {
-  EdgeCoverage c;
+void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
+                     const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
+                     const ChromaClassifier& chroma, int max_growth, EdgeCoverage* out) {
+  thread_local CoverageScratch scratch;
+  CoverageScratch& s = scratch;
+  EdgeCoverage& c = *out;
+  c.resolved = c.grown = c.reaches_region_edge = false;
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  c.inside = ChessboardDistance(blob, w, h, true, /*complement=*/true);
+  ChessboardDistance(blob, w, h, true, /*complement=*/true, &c.inside);
   const RegionColour colour(rgb, x0, y0, chroma.linear_table());
   const Eigen::Vector3f cb = chroma.ball_direction();
   std::int64_t sum_x = 0, sum_y = 0;  // exact, so the same as summing in double
@@ -273,24 +306,27 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
   // fades outwards, a texture does not), each against the ring beyond the set so far. A sharp edge
   // does not grow (its band ends the coverage), so then nothing changes.
   constexpr float kTail = 0.15f, kRise = 0.1f;
-  std::vector<std::uint8_t> outside = ChessboardDistance(blob, w, h, false);
-  std::vector<Pixel> pixels;  // those to unmix
-  pixels.reserve(n);
-  std::vector<float> alpha, ball;
-  std::vector<std::uint8_t> ok;
+  std::vector<std::uint8_t>& outside = c.outside;
+  ChessboardDistance(blob, w, h, false, false, &outside);
+  std::vector<Pixel>& pixels = s.pixels;  // those to unmix
+  std::vector<float>&alpha = s.alpha, &ball = s.ball;
+  std::vector<std::uint8_t>& ok = s.ok;
   auto unmix = [&](RingBackground& ring) {
     alpha.resize(pixels.size()), ball.resize(pixels.size()), ok.resize(pixels.size());
     ring.Unmix(pixels, centroid, cb, alpha.data(), ball.data(), ok.data());
   };
   if (max_growth > 0 && ball_ref > 0.0f) {
-    std::vector<std::uint8_t> set(n);
-    std::vector<float> grown_alpha(n, 1.0f);  // the band's counts as 1
+    std::vector<std::uint8_t>& set = s.set;
+    std::vector<float>& grown_alpha = s.grown_alpha;
+    set.resize(n), grown_alpha.assign(n, 1.0f);  // the band's counts as 1
     for (std::size_t i = 0; i < n; ++i) set[i] = outside[i] <= 1;
     bool grown = false;
-    std::vector<float> parents;
+    std::vector<float>& parents = s.parents;
+    std::vector<std::uint8_t>& d = s.d;
     for (int pass = 0; pass < max_growth; ++pass) {
-      const std::vector<std::uint8_t> d = ChessboardDistance(set, w, h, false);
-      RingBackground ring(colour, w, h, RingOf(d, other));
+      ChessboardDistance(set, w, h, false, false, &d);
+      RingOf(d, other, &s.ring.ring);
+      RingBackground ring(colour, w, h, s.ring);
       pixels.clear(), parents.clear();
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -318,7 +354,7 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       grown = true;
     }
     if (grown) {
-      outside = ChessboardDistance(set, w, h, false);
+      ChessboardDistance(set, w, h, false, false, &outside);
       c.grown = true;
       for (int y = 0; y < h && !c.reaches_region_edge; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -330,8 +366,8 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
       }
     }
   }
-  c.outside = std::move(outside);
-  RingBackground background(colour, w, h, RingOf(c.outside, other));
+  RingOf(c.outside, other, &s.ring.ring);
+  RingBackground background(colour, w, h, s.ring);
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
   pixels.clear();
@@ -354,7 +390,6 @@ EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, i
     const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
     c.alpha[i] = ok[k] ? std::clamp(alpha[k], -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
   }
-  return c;
 }
 
 }  // namespace eyecatch::perception::internal

@@ -28,6 +28,9 @@ namespace eyecatch::perception::internal {
 inline constexpr std::uint8_t kChessboardFar = 5;
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set,
                                              bool complement = false);
+// The same into *distance (its storage reused).
+void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set, bool complement,
+                        std::vector<std::uint8_t>* distance);
 
 struct EdgeCoverage {
   std::vector<float> alpha;                // w x h, not clamped to [0, 1] (noise is two-sided)
@@ -46,8 +49,10 @@ struct EdgeCoverage {
 // the band, its tail too mixed to pass the chroma test; the band is then grown outwards (up to
 // max_growth pixels) over the pixels that still unmix to a clear share of the ball, the ring and
 // `outside` taken from the grown set (`inside` stays the chroma blob's). A sharp edge does not grow.
-EdgeCoverage MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
-                             const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                             const ChromaClassifier& chroma, int max_growth = 0);
+// Into *out, whose storage is reused (a detection measures a few hundred pixels; allocating for them
+// would cost a tenth of it).
+void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
+                     const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
+                     const ChromaClassifier& chroma, int max_growth, EdgeCoverage* out);
 
 }  // namespace eyecatch::perception::internal
