@@ -3,6 +3,7 @@ eyecatch_module(perception
           internal/edge_coverage.cc internal/footprint_model.cc
   PUBLIC_DEPS eyecatch::core
   PRIVATE_DEPS ${OpenCV_LIBS})
-# The cap fit's batch kernel (internal/footprint_model.h) calls sqrt: without errno it vectorises, with
-# the same results.
-set_source_files_properties(internal/footprint_model.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The batch kernels (internal/footprint_model.h, internal/band_kernels.h) call sqrt: without errno they
+# vectorise, with the same results.
+set_source_files_properties(internal/footprint_model.cc internal/band_kernels.cc PROPERTIES COMPILE_OPTIONS
+                            -fno-math-errno)

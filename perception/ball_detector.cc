@@ -91,17 +91,19 @@ void ElongationKernel(int n, const double* __restrict a, const double* __restric
 // The pixels the coverage covers, as planes for the kernel.
 struct CoveredPixels {
   std::array<std::vector<float>, 9> plane;  // ray, d_du, d_dv: x, y, z of each
-  std::vector<double> wa;                   // alpha Omega
+  std::vector<double> alpha, wa;            // alpha, alpha Omega
   std::vector<float> omega;                 // Omega
+  std::vector<int> u, v;                    // image coordinates
   std::vector<std::uint8_t> band;           // in the edge band
   void clear() {
     for (auto& p : plane) p.clear();
-    wa.clear(), omega.clear(), band.clear();
+    alpha.clear(), wa.clear(), omega.clear(), u.clear(), v.clear(), band.clear();
   }
   std::size_t size() const { return wa.size(); }
-  void push_back(const PixelGeometry& g, double weight, bool in_band) {
+  void push_back(const PixelGeometry& g, float a, int x, int y, bool in_band) {
     for (int c = 0; c < 3; ++c) plane[c].push_back(g.ray[c]), plane[3 + c].push_back(g.d_du[c]), plane[6 + c].push_back(g.d_dv[c]);
-    wa.push_back(weight), omega.push_back(g.solid_angle), band.push_back(in_band);
+    alpha.push_back(a), wa.push_back(static_cast<double>(a) * g.solid_angle), omega.push_back(g.solid_angle);
+    u.push_back(x), v.push_back(y), band.push_back(in_band);
   }
   void Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el,
                   ElongationTerms* t) const {
@@ -449,9 +451,6 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
 
   // (4) Moments of the coverage, over the pixels it covers (in the box's row order, which fixes the
   // order of every sum below).
-  double omega = 0.0, area = 0.0;
-  Eigen::Vector3d sum_ray = Eigen::Vector3d::Zero();
-  Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
   thread_local CoveredPixels covered;
   covered.clear();
   for (int y = by0; y < by1; ++y) {
@@ -460,15 +459,22 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
       if (alpha[i] == 0.0f) continue;
       const PixelGeometry& g = At(x0 + x, y0 + y);
       if (g.solid_angle == 0.0f) continue;
-      const double a = alpha[i];
-      const double wa = a * g.solid_angle;
-      omega += wa;
-      sum_ray += wa * g.ray.cast<double>();
-      area += a;
-      sum_px += a * Eigen::Vector2d(x0 + x, y0 + y);
-      covered.push_back(g, wa, cov_px.band[i] != 0);
+      covered.push_back(g, alpha[i], x0 + x, y0 + y, cov_px.band[i] != 0);
     }
   }
+  // The sums in scalar locals, element by element as Eigen's (which would keep them in memory across
+  // the loop).
+  double omega = 0.0, area = 0.0, ray0 = 0.0, ray1 = 0.0, ray2 = 0.0, px0 = 0.0, px1 = 0.0;
+  for (std::size_t k = 0; k < covered.size(); ++k) {
+    const double a = covered.alpha[k], wa = covered.wa[k];
+    omega += wa;
+    ray0 += wa * static_cast<double>(covered.plane[0][k]), ray1 += wa * static_cast<double>(covered.plane[1][k]);
+    ray2 += wa * static_cast<double>(covered.plane[2][k]);
+    area += a;
+    px0 += a * static_cast<double>(covered.u[k]), px1 += a * static_cast<double>(covered.v[k]);
+  }
+  const Eigen::Vector3d sum_ray(ray0, ray1, ray2);
+  const Eigen::Vector2d sum_px(px0, px1);
   det->area_px = area;
   det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
   if (area > 0) det->centre_px = sum_px / area;

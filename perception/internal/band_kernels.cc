@@ -8,6 +8,36 @@
 namespace eyecatch::perception::internal {
 namespace {
 
+// std::lround without the library call or a branch (ties away from zero).
+inline std::int32_t RoundHalfAway(double v) {
+  const double a = std::abs(v);
+  const std::int32_t r = static_cast<std::int32_t>(a);  // a - r is exact
+  const std::int32_t k = r + static_cast<std::int32_t>(a - r >= 0.5);
+  return fmath::SelectInt(v < 0, -k, k);
+}
+
+// A lane per pixel: all eight boxes looked at, the first that holds enough kept.
+EYECATCH_SIMD_CLONES
+void ProbeKernel(int m, const RegionPixel* __restrict pixels, double cx, double cy, const std::int32_t* __restrict counts,
+                 int stride, int pad, int w, int h, std::int32_t* __restrict centre) {
+  for (int k = 0; k < m; ++k) {
+    const double x = pixels[k].x, y = pixels[k].y;
+    const double dx = x - cx, dy = y - cy;
+    const double norm = std::sqrt(dx * dx + dy * dy);
+    const bool away = norm > 1e-9;
+    const double ox = away ? dx / norm : 0.0, oy = away ? dy / norm : 0.0;
+    std::int32_t chosen = -1;
+    for (int s = 7; s >= 0; --s) {  // backwards, so that the first wins
+      const double step = 1.5 + 0.5 * s;
+      const std::int32_t px = RoundHalfAway(x + step * ox), py = RoundHalfAway(y + step * oy);
+      const bool near = (px >= -1) & (py >= -1) & (px <= w) & (py <= h);
+      const std::int32_t i = fmath::SelectInt(near, (py + pad) * stride + px + pad, 0);
+      chosen = fmath::SelectInt(near & (counts[i] >= 3), i, chosen);
+    }
+    centre[k] = chosen;
+  }
+}
+
 // A lane per centre: its nine values gathered, the rank of each counted against all nine (81 compares
 // without a branch: cheaper than sorting so few, and the count gives the tie rule directly).
 EYECATCH_SIMD_CLONES
@@ -53,6 +83,13 @@ void UnmixKernel(float c0, float c1, float c2, int m, const float* __restrict pr
 }
 
 }  // namespace
+
+void FirstRingBoxes(std::span<const RegionPixel> pixels, const Eigen::Vector2d& centroid, const std::int32_t* counts,
+                    int stride, int pad, int w, int h, std::int32_t* centre) {
+  EYECATCH_CHECK(pad >= 2, "the count grid needs two cells around the region");
+  ProbeKernel(static_cast<int>(pixels.size()), pixels.data(), centroid.x(), centroid.y(), counts, stride, pad, w, h,
+              centre);
+}
 
 void BoxMedianPicks(const float* grid, int stride, std::span<const std::int32_t> centres, std::int32_t* pick) {
   PickKernel(grid, stride, centres.data(), static_cast<int>(centres.size()), pick);

@@ -11,6 +11,20 @@
 
 namespace eyecatch::perception::internal {
 
+// A pixel of a region.
+struct RegionPixel {
+  std::int32_t x, y;
+};
+
+// For each pixel, the first box outwards from `centroid` that holds 3 or more ring pixels: from the
+// pixel p and the unit direction o = (p - centroid) / |p - centroid| (0 if |p - centroid| <= 1e-9),
+// the box centred on the rounding (halves away from 0) of p + s o for s = 1.5, 2, ..., 5 (a box
+// centred more than a pixel off the region holds none of its pixels). counts: each cell's count of
+// ring pixels in its 3x3 box, on a grid of row length `stride` around the region w x h with `pad`
+// cells on every side (pad >= 2). centre: the box centre's grid index, or -1.
+void FirstRingBoxes(std::span<const RegionPixel> pixels, const Eigen::Vector2d& centroid, const std::int32_t* counts,
+                    int stride, int pad, int w, int h, std::int32_t* centre);
+
 // For each centre (an index into a grid of row length `stride` whose 3x3 box around it lies in the
 // grid), the ring pixel of median brightness in the box: the grid holds each ring pixel's brightness
 // and +inf elsewhere; of the n finite values the one of rank n / 2 (from 0), of equal ones the first

@@ -137,17 +137,7 @@ void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, boo
 
 namespace {
 
-// std::lround without the library call (ties away from zero).
-int RoundHalfAway(double v) {
-  const double a = std::abs(v);
-  const int r = static_cast<int>(a);  // a - r is exact
-  const int k = a - r >= 0.5 ? r + 1 : r;
-  return v < 0 ? -k : k;
-}
-
-struct Pixel {
-  int x, y;
-};
+using Pixel = RegionPixel;
 
 // The background of pixels near a blob from one ring: for each, the ring pixel of median brightness
 // in the 3x3 box around the first point outwards from the blob's centroid, 1.5 to 5 px in half-pixel
@@ -158,8 +148,7 @@ struct Pixel {
 struct RingScratch {
   std::vector<std::uint8_t> ring, found;
   std::vector<float> brightness;
-  std::vector<std::int32_t> centres, picks;
-  std::vector<Pixel> probe;
+  std::vector<std::int32_t> counts, row_counts, box, centres, picks;
   std::vector<int> of;
   ColourPlanes pixel_colour, background;
 };
@@ -169,13 +158,23 @@ class RingBackground {
   // s.ring: the ring, w x h.
   RingBackground(const RegionColour& colour, int w, int h, RingScratch& s)
       : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), ring_(s.ring), brightness_(s.brightness),
-        centres_(s.centres), picks_(s.picks), probe_(s.probe), of_(s.of), found_(s.found),
+        counts_(s.counts), row_counts_(s.row_counts), box_(s.box), centres_(s.centres), picks_(s.picks), of_(s.of),
+        found_(s.found),
         pixel_colour_(s.pixel_colour), background_(s.background) {
-    brightness_.assign(static_cast<std::size_t>(stride_) * (h + 2 * kPad), INFINITY);
+    const int cells = stride_ * (h + 2 * kPad);
+    brightness_.assign(static_cast<std::size_t>(cells), INFINITY);
+    counts_.assign(static_cast<std::size_t>(cells), 0), row_counts_.assign(static_cast<std::size_t>(cells), 0);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         if (ring_[static_cast<std::size_t>(y) * w + x]) brightness_[Index(x, y)] = colour.At(x, y).sum();
       }
+    }
+    // Each cell's ring pixels in its 3x3 box: the counts along rows, then down columns.
+    for (int i = 1; i + 1 < cells; ++i) {
+      row_counts_[i] = (brightness_[i - 1] < INFINITY) + (brightness_[i] < INFINITY) + (brightness_[i + 1] < INFINITY);
+    }
+    for (int i = stride_; i + stride_ < cells; ++i) {
+      counts_[i] = row_counts_[i - stride_] + row_counts_[i] + row_counts_[i + stride_];
     }
   }
 
@@ -185,22 +184,13 @@ class RingBackground {
              float* ball, std::uint8_t* ok) {
     // The probe boxes first (which needs only the count of ring pixels in each), then their medians
     // in a batch, then the fallbacks, then the unmixing in a batch.
-    centres_.clear(), probe_.clear(), of_.assign(pixels.size(), -1);
-    centres_.reserve(pixels.size()), probe_.reserve(pixels.size());
+    box_.resize(pixels.size());
+    FirstRingBoxes(pixels, centroid, counts_.data(), stride_, kPad, w_, h_, box_.data());
+    centres_.clear(), of_.assign(pixels.size(), -1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
-      const auto [x, y] = pixels[k];
-      Eigen::Vector2d out = Eigen::Vector2d(x, y) - centroid;
-      out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
-      for (double step = 1.5; step <= 5.01; step += 0.5) {
-        const int cx = RoundHalfAway(x + step * out.x()), cy = RoundHalfAway(y + step * out.y());
-        if (cx < -1 || cy < -1 || cx > w_ || cy > h_) continue;  // its box holds no pixel of the region
-        if (RingCount(Index(cx, cy)) >= 3) {
-          of_[k] = static_cast<int>(centres_.size());
-          centres_.push_back(Index(cx, cy));
-          probe_.push_back({cx, cy});
-          break;
-        }
-      }
+      if (box_[k] < 0) continue;
+      of_[k] = static_cast<int>(centres_.size());
+      centres_.push_back(box_[k]);
     }
     picks_.resize(centres_.size());
     BoxMedianPicks(brightness_.data(), stride_, centres_, picks_.data());
@@ -213,8 +203,8 @@ class RingBackground {
       std::optional<Eigen::Vector3f> g;
       if (of_[k] >= 0) {
         const int pick = picks_[static_cast<std::size_t>(of_[k])];  // >= 0: the box holds 3 or more
-        const Pixel& p = probe_[static_cast<std::size_t>(of_[k])];
-        g = colour_.At(p.x + pick % 3 - 1, p.y + pick / 3 - 1);
+        const int cell = box_[k] + (pick / 3 - 1) * stride_ + pick % 3 - 1;
+        g = colour_.At(cell % stride_ - kPad, cell / stride_ - kPad);
       } else {
         g = means().Mean(x, y, 3);
         if (!g) g = means().All();
@@ -229,14 +219,6 @@ class RingBackground {
  private:
   static constexpr int kPad = 2;  // a box centred one pixel off the region still lies in the grid
   int Index(int x, int y) const { return (y + kPad) * stride_ + x + kPad; }
-  int RingCount(int i) const {
-    const float* b = brightness_.data() + i;
-    int n = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) n += b[dy * stride_ + dx] < INFINITY;
-    }
-    return n;
-  }
   const BoxMeans& means() {
     if (!means_) means_.emplace(colour_, w_, h_, ring_);
     return *means_;
@@ -247,8 +229,8 @@ class RingBackground {
   const std::vector<std::uint8_t>& ring_;
   std::vector<float>& brightness_;  // r + g + b of the ring's pixels, +inf elsewhere, with kPad around
   std::optional<BoxMeans> means_;
-  std::vector<std::int32_t>&centres_, &picks_;
-  std::vector<Pixel>& probe_;
+  std::vector<std::int32_t>&counts_, &row_counts_;  // ring pixels in each cell's 3x3 box (and 1x3)
+  std::vector<std::int32_t>&box_, &centres_, &picks_;
   std::vector<int>& of_;  // each pixel's probe box, or -1
   std::vector<std::uint8_t>& found_;
   ColourPlanes &pixel_colour_, &background_;

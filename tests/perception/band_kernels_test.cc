@@ -58,6 +58,49 @@ TEST(BandKernels, BoxMedianPicksTheMedianFirstInRowOrder) {
   EXPECT_GT(evens, 1000);
 }
 
+TEST(BandKernels, FirstRingBoxIsTheFirstProbeOutwardsWithThreeRingPixels) {
+  RandomStream rng(5, StreamPurpose::kTest, {3});
+  const int w = 23, h = 17, pad = 2, stride = w + 2 * pad;
+  int found = 0, missed = 0, at_centroid = 0;
+  for (int round = 0; round < 50; ++round) {
+    std::vector<std::int32_t> counts(static_cast<std::size_t>(stride) * (h + 2 * pad));
+    for (auto& c : counts) c = static_cast<std::int32_t>(std::floor(5.0 * rng.Uniform()));
+    const Eigen::Vector2d centroid(w * rng.Uniform(), h * rng.Uniform());
+    std::vector<RegionPixel> pixels;
+    for (int k = 0; k < 64; ++k) {
+      pixels.push_back({static_cast<std::int32_t>(w * rng.Uniform()), static_cast<std::int32_t>(h * rng.Uniform())});
+    }
+    pixels.push_back({static_cast<std::int32_t>(centroid.x()), static_cast<std::int32_t>(centroid.y())});
+    const Eigen::Vector2d on(std::floor(centroid.x()), std::floor(centroid.y()));
+    std::vector<std::int32_t> centre(pixels.size());
+    FirstRingBoxes(pixels, on, counts.data(), stride, pad, w, h, centre.data());  // the last pixel on it
+    std::vector<std::int32_t> centre_off(pixels.size());
+    FirstRingBoxes(pixels, centroid, counts.data(), stride, pad, w, h, centre_off.data());
+    for (int which = 0; which < 2; ++which) {
+      const Eigen::Vector2d& c = which == 0 ? on : centroid;
+      const std::vector<std::int32_t>& got = which == 0 ? centre : centre_off;
+      for (std::size_t k = 0; k < pixels.size(); ++k) {
+        // The definition: Eigen's normalisation, std::lround, the first box that holds 3.
+        Eigen::Vector2d out = Eigen::Vector2d(pixels[k].x, pixels[k].y) - c;
+        if (!(out.norm() > 1e-9)) ++at_centroid;
+        out = out.norm() > 1e-9 ? Eigen::Vector2d(out.normalized()) : Eigen::Vector2d::Zero();
+        int expected = -1;
+        for (double step = 1.5; step <= 5.01 && expected < 0; step += 0.5) {
+          const long px = std::lround(pixels[k].x + step * out.x()), py = std::lround(pixels[k].y + step * out.y());
+          if (px < -1 || py < -1 || px > w || py > h) continue;
+          const int i = static_cast<int>((py + pad) * stride + px + pad);
+          if (counts[i] >= 3) expected = i;
+        }
+        (expected < 0 ? missed : found) += 1;
+        ASSERT_EQ(got[k], expected) << "round " << round << ", pixel " << k;
+      }
+    }
+  }
+  EXPECT_GT(found, 1000);
+  EXPECT_GT(missed, 10);
+  EXPECT_GT(at_centroid, 10);
+}
+
 TEST(BandKernels, UnmixGivesTheBitsOfTheEigenExpressionsAndRecoversAMixture) {
   RandomStream rng(11, StreamPurpose::kTest, {2});
   const Eigen::Vector3f c = Eigen::Vector3f(0.9f, 0.35f, 0.1f).normalized();
