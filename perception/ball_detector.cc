@@ -88,22 +88,27 @@ void ElongationKernel(int n, const double* __restrict a, const double* __restric
   }
 }
 
-// The pixels the coverage covers, as planes for the kernel.
+// The pixels the coverage covers, as planes for the kernel: sized for the box up front and written
+// by index (a push_back per plane and pixel would check fifteen capacities each time).
 struct CoveredPixels {
   std::array<std::vector<float>, 9> plane;  // ray, d_du, d_dv: x, y, z of each
   std::vector<double> alpha, wa;            // alpha, alpha Omega
-  std::vector<float> omega;                 // Omega
+  std::vector<double> omega2;               // Omega^2 in the edge band, else 0
   std::vector<int> u, v;                    // image coordinates
-  std::vector<std::uint8_t> band;           // in the edge band
-  void clear() {
-    for (auto& p : plane) p.clear();
-    alpha.clear(), wa.clear(), omega.clear(), u.clear(), v.clear(), band.clear();
+  std::size_t n = 0;
+  void Start(std::size_t capacity) {
+    n = 0;
+    if (wa.size() >= capacity) return;
+    for (auto& p : plane) p.resize(capacity);
+    alpha.resize(capacity), wa.resize(capacity), omega2.resize(capacity), u.resize(capacity), v.resize(capacity);
   }
-  std::size_t size() const { return wa.size(); }
-  void push_back(const PixelGeometry& g, float a, int x, int y, bool in_band) {
-    for (int c = 0; c < 3; ++c) plane[c].push_back(g.ray[c]), plane[3 + c].push_back(g.d_du[c]), plane[6 + c].push_back(g.d_dv[c]);
-    alpha.push_back(a), wa.push_back(static_cast<double>(a) * g.solid_angle), omega.push_back(g.solid_angle);
-    u.push_back(x), v.push_back(y), band.push_back(in_band);
+  std::size_t size() const { return n; }
+  void Add(const PixelGeometry& g, float a, int x, int y, bool in_band) {
+    for (int c = 0; c < 3; ++c) plane[c][n] = g.ray[c], plane[3 + c][n] = g.d_du[c], plane[6 + c][n] = g.d_dv[c];
+    alpha[n] = a, wa[n] = static_cast<double>(a) * g.solid_angle;
+    omega2[n] = in_band ? static_cast<double>(g.solid_angle) * g.solid_angle : 0.0;
+    u[n] = x, v[n] = y;
+    ++n;
   }
   void Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el,
                   ElongationTerms* t) const {
@@ -452,14 +457,14 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // (4) Moments of the coverage, over the pixels it covers (in the box's row order, which fixes the
   // order of every sum below).
   thread_local CoveredPixels covered;
-  covered.clear();
+  covered.Start(static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0)));
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
       if (alpha[i] == 0.0f) continue;
       const PixelGeometry& g = At(x0 + x, y0 + y);
       if (g.solid_angle == 0.0f) continue;
-      covered.push_back(g, alpha[i], x0 + x, y0 + y, cov_px.band[i] != 0);
+      covered.Add(g, alpha[i], x0 + x, y0 + y, cov_px.band[i] != 0);
     }
   }
   // The sums in scalar locals, element by element as Eigen's (which would keep them in memory across
@@ -495,7 +500,7 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   double edge_omega2 = 0.0;  // sum of the edge pixels' squared solid angles: the seen area's noise
   for (std::size_t k = 0; k < covered.size(); ++k) {
     m00 += terms.t00[k], m01 += terms.t01[k], m11 += terms.t11[k];
-    if (covered.band[k]) edge_omega2 += static_cast<double>(covered.omega[k]) * covered.omega[k];
+    edge_omega2 += covered.omega2[k];  // + 0 off the band: the sum is never -0, so that changes nothing
   }
   thread_local std::vector<CoverageSample> samples;
   thread_local std::vector<internal::OutlineRay> outline, inner;

@@ -25,8 +25,10 @@ void ProbeKernel(int m, const RegionPixel* __restrict pixels, double cx, double 
     const double dx = x - cx, dy = y - cy;
     const double norm = std::sqrt(dx * dx + dy * dy);
     const bool away = norm > 1e-9;
-    const double ox = away ? dx / norm : 0.0, oy = away ? dy / norm : 0.0;
+    const double qx = dx / norm, qy = dy / norm;  // divided always (no branch), kept only when away
+    const double ox = away ? qx : 0.0, oy = away ? qy : 0.0;
     std::int32_t chosen = -1;
+#pragma GCC unroll 8
     for (int s = 7; s >= 0; --s) {  // backwards, so that the first wins
       const double step = 1.5 + 0.5 * s;
       const std::int32_t px = RoundHalfAway(x + step * ox), py = RoundHalfAway(y + step * oy);
