@@ -146,10 +146,12 @@ using Pixel = RegionPixel;
 // within 3 px, or of the whole ring.
 // Its working arrays, kept across calls (see MeasureCoverage).
 struct RingScratch {
-  std::vector<std::uint8_t> ring, found;
-  std::vector<float> brightness;
-  std::vector<std::int32_t> counts, row_counts, box, centres, picks;
-  std::vector<int> of;
+  std::vector<std::uint8_t> ring;                  // w x h: the ring
+  std::vector<float> brightness;                   // r + g + b of its pixels, +inf elsewhere, kPad around
+  std::vector<std::int32_t> counts, row_counts;    // its pixels in each cell's 3x3 box (and 1 x 3)
+  std::vector<std::int32_t> box, centres, picks;   // each pixel's probe box, those found, their medians
+  std::vector<int> of;                             // each pixel's index into centres, or -1
+  std::vector<std::uint8_t> found;                 // each pixel has a background
   ColourPlanes pixel_colour, background;
 };
 
@@ -157,24 +159,21 @@ class RingBackground {
  public:
   // s.ring: the ring, w x h.
   RingBackground(const RegionColour& colour, int w, int h, RingScratch& s)
-      : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), ring_(s.ring), brightness_(s.brightness),
-        counts_(s.counts), row_counts_(s.row_counts), box_(s.box), centres_(s.centres), picks_(s.picks), of_(s.of),
-        found_(s.found),
-        pixel_colour_(s.pixel_colour), background_(s.background) {
+      : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), s_(s) {
     const int cells = stride_ * (h + 2 * kPad);
-    brightness_.assign(static_cast<std::size_t>(cells), INFINITY);
-    counts_.assign(static_cast<std::size_t>(cells), 0), row_counts_.assign(static_cast<std::size_t>(cells), 0);
+    s_.brightness.assign(static_cast<std::size_t>(cells), INFINITY);
+    s_.counts.assign(static_cast<std::size_t>(cells), 0), s_.row_counts.assign(static_cast<std::size_t>(cells), 0);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        if (ring_[static_cast<std::size_t>(y) * w + x]) brightness_[Index(x, y)] = colour.At(x, y).sum();
+        if (s_.ring[static_cast<std::size_t>(y) * w + x]) s_.brightness[Index(x, y)] = colour.At(x, y).sum();
       }
     }
     // Each cell's ring pixels in its 3x3 box: the counts along rows, then down columns.
     for (int i = 1; i + 1 < cells; ++i) {
-      row_counts_[i] = (brightness_[i - 1] < INFINITY) + (brightness_[i] < INFINITY) + (brightness_[i + 1] < INFINITY);
+      s_.row_counts[i] = (s_.brightness[i - 1] < INFINITY) + (s_.brightness[i] < INFINITY) + (s_.brightness[i + 1] < INFINITY);
     }
     for (int i = stride_; i + stride_ < cells; ++i) {
-      counts_[i] = row_counts_[i - stride_] + row_counts_[i] + row_counts_[i + stride_];
+      s_.counts[i] = s_.row_counts[i - stride_] + s_.row_counts[i] + s_.row_counts[i + stride_];
     }
   }
 
@@ -184,56 +183,50 @@ class RingBackground {
              float* ball, std::uint8_t* ok) {
     // The probe boxes first (which needs only the count of ring pixels in each), then their medians
     // in a batch, then the fallbacks, then the unmixing in a batch.
-    box_.resize(pixels.size());
-    FirstRingBoxes(pixels, centroid, counts_.data(), stride_, kPad, w_, h_, box_.data());
-    centres_.clear(), of_.assign(pixels.size(), -1);
+    s_.box.resize(pixels.size());
+    FirstRingBoxes(pixels, centroid, s_.counts.data(), stride_, kPad, w_, h_, s_.box.data());
+    s_.centres.clear(), s_.of.assign(pixels.size(), -1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
-      if (box_[k] < 0) continue;
-      of_[k] = static_cast<int>(centres_.size());
-      centres_.push_back(box_[k]);
+      if (s_.box[k] < 0) continue;
+      s_.of[k] = static_cast<int>(s_.centres.size());
+      s_.centres.push_back(s_.box[k]);
     }
-    picks_.resize(centres_.size());
-    BoxMedianPicks(brightness_.data(), stride_, centres_, picks_.data());
-    pixel_colour_.clear(), background_.clear();
-    pixel_colour_.reserve(pixels.size()), background_.reserve(pixels.size());
-    found_.assign(pixels.size(), 1);
+    s_.picks.resize(s_.centres.size());
+    BoxMedianPicks(s_.brightness.data(), stride_, s_.centres, s_.picks.data());
+    s_.pixel_colour.clear(), s_.background.clear();
+    s_.pixel_colour.reserve(pixels.size()), s_.background.reserve(pixels.size());
+    s_.found.assign(pixels.size(), 1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const auto [x, y] = pixels[k];
-      pixel_colour_.push_back(colour_.At(x, y));
+      s_.pixel_colour.push_back(colour_.At(x, y));
       std::optional<Eigen::Vector3f> g;
-      if (of_[k] >= 0) {
-        const int pick = picks_[static_cast<std::size_t>(of_[k])];  // >= 0: the box holds 3 or more
-        const int cell = box_[k] + (pick / 3 - 1) * stride_ + pick % 3 - 1;
+      if (s_.of[k] >= 0) {
+        const int pick = s_.picks[static_cast<std::size_t>(s_.of[k])];  // >= 0: the box holds 3 or more
+        const int cell = s_.box[k] + (pick / 3 - 1) * stride_ + pick % 3 - 1;
         g = colour_.At(cell % stride_ - kPad, cell / stride_ - kPad);
       } else {
         g = means().Mean(x, y, 3);
         if (!g) g = means().All();
       }
-      found_[k] = g.has_value();
-      background_.push_back(g.value_or(Eigen::Vector3f::Zero()));
+      s_.found[k] = g.has_value();
+      s_.background.push_back(g.value_or(Eigen::Vector3f::Zero()));
     }
-    internal::Unmix(c, pixel_colour_, background_, alpha, ball, ok);
-    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && found_[k];
+    internal::Unmix(c, s_.pixel_colour, s_.background, alpha, ball, ok);
+    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && s_.found[k];
   }
 
  private:
   static constexpr int kPad = 2;  // a box centred one pixel off the region still lies in the grid
   int Index(int x, int y) const { return (y + kPad) * stride_ + x + kPad; }
   const BoxMeans& means() {
-    if (!means_) means_.emplace(colour_, w_, h_, ring_);
+    if (!means_) means_.emplace(colour_, w_, h_, s_.ring);
     return *means_;
   }
 
   const RegionColour& colour_;
   int w_, h_, stride_;
-  const std::vector<std::uint8_t>& ring_;
-  std::vector<float>& brightness_;  // r + g + b of the ring's pixels, +inf elsewhere, with kPad around
+  RingScratch& s_;
   std::optional<BoxMeans> means_;
-  std::vector<std::int32_t>&counts_, &row_counts_;  // ring pixels in each cell's 3x3 box (and 1x3)
-  std::vector<std::int32_t>&box_, &centres_, &picks_;
-  std::vector<int>& of_;  // each pixel's probe box, or -1
-  std::vector<std::uint8_t>& found_;
-  ColourPlanes &pixel_colour_, &background_;
 };
 
 // The background ring of a set (2-4 px outside it, not another blob).

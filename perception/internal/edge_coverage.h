@@ -4,10 +4,12 @@
 // linear colour p into the ball's colour direction c (unit; any brightness, since shading varies over
 // the ball) and the local background g,
 //   p = a c + beta g  (least squares)   =>   alpha = 1 - beta .
-// g is the mean of the non-ball pixels of the ring 2-4 px outside the blob within 1 px of the point
-// 2.5 px outwards (from the blob's centroid): a textured background varies, and the nearest side is
-// the one behind the edge (a 7x7 mean around the pixel, which mixes a wall with the ground where they
-// meet behind a ball, misses 20-40% more frames by 3 sigma on the rendered test set).
+// g is the ring pixel (2-4 px outside the blob, not another blob) of median brightness in the 3x3 box
+// around the first point outwards from the blob's centroid, 1.5 to 5 px on, whose box holds 3 or more
+// of them (else the ring's mean within 3 px, else the whole ring's): a textured background varies,
+// the nearest side is the one behind the edge (a 7x7 mean around the pixel, which mixes a wall with the
+// ground where they meet behind a ball, misses 20-40% more frames by 3 sigma on the rendered test
+// set), and a median is not pulled by bright mortar lines or a checker edge.
 
 #include <cstdint>
 #include <vector>

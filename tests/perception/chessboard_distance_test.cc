@@ -1,5 +1,6 @@
 // The detector's chessboard distance (bit-parallel, capped) against its definition: the least
-// max(|dx|, |dy|) to a set pixel, with beyond the region set or unset, capped at kChessboardFar.
+// max(|dx|, |dy|) to a set pixel (or, of the complement, to an unset one), with beyond the region set
+// or unset, capped at kChessboardFar.
 
 #include <algorithm>
 #include <cstdint>
@@ -42,10 +43,17 @@ TEST(ChessboardDistance, EqualsTheDefinitionOnRandomMasksAcrossWordBoundaries) {
       for (bool outside_set : {false, true}) {
         RandomStream rng(7, StreamPurpose::kTest, {static_cast<std::uint64_t>(w), static_cast<std::uint64_t>(h),
                                                    static_cast<std::uint64_t>(density * 1000)});
-        std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
-        for (auto& m : mask) m = rng.Uniform() < density;
+        // Any nonzero byte is set (rows are packed eight bytes at a time).
+        std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h), complement(mask.size());
+        for (std::size_t i = 0; i < mask.size(); ++i) {
+          mask[i] = rng.Uniform() < density ? static_cast<std::uint8_t>(1 + 254 * rng.Uniform()) : 0;
+          complement[i] = !mask[i];
+        }
         EXPECT_EQ(ChessboardDistance(mask, w, h, outside_set), ByDefinition(mask, w, h, outside_set))
             << w << " x " << h << ", density " << density << (outside_set ? ", outside set" : "");
+        EXPECT_EQ(ChessboardDistance(mask, w, h, outside_set, /*complement=*/true),
+                  ByDefinition(complement, w, h, outside_set))
+            << "of the complement, " << w << " x " << h << ", density " << density;
       }
     }
   }
