@@ -47,7 +47,6 @@ std::string TrialName(int i) {
   return buf;
 }
 
-
 // What makes two runs the same batch: the scene, the trial count, the shard and what each trial writes
 // (eye frames; a dataset's frames every K ticks), so a resume never mixes outputs of another kind.
 ordered_json Identity(const scenes::Scene& base, const BatchOptions& o) {

@@ -50,7 +50,6 @@ SweepAxis ParseSweepAxis(const std::string& argument) {
 
 namespace {
 
-
 struct SettingStats {
   std::vector<int> caught;      // per trial (index order)
   std::vector<double> rmse;

@@ -42,7 +42,8 @@ struct ColourPlanes {
 
 // Each pixel's colour p unmixed into the ball's colour direction c (unit) and its background g,
 // p = a c + beta g by least squares: alpha = 1 - beta, ball = a (the ball's part of the radiance),
-// ok = 0 where the background has the ball's colour (det <= 1e-4 |g|^2; alpha and ball undefined).
+// ok = 0 where the background has the ball's colour or is zero (det <= 1e-4 |g|^2; alpha and ball
+// undefined).
 // In Eigen's order for float 3-vectors (x . y = x0 y0 + (x1 y1 + x2 y2)), so that these are the bits
 // of the expressions written with Eigen::Vector3f.
 void Unmix(const Eigen::Vector3f& c, const ColourPlanes& p, const ColourPlanes& g, float* alpha, float* ball,

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <optional>
 #include <span>
-#include <utility>
 
 #include "perception/internal/band_kernels.h"
 
@@ -137,29 +136,29 @@ void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, boo
 
 namespace {
 
-using Pixel = RegionPixel;
-
-// The background of pixels near a blob from one ring: for each, the ring pixel of median brightness
-// in the 3x3 box around the first point outwards from the blob's centroid, 1.5 to 5 px in half-pixel
-// steps, whose box holds 3 or more ring pixels (a median, since bright mortar lines or a checker edge
-// would pull a mean; of equal brightnesses the first in row order); failing that, the mean of the ring
-// within 3 px, or of the whole ring.
-// Its working arrays, kept across calls (see MeasureCoverage).
+// RingBackground's working arrays, kept across calls (see MeasureCoverage).
 struct RingScratch {
   std::vector<std::uint8_t> ring;                  // w x h: the ring
   std::vector<float> brightness;                   // r + g + b of its pixels, +inf elsewhere, kPad around
   std::vector<std::int32_t> counts, row_counts;    // its pixels in each cell's 3x3 box (and 1 x 3)
   std::vector<std::int32_t> box, centres, picks;   // each pixel's probe box, those found, their medians
   std::vector<int> of;                             // each pixel's index into centres, or -1
-  std::vector<std::uint8_t> found;                 // each pixel has a background
   ColourPlanes pixel_colour, background;
 };
 
+// The background of pixels near a blob from one ring (2-4 px outside a set, not another blob): for
+// each, the ring pixel of median brightness in the 3x3 box around the first point outwards from the
+// blob's centroid, 1.5 to 5 px in half-pixel steps, whose box holds 3 or more ring pixels (a median,
+// since bright mortar lines or a checker edge would pull a mean; of equal brightnesses the first in
+// row order); failing that, the mean of the ring within 3 px, or of the whole ring.
 class RingBackground {
  public:
-  // s.ring: the ring, w x h.
-  RingBackground(const RegionColour& colour, int w, int h, RingScratch& s)
+  // outside: the set's chessboard distance (w x h); other: the other blobs' mask.
+  RingBackground(const RegionColour& colour, int w, int h, const std::vector<std::uint8_t>& outside,
+                 const std::vector<std::uint8_t>& other, RingScratch& s)
       : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), s_(s) {
+    s_.ring.resize(outside.size());
+    for (std::size_t i = 0; i < outside.size(); ++i) s_.ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
     const int cells = stride_ * (h + 2 * kPad);
     s_.brightness.assign(static_cast<std::size_t>(cells), INFINITY);
     s_.counts.assign(static_cast<std::size_t>(cells), 0), s_.row_counts.assign(static_cast<std::size_t>(cells), 0);
@@ -179,8 +178,8 @@ class RingBackground {
 
   // Each pixel's colour unmixed against its background (band_kernels.h: Unmix); ok = 0 also where it
   // has none.
-  void Unmix(std::span<const Pixel> pixels, const Eigen::Vector2d& centroid, const Eigen::Vector3f& c, float* alpha,
-             float* ball, std::uint8_t* ok) {
+  void Unmix(std::span<const RegionPixel> pixels, const Eigen::Vector2d& centroid, const Eigen::Vector3f& c,
+             float* alpha, float* ball, std::uint8_t* ok) {
     // The probe boxes first (which needs only the count of ring pixels in each), then their medians
     // in a batch, then the fallbacks, then the unmixing in a batch.
     s_.box.resize(pixels.size());
@@ -195,7 +194,6 @@ class RingBackground {
     BoxMedianPicks(s_.brightness.data(), stride_, s_.centres, s_.picks.data());
     s_.pixel_colour.clear(), s_.background.clear();
     s_.pixel_colour.reserve(pixels.size()), s_.background.reserve(pixels.size());
-    s_.found.assign(pixels.size(), 1);
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const auto [x, y] = pixels[k];
       s_.pixel_colour.push_back(colour_.At(x, y));
@@ -208,11 +206,10 @@ class RingBackground {
         g = means().Mean(x, y, 3);
         if (!g) g = means().All();
       }
-      s_.found[k] = g.has_value();
+      // None: zero, which the unmixing rejects (det = 0 is not above 1e-4 |g|^2 = 0).
       s_.background.push_back(g.value_or(Eigen::Vector3f::Zero()));
     }
     internal::Unmix(c, s_.pixel_colour, s_.background, alpha, ball, ok);
-    for (std::size_t k = 0; k < pixels.size(); ++k) ok[k] = ok[k] && s_.found[k];
   }
 
  private:
@@ -229,20 +226,13 @@ class RingBackground {
   std::optional<BoxMeans> means_;
 };
 
-// The background ring of a set (2-4 px outside it, not another blob).
-void RingOf(const std::vector<std::uint8_t>& outside, const std::vector<std::uint8_t>& other,
-            std::vector<std::uint8_t>* ring) {
-  ring->resize(outside.size());
-  for (std::size_t i = 0; i < ring->size(); ++i) (*ring)[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
-}
-
 // What MeasureCoverage works in, kept per thread across calls: a detection would otherwise spend a
 // tenth of its time allocating and freeing these.
 struct CoverageScratch {
   RingScratch ring;
   std::vector<std::uint8_t> set, d, ok;
   std::vector<float> grown_alpha, parents, alpha, ball;
-  std::vector<Pixel> pixels;
+  std::vector<RegionPixel> pixels;
 };
 
 }  // namespace
@@ -250,8 +240,7 @@ struct CoverageScratch {
 void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
                      const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
                      const ChromaClassifier& chroma, int max_growth, EdgeCoverage* out) {
-  thread_local CoverageScratch scratch;
-  CoverageScratch& s = scratch;
+  thread_local CoverageScratch s;
   EdgeCoverage& c = *out;
   c.resolved = c.grown = c.reaches_region_edge = false;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -283,7 +272,7 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
   constexpr float kTail = 0.15f, kRise = 0.1f;
   std::vector<std::uint8_t>& outside = c.outside;
   ChessboardDistance(blob, w, h, false, false, &outside);
-  std::vector<Pixel>& pixels = s.pixels;  // those to unmix
+  std::vector<RegionPixel>& pixels = s.pixels;  // those to unmix
   std::vector<float>&alpha = s.alpha, &ball = s.ball;
   std::vector<std::uint8_t>& ok = s.ok;
   auto unmix = [&](RingBackground& ring) {
@@ -300,8 +289,7 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
     std::vector<std::uint8_t>& d = s.d;
     for (int pass = 0; pass < max_growth; ++pass) {
       ChessboardDistance(set, w, h, false, false, &d);
-      RingOf(d, other, &s.ring.ring);
-      RingBackground ring(colour, w, h, s.ring);
+      RingBackground ring(colour, w, h, d, other, s.ring);
       pixels.clear(), parents.clear();
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -341,8 +329,7 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
       }
     }
   }
-  RingOf(c.outside, other, &s.ring.ring);
-  RingBackground background(colour, w, h, s.ring);
+  RingBackground background(colour, w, h, c.outside, other, s.ring);
   c.alpha.assign(n, 0.0f);
   c.band.assign(n, 0);
   pixels.clear();

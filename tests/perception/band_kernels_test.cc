@@ -111,8 +111,9 @@ TEST(BandKernels, UnmixGivesTheBitsOfTheEigenExpressionsAndRecoversAMixture) {
                              static_cast<float>(rng.Uniform()));
     const float a = static_cast<float>(rng.Uniform()), brightness = static_cast<float>(0.2 + rng.Uniform());
     p.push_back(a * brightness * c + (1.0f - a) * bg);
-    // Every tenth background has the ball's colour: nothing to unmix against.
-    g.push_back(i % 10 == 0 ? Eigen::Vector3f(0.5f * c) : bg);
+    // Every tenth background has the ball's colour, and another tenth is zero (what the coverage
+    // passes for a pixel with none): nothing to unmix against.
+    g.push_back(i % 10 == 0 ? Eigen::Vector3f(0.5f * c) : i % 10 == 5 ? Eigen::Vector3f::Zero() : bg);
     truth.push_back(a);
   }
   std::vector<float> alpha(p.size()), ball(p.size());
@@ -123,6 +124,9 @@ TEST(BandKernels, UnmixGivesTheBitsOfTheEigenExpressionsAndRecoversAMixture) {
     const Eigen::Vector3f pi(p.r[i], p.g[i], p.b[i]), gi(g.r[i], g.g[i], g.b[i]);
     const float cg = c.dot(gi), gg = gi.squaredNorm(), det = gg - cg * cg;
     ASSERT_EQ(ok[i] != 0, det > 1e-4f * gg) << i;
+    if (i % 10 == 0 || i % 10 == 5) {
+      ASSERT_FALSE(ok[i]) << i;
+    }
     if (!ok[i]) continue;
     const float beta = (gi.dot(pi) - cg * c.dot(pi)) / det;
     EXPECT_EQ(alpha[i], 1.0f - beta) << i;
