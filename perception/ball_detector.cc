@@ -454,17 +454,29 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     bx0 = std::min(bx0, first), bx1 = std::max(bx1, last + 1), by0 = std::min(by0, y), by1 = y + 1;
   }
 
-  // (4) Moments of the coverage, over the pixels it covers (in the box's row order, which fixes the
-  // order of every sum below).
+  // (4) Moments of the coverage, over the pixels it covers, and the fit's pixels, the outline and the
+  // inner ring, in one pass over the box (in its row order, which fixes the order of every sum below).
   thread_local CoveredPixels covered;
-  covered.Start(static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0)));
+  thread_local std::vector<CoverageSample> samples;
+  thread_local std::vector<internal::OutlineRay> outline, inner;
+  const std::size_t box_area = static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0));
+  covered.Start(box_area);
+  samples.clear(), outline.clear(), inner.clear();
+  samples.reserve(box_area);
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
       const int i = y * w + x;
-      if (alpha[i] == 0.0f) continue;
+      const float a = alpha[i];
+      const int out = cov_px.outside[i], in = cov_px.inside[i];
+      if (a == 0.0f && out > 2) continue;  // neither covered nor near the edge: the box's corners
       const PixelGeometry& g = At(x0 + x, y0 + y);
       if (g.solid_angle == 0.0f) continue;
-      covered.Add(g, alpha[i], x0 + x, y0 + y, cov_px.band[i] != 0);
+      const bool band = cov_px.band[i] != 0;
+      if (a != 0.0f) covered.Add(g, a, x0 + x, y0 + y, band);
+      // The fit's pixels: within 2 px of the blob's edge on either side.
+      if (out <= 2 && in <= 2) samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, a, band, g.reach});
+      if (band && a > 0.15f && a < 0.85f) outline.push_back({g.ray.cast<double>(), g.size});
+      if (in == 2) inner.push_back({g.ray.cast<double>(), g.size});
     }
   }
   // The sums in scalar locals, element by element as Eigen's (which would keep them in memory across
@@ -501,22 +513,6 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   for (std::size_t k = 0; k < covered.size(); ++k) {
     m00 += terms.t00[k], m01 += terms.t01[k], m11 += terms.t11[k];
     edge_omega2 += covered.omega2[k];  // + 0 off the band: the sum is never -0, so that changes nothing
-  }
-  thread_local std::vector<CoverageSample> samples;
-  thread_local std::vector<internal::OutlineRay> outline, inner;
-  samples.clear(), outline.clear(), inner.clear();
-  for (int y = by0; y < by1; ++y) {
-    for (int x = bx0; x < bx1; ++x) {
-      const int i = y * w + x;
-      const PixelGeometry& g = At(x0 + x, y0 + y);
-      if (g.solid_angle == 0.0f) continue;
-      // The fit's pixels: within 2 px of the blob's edge on either side.
-      if (cov_px.outside[i] <= 2 && cov_px.inside[i] <= 2) {
-        samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, alpha[i], cov_px.band[i] != 0, g.reach});
-      }
-      if (cov_px.band[i] && alpha[i] > 0.15f && alpha[i] < 0.85f) outline.push_back({g.ray.cast<double>(), g.size});
-      if (cov_px.inside[i] == 2) inner.push_back({g.ray.cast<double>(), g.size});
-    }
   }
   Eigen::Matrix2d M;
   M << m00, m01, m01, m11;

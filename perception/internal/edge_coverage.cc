@@ -17,16 +17,18 @@ namespace {
 class RegionColour {
  public:
   RegionColour(const ImageView<const std::uint8_t>& rgb, int x0, int y0, const std::array<float, 256>& lin)
-      : rgb_(rgb), x0_(x0), y0_(y0), lin_(lin) {}
+      : origin_(rgb.row(y0) + 3 * x0), stride_(rgb.row_stride()), lin_(lin.data()) {}
   Eigen::Vector3f At(int x, int y) const {
-    const std::uint8_t* p = rgb_.row(y0_ + y) + 3 * (x0_ + x);
+    const std::uint8_t* p = origin_ + y * stride_ + 3 * x;
     return {lin_[p[0]], lin_[p[1]], lin_[p[2]]};
   }
 
  private:
-  const ImageView<const std::uint8_t>& rgb_;
-  int x0_, y0_;
-  const std::array<float, 256>& lin_;
+  // The region's first pixel, the row stride and the table held directly: a lookup is then one
+  // multiply-add (through the view and its reference it cost a third of the band's unmixing).
+  const std::uint8_t* origin_;
+  std::ptrdiff_t stride_;
+  const float* lin_;
 };
 
 // Box sums of colour and count over a mask, by an integral image.
@@ -70,6 +72,24 @@ std::uint64_t PackBytes8(const std::uint8_t* p) {
   return (((v >> 7) & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;
 }
 
+// f(x, y) for each nonzero byte of a w x h mask, in row order: eight bytes at a time, so that the
+// few set pixels of a region cost no branch per pixel.
+template <typename F>
+void ForEachSet(const std::uint8_t* mask, int w, int h, F&& f) {
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = mask + static_cast<std::size_t>(y) * w;
+    int x = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+      for (; x + 8 <= w; x += 8) {
+        for (std::uint64_t bits = PackBytes8(row + x); bits; bits &= bits - 1) f(x + std::countr_zero(bits), y);
+      }
+    }
+    for (; x < w; ++x) {
+      if (row[x]) f(x, y);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set,
@@ -88,7 +108,15 @@ void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, boo
   const std::uint64_t last_word = w % 64 == 0 ? ~0ull : (1ull << (w % 64)) - 1;  // valid bits of a row's last word
   std::vector<std::uint8_t>& d = *distance;
   d.resize(static_cast<std::size_t>(w) * h);
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = (mask[i] != 0) != complement ? 0 : kChessboardFar;
+  {
+    // Through restrict pointers and a local count: byte stores might alias anything, which keeps the
+    // loop scalar.
+    const std::uint8_t* __restrict in = mask.data();
+    std::uint8_t* __restrict out = d.data();
+    const std::uint8_t on_set = complement ? kChessboardFar : 0, off_set = complement ? 0 : kChessboardFar;
+    const std::size_t n = d.size();  // a byte store may alias the vector's own size
+    for (std::size_t i = 0; i < n; ++i) out[i] = in[i] != 0 ? on_set : off_set;
+  }
   thread_local std::vector<std::uint64_t> cur, next, col;  // kept across calls, as MeasureCoverage's scratch
   cur.assign(static_cast<std::size_t>(words) * h, 0), next.resize(cur.size()), col.resize(words);
   for (int y = 0; y < h; ++y) {
@@ -158,15 +186,16 @@ class RingBackground {
                  const std::vector<std::uint8_t>& other, RingScratch& s)
       : colour_(colour), w_(w), h_(h), stride_(w + 2 * kPad), s_(s) {
     s_.ring.resize(outside.size());
-    for (std::size_t i = 0; i < outside.size(); ++i) s_.ring[i] = outside[i] >= 2 && outside[i] <= 4 && !other[i];
+    {
+      const std::uint8_t *__restrict d = outside.data(), *__restrict o = other.data();
+      std::uint8_t* __restrict ring = s_.ring.data();
+      const std::size_t n = outside.size();
+      for (std::size_t i = 0; i < n; ++i) ring[i] = (d[i] >= 2) & (d[i] <= 4) & (o[i] == 0);
+    }
     const int cells = stride_ * (h + 2 * kPad);
     s_.brightness.assign(static_cast<std::size_t>(cells), INFINITY);
     s_.counts.assign(static_cast<std::size_t>(cells), 0), s_.row_counts.assign(static_cast<std::size_t>(cells), 0);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (s_.ring[static_cast<std::size_t>(y) * w + x]) s_.brightness[Index(x, y)] = colour.At(x, y).sum();
-      }
-    }
+    ForEachSet(s_.ring.data(), w, h, [&](int x, int y) { s_.brightness[Index(x, y)] = colour.At(x, y).sum(); });
     // Each cell's ring pixels in its 3x3 box: the counts along rows, then down columns.
     for (int i = 1; i + 1 < cells; ++i) {
       s_.row_counts[i] = (s_.brightness[i - 1] < INFINITY) + (s_.brightness[i] < INFINITY) + (s_.brightness[i + 1] < INFINITY);
@@ -249,17 +278,15 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
   const Eigen::Vector3f cb = chroma.ball_direction();
   std::int64_t sum_x = 0, sum_y = 0;  // exact, so the same as summing in double
   int count = 0;
-  float ball_ref = 0.0f;  // the blob's mean radiance along the ball's colour
   for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = blob.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      if (!blob[static_cast<std::size_t>(y) * w + x]) continue;
-      sum_x += x, sum_y += y, ++count;
-      ball_ref += cb.dot(colour.At(x, y));
+      const int on = row[x] != 0;  // without a branch: a blob's rows switch twice
+      sum_x += on * x, sum_y += on * y, count += on;
     }
   }
   const Eigen::Vector2d centroid =
       Eigen::Vector2d(static_cast<double>(sum_x), static_cast<double>(sum_y)) / std::max(1, count);
-  ball_ref /= static_cast<float>(std::max(1, count));
 
   // The soft blob: a streak's tail (the ball swept over the exposure covers its pixels only part of
   // the time, too little to pass the chroma test) reaches beyond the edge band; unmixed against a ring
@@ -279,6 +306,16 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
     alpha.resize(pixels.size()), ball.resize(pixels.size()), ok.resize(pixels.size());
     ring.Unmix(pixels, centroid, cb, alpha.data(), ball.data(), ok.data());
   };
+  // The blob's mean radiance along the ball's colour (only a growing band needs it).
+  float ball_ref = 0.0f;
+  if (max_growth > 0) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (blob[static_cast<std::size_t>(y) * w + x]) ball_ref += cb.dot(colour.At(x, y));
+      }
+    }
+    ball_ref /= static_cast<float>(std::max(1, count));
+  }
   if (max_growth > 0 && ball_ref > 0.0f) {
     std::vector<std::uint8_t>& set = s.set;
     std::vector<float>& grown_alpha = s.grown_alpha;
@@ -330,22 +367,23 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
     }
   }
   RingBackground background(colour, w, h, c.outside, other, s.ring);
-  c.alpha.assign(n, 0.0f);
-  c.band.assign(n, 0);
-  pixels.clear();
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (!c.Near(i)) continue;
-      if (c.Interior(i)) {
-        c.alpha[i] = 1.0f;
-        c.resolved = true;
-        continue;
-      }
-      c.band[i] = 1;
-      pixels.push_back({x, y});
+  // Near the blob (dilated by a pixel): 1 in its interior (eroded by a pixel), else in the band.
+  c.alpha.resize(n), c.band.resize(n);
+  {
+    const std::uint8_t *__restrict d_out = c.outside.data(), *__restrict d_in = c.inside.data();
+    float* __restrict a = c.alpha.data();
+    std::uint8_t* __restrict band = c.band.data();
+    std::uint8_t any_interior = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t near = d_out[i] <= 1, interior = d_in[i] >= 2;
+      a[i] = near & interior ? 1.0f : 0.0f;
+      band[i] = near & !interior;
+      any_interior |= near & interior;
     }
+    c.resolved = any_interior != 0;
   }
+  pixels.clear();
+  ForEachSet(c.band.data(), w, h, [&](int x, int y) { pixels.push_back({x, y}); });
   // The band's pixels against the nearest side of the ring, outwards from the blob's centroid.
   unmix(background);
   for (std::size_t k = 0; k < pixels.size(); ++k) {

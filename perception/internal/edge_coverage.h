@@ -36,11 +36,9 @@ void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, boo
 
 struct EdgeCoverage {
   std::vector<float> alpha;                // w x h, not clamped to [0, 1] (noise is two-sided)
-  std::vector<std::uint8_t> band;          // 1 where alpha was measured (not known 0 or 1)
+  std::vector<std::uint8_t> band;          // 1 where alpha was measured: outside <= 1, inside < 2
   std::vector<std::uint8_t> outside;       // distance from the blob (0 on it)
   std::vector<std::uint8_t> inside;        // distance from the non-blob (0 off the blob)
-  bool Near(std::size_t i) const { return outside[i] <= 1; }     // dilated by one pixel
-  bool Interior(std::size_t i) const { return inside[i] >= 2; }  // eroded by one pixel
   bool resolved = false;                   // the blob has interior pixels (pure ball colour)
   bool grown = false;                      // a streak's tail was taken in (see MeasureCoverage)
   bool reaches_region_edge = false;        // ... up to 5 px from the region's edge (it may go on)
