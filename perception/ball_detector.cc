@@ -429,13 +429,18 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     in_blob.assign(static_cast<std::size_t>(w) * h, 0), other.assign(in_blob.size(), 0);
     const Window& lw = comps.labelled;  // the labels exist in this box only (0 beyond)
     const int lx0 = std::max(x0, lw.x), lx1 = std::min(x0 + w, lw.x + lw.width);
+    const int label = blob.label;
     for (int y = std::max(y0, lw.y); y < std::min(y0 + h, lw.y + lw.height); ++y) {
-      const int* row = comps.labels.ptr<int>(y - lw.y);
-      for (int x = lx0; x < lx1; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y - y0) * w + (x - x0);
-        const int lab = row[x - lw.x];
-        in_blob[i] = lab == blob.label;
-        other[i] = lab != 0 && lab != blob.label;
+      // Through restrict pointers, the bounds in locals: byte stores might alias anything, which
+      // would keep the loop scalar.
+      const int* __restrict row = comps.labels.ptr<int>(y - lw.y) + (lx0 - lw.x);
+      std::uint8_t* __restrict b = in_blob.data() + static_cast<std::size_t>(y - y0) * w + (lx0 - x0);
+      std::uint8_t* __restrict o = other.data() + static_cast<std::size_t>(y - y0) * w + (lx0 - x0);
+      const int n = lx1 - lx0;
+      for (int x = 0; x < n; ++x) {
+        const int lab = row[x];
+        b[x] = lab == label;
+        o[x] = (lab != 0) & (lab != label);
       }
     }
     internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth, &cov_px);

@@ -16,25 +16,38 @@ inline std::int32_t RoundHalfAway(double v) {
   return fmath::SelectInt(v < 0, -k, k);
 }
 
-// A lane per pixel: all eight boxes looked at, the first that holds enough kept.
+// Pixel k's unit direction from the centroid (0 when on it), divided always (no branch).
+inline void Outwards(const RegionPixel& p, double cx, double cy, double* ox, double* oy) {
+  const double dx = p.x - cx, dy = p.y - cy;
+  const double norm = std::sqrt(dx * dx + dy * dy);
+  const bool away = norm > 1e-9;
+  const double qx = dx / norm, qy = dy / norm;
+  *ox = away ? qx : 0.0, *oy = away ? qy : 0.0;
+}
+
+// The grid index of step s's box, if it holds enough ring pixels, else `none`.
+inline std::int32_t ProbeStep(const RegionPixel& p, double ox, double oy, int s, const std::int32_t* counts,
+                              int stride, int pad, int w, int h, std::int32_t none) {
+  const double step = 1.5 + 0.5 * s;
+  const std::int32_t px = RoundHalfAway(p.x + step * ox), py = RoundHalfAway(p.y + step * oy);
+  const bool near = (px >= -1) & (py >= -1) & (px <= w) & (py <= h);
+  const std::int32_t i = fmath::SelectInt(near, (py + pad) * stride + px + pad, 0);
+  return fmath::SelectInt(near & (counts[i] >= 3), i, none);
+}
+
+// The first two steps in a lane per pixel (the first box nearly always holds enough: it lies on the
+// ring); -1 where neither does.
+constexpr int kLaneSteps = 2;
 EYECATCH_SIMD_CLONES
 void ProbeKernel(int m, const RegionPixel* __restrict pixels, double cx, double cy, const std::int32_t* __restrict counts,
                  int stride, int pad, int w, int h, std::int32_t* __restrict centre) {
   for (int k = 0; k < m; ++k) {
-    const double x = pixels[k].x, y = pixels[k].y;
-    const double dx = x - cx, dy = y - cy;
-    const double norm = std::sqrt(dx * dx + dy * dy);
-    const bool away = norm > 1e-9;
-    const double qx = dx / norm, qy = dy / norm;  // divided always (no branch), kept only when away
-    const double ox = away ? qx : 0.0, oy = away ? qy : 0.0;
+    double ox, oy;
+    Outwards(pixels[k], cx, cy, &ox, &oy);
     std::int32_t chosen = -1;
-#pragma GCC unroll 8
-    for (int s = 7; s >= 0; --s) {  // backwards, so that the first wins
-      const double step = 1.5 + 0.5 * s;
-      const std::int32_t px = RoundHalfAway(x + step * ox), py = RoundHalfAway(y + step * oy);
-      const bool near = (px >= -1) & (py >= -1) & (px <= w) & (py <= h);
-      const std::int32_t i = fmath::SelectInt(near, (py + pad) * stride + px + pad, 0);
-      chosen = fmath::SelectInt(near & (counts[i] >= 3), i, chosen);
+#pragma GCC unroll 2
+    for (int s = kLaneSteps - 1; s >= 0; --s) {  // backwards, so that the first wins
+      chosen = ProbeStep(pixels[k], ox, oy, s, counts, stride, pad, w, h, chosen);
     }
     centre[k] = chosen;
   }
@@ -89,8 +102,17 @@ void UnmixKernel(float c0, float c1, float c2, int m, const float* __restrict pr
 void FirstRingBoxes(std::span<const RegionPixel> pixels, const Eigen::Vector2d& centroid, const std::int32_t* counts,
                     int stride, int pad, int w, int h, std::int32_t* centre) {
   EYECATCH_CHECK(pad >= 2, "the count grid needs two cells around the region");
-  ProbeKernel(static_cast<int>(pixels.size()), pixels.data(), centroid.x(), centroid.y(), counts, stride, pad, w, h,
-              centre);
+  const double cx = centroid.x(), cy = centroid.y();
+  ProbeKernel(static_cast<int>(pixels.size()), pixels.data(), cx, cy, counts, stride, pad, w, h, centre);
+  // The few left, a pixel at a time from the third step outwards.
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    if (centre[k] >= 0) continue;
+    double ox, oy;
+    Outwards(pixels[k], cx, cy, &ox, &oy);
+    for (int s = kLaneSteps; s < 8 && centre[k] < 0; ++s) {
+      centre[k] = ProbeStep(pixels[k], ox, oy, s, counts, stride, pad, w, h, -1);
+    }
+  }
 }
 
 void BoxMedianPicks(const float* grid, int stride, std::span<const std::int32_t> centres, std::int32_t* pick) {
