@@ -94,18 +94,22 @@ struct Pass {
 // models.
 struct Scratch {
   void Reset(std::span<const CoverageSample> pixels) {
-    seen = 0.0;
-    whole.clear(), reach.clear(), size2.clear();
-    k.resize(pixels.size()), first.resize(pixels.size());
-    whole.reserve(pixels.size());
-    for (const CoverageSample& px : pixels) {
-      reach.push_back(px.reach);
-      seen += static_cast<double>(px.alpha) * px.solid_angle;
+    const std::size_t n = pixels.size();
+    whole.clear();
+    k.resize(n), first.resize(n), reach.resize(n), size2.resize(n);
+    whole.reserve(n), footprints.reserve(n);
+    // The sum in a local and the arrays by index: a double member or a vector's end, written through
+    // memory every pixel, would chain each pixel's work to the last's.
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const CoverageSample& px = pixels[i];
+      reach[i] = px.reach;
+      sum += static_cast<double>(px.alpha) * px.solid_angle;
       const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
       whole.push_back(px.ray.cast<double>(), du, dv);
-      size2.push_back(std::max(du.squaredNorm(), dv.squaredNorm()));
+      size2[i] = std::max(du.squaredNorm(), dv.squaredNorm());
     }
-    footprints.reserve(pixels.size());
+    seen = sum;
   }
   double seen = 0.0;             // sum alpha Omega (the same in every pass)
   internal::Footprints whole;    // each pixel's whole footprint, in double
