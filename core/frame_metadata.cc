@@ -55,13 +55,15 @@ Eigen::Isometry3d PoseFromString(const std::string& text, const std::string& whe
 }
 
 Attributes FrameMetadata::ToAttributes() const {
-  return {{"eyecatch:camera", camera.ToString()},
-          {"eyecatch:X_WE", PoseToString(X_WE)},
-          {"eyecatch:t_s", Num(t_s)},
-          {"eyecatch:exposure_s", Num(exposure_s)},
-          {"eyecatch:seed", std::to_string(seed)},
-          {"eyecatch:frame", std::to_string(frame)},
-          {"eyecatch:embree_isa", embree_isa}};
+  Attributes a = {{"eyecatch:camera", camera.ToString()},
+                  {"eyecatch:X_WE", PoseToString(X_WE)},
+                  {"eyecatch:t_s", Num(t_s)},
+                  {"eyecatch:exposure_s", Num(exposure_s)}};
+  if (X_WE_open) a.push_back({"eyecatch:X_WE_open", PoseToString(*X_WE_open)});
+  a.insert(a.end(), {{"eyecatch:seed", std::to_string(seed)},
+                     {"eyecatch:frame", std::to_string(frame)},
+                     {"eyecatch:embree_isa", embree_isa}});
+  return a;
 }
 
 FrameMetadata FrameMetadata::FromAttributes(const Attributes& a, const std::string& where) {
@@ -78,6 +80,8 @@ FrameMetadata FrameMetadata::FromAttributes(const Attributes& a, const std::stri
   m.X_WE = PoseFromString(*pose, where, "eyecatch:X_WE");
   if (const auto* t = Find(a, "eyecatch:t_s")) m.t_s = ParseNumber(*t, where, "eyecatch:t_s");
   if (const auto* t = Find(a, "eyecatch:exposure_s")) m.exposure_s = ParseNumber(*t, where, "eyecatch:exposure_s");
+  if (m.exposure_s < 0) throw InputError(where, "eyecatch:exposure_s", "must be >= 0");
+  if (const auto* t = Find(a, "eyecatch:X_WE_open")) m.X_WE_open = PoseFromString(*t, where, "eyecatch:X_WE_open");
   if (const auto* t = Find(a, "eyecatch:seed")) m.seed = std::strtoull(t->c_str(), nullptr, 10);
   if (const auto* t = Find(a, "eyecatch:frame")) m.frame = std::strtoull(t->c_str(), nullptr, 10);
   if (const auto* t = Find(a, "eyecatch:embree_isa")) m.embree_isa = *t;

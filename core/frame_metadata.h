@@ -1,10 +1,12 @@
 #pragma once
 // What every written eye image carries, so that anyone can turn its pixels back into rays: the camera
-// model and its parameters, the eye pose X_WE of the frame, its time and exposure, the seed and frame
-// index that keyed its random streams, and the Embree ISA that traced it. Stored as string attributes
-// named "eyecatch:<field>" (PNG text chunks, EXR header attributes).
+// model and its parameters, the eye pose X_WE of the frame, its time and exposure (with the eye's pose
+// when the shutter opened, so that a stored frame is perceived as it was in the loop), the seed and
+// frame index that keyed its random streams, and the Embree ISA that traced it. Stored as string
+// attributes named "eyecatch:<field>" (PNG text chunks, EXR header attributes).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,9 +21,10 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 
 struct FrameMetadata {
   CameraDescription camera;
-  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  // at the frame's instant (shutter close)
   double t_s = 0.0;
   double exposure_s = 0.0;
+  std::optional<Eigen::Isometry3d> X_WE_open;  // at shutter open, with an exposure ("eyecatch:X_WE_open")
   std::uint64_t seed = 0;
   std::uint64_t frame = 0;
   std::string embree_isa;

@@ -91,6 +91,7 @@ class ClosedLoop::Impl {
   void InjectFaults(double t, motor::PalmTarget* target);
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
+  std::optional<Eigen::Isometry3d> frame_X_WE_open_;  // with an exposure: the eye at shutter open
   std::uint64_t frame_index_ = 0;
   std::vector<TickRecord> timeline_;
   StageTiming timing_;
@@ -219,6 +220,8 @@ bool ClosedLoop::Impl::Step() {
   request.aovs = eye_aovs_;
   frame_ = renderer_.Render(*camera_, exposure, request);
   frame_X_WE_ = now.X_WE;
+  frame_X_WE_open_.reset();
+  if (scene_.eye.exposure_s > 0) frame_X_WE_open_ = exposure.X_WC_open;
   auto t1 = Clock::now();
   timing_.render_s += Seconds(t0, t1);
 
@@ -515,6 +518,7 @@ FrameMetadata ClosedLoop::eye_metadata() const {
   m.X_WE = impl_->frame_X_WE_;
   m.t_s = impl_->t_prev_;
   m.exposure_s = impl_->scene_.eye.exposure_s;
+  m.X_WE_open = impl_->frame_X_WE_open_;
   m.seed = impl_->scene_.seed;
   m.frame = impl_->frame_index_ - 1;
   m.embree_isa = impl_->renderer_.isa();

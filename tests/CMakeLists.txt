@@ -53,7 +53,8 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render)
+eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render
+              nlohmann_json::nlohmann_json)
 eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)

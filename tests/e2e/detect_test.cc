@@ -1,11 +1,16 @@
-// eyecatch detect as a user runs it: on a trial's eye frames with its timeline as labels, and on bad
-// input (exit 2 naming the file and the key, nothing written).
+// eyecatch detect as a user runs it: on a trial's eye frames with its timeline as labels (still, and
+// with an exposure, perceived as in the loop), and on bad input (exit 2 naming the file and the key,
+// nothing written).
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/e2e/run_eyecatch.h"
 
@@ -103,6 +108,73 @@ TEST_F(Detect, BadInputExitsWithTwoNamingTheFileAndKey) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(labels.string() + ":2"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A trial's timeline.csv as rows of named fields.
+std::vector<std::map<std::string, std::string>> ReadTimeline(const fs::path& path) {
+  std::ifstream in(path);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    return f;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(DetectWithAnExposure, StoredFramesArePerceivedAsInTheLoopAndScoredAtMidExposure) {
+  // A 10 ms exposure: the ball streaks, and the frames carry the eye's pose at shutter open. Offline
+  // (ungated) every frame gives the loop's blob to the timeline's printed digits, a measurement stamped
+  // at mid-exposure, scored against the ball there (between two of the timeline's rows).
+  const fs::path trial = fs::temp_directory_path() / ("eyecatch_detect_exposure_" + std::to_string(::getpid()));
+  fs::remove_all(trial);
+  RunResult r = eyecatch::testing::RunEyecatch(
+      "catch --quiet --set duration_s=0.2 --set eye.exposure_s=0.01 --set output.video=false "
+      "--set output.plots=false --out " + trial.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path json = trial / "detect.json";
+  r = eyecatch::testing::RunEyecatch("detect " + (trial / "eye").string() + "/*.png --labels " +
+                                     (trial / "timeline.csv").string() + " --quiet --out " + json.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(Slurp(json));
+  std::map<std::string, std::map<std::string, std::string>> by_time;
+  for (const auto& row : ReadTimeline(trial / "timeline.csv")) by_time[row.at("t_s")] = row;
+  ASSERT_GE(doc["detections"].size(), 15u);
+  int smeared = 0;
+  for (const auto& d : doc["detections"]) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", d["t_s"].get<double>());
+    ASSERT_TRUE(by_time.count(t)) << t;
+    const auto& row = by_time[t];
+    SCOPED_TRACE(std::string("frame at ") + t);
+    ASSERT_TRUE(d["measured"].get<bool>());
+    EXPECT_NEAR(d["area_px"].get<double>(), std::stod(row.at("blob_area_px")), 1e-7 * d["area_px"].get<double>());
+    EXPECT_NEAR(d["centre_px"][0].get<double>(), std::stod(row.at("blob_u")), 1e-6);
+    EXPECT_NEAR(d["centre_px"][1].get<double>(), std::stod(row.at("blob_v")), 1e-6);
+    EXPECT_NEAR(d["t_measured_s"].get<double>(), d["t_s"].get<double>() - 0.005, 1e-12);
+    EXPECT_NEAR(d["t_measured_s"].get<double>(), std::stod(row.at("meas_t_s")), 1e-6);
+    smeared += d["reason"] == "smeared";
+    if (d.contains("truth")) {
+      EXPECT_NEAR(d["truth"]["t_s"].get<double>(), d["t_measured_s"].get<double>(), 1e-12);
+    }
+  }
+  EXPECT_GT(smeared, 0);  // the launch's streaks: the exposure was used
+  // All but the first frame (its mid-exposure lies before the timeline's first row) are scored.
+  EXPECT_EQ(doc["score"]["scored"].get<int>(), static_cast<int>(doc["detections"].size()) - 1);
+  EXPECT_GE(doc["score"]["inside_3sigma_direction"].get<double>(), 0.9);
+  EXPECT_GE(doc["score"]["inside_3sigma_range"].get<double>(), 0.9);
+  fs::remove_all(trial);
 }
 
 }  // namespace

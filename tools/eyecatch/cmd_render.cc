@@ -215,6 +215,7 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
     md.X_WE = body.X_WE;
     md.t_s = t;
     md.exposure_s = exposure_s;
+    if (exposure_s > 0.0) md.X_WE_open = e.X_WC_open;
     md.seed = scene.seed;
     md.frame = args->frame;
     md.embree_isa = renderer.isa();
@@ -237,6 +238,7 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
       FrameMetadata tmd = md;
       tmd.camera = render::ThirdPersonCamera(scene.third_person).Describe();
       tmd.X_WE = render::ThirdPersonPose(scene.third_person);
+      if (tmd.X_WE_open) tmd.X_WE_open = tmd.X_WE;  // the third-person camera stands still
       Attributes ta = tmd.ToAttributes();
       ta.emplace_back("eyecatch:view", "third_person");
       render::WritePng(args->third_person, third->rgb, ta);

@@ -35,6 +35,7 @@ ordered_json Vec(const Eigen::VectorXd& v) {
 struct Truth {
   Eigen::Vector3d p;
   bool in_world = true;
+  std::optional<double> t_s;  // when the truth holds, if the labels say (a timeline's rows do)
 };
 
 class Labels {
@@ -52,17 +53,24 @@ class Labels {
     }
   }
 
+  // The truth for an image whose measurement is of the ball at t_s: its own line, else the timeline
+  // at t_s (its row there, written with 6 decimals, or between the two rows around it: a measurement
+  // made over an exposure is of the ball at mid-exposure, between two ticks).
   std::optional<Truth> Find(const std::string& image, double t_s) const {
     const std::string relative = std::filesystem::path(image).lexically_relative(dir_).generic_string();
     if (auto it = by_path_.find(relative); it != by_path_.end()) return it->second;
     const std::string name = std::filesystem::path(image).filename().string();
     if (auto it = by_name_.find(name); it != by_name_.end()) return it->second;
-    // The timeline's row at the frame's time (written with 6 decimals).
     const std::pair<double, Eigen::Vector3d> key(t_s - 2e-6, Eigen::Vector3d::Zero());
     const auto it = std::lower_bound(by_time_.begin(), by_time_.end(), key,
                                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (it != by_time_.end() && std::abs(it->first - t_s) < 2e-6) return Truth{it->second, true};
-    return std::nullopt;
+    if (it == by_time_.end()) return std::nullopt;
+    if (std::abs(it->first - t_s) < 2e-6) return Truth{it->second, true, it->first};
+    if (it == by_time_.begin()) return std::nullopt;  // before the first row
+    const auto& [t0, p0] = *std::prev(it);
+    const auto& [t1, p1] = *it;
+    const double f = (t_s - t0) / (t1 - t0);
+    return Truth{p0 + f * (p1 - p0), true, t_s};
   }
 
  private:
@@ -114,7 +122,8 @@ class Labels {
           !std::all_of(t[key].begin(), t[key].end(), [](const auto& v) { return v.is_number(); })) {
         throw InputError(where, key, "expected \"p_W\" or \"p_E\": [x, y, z] in metres");
       }
-      const Truth truth{Eigen::Vector3d(t[key][0].get<double>(), t[key][1].get<double>(), t[key][2].get<double>()), world};
+      Truth truth{Eigen::Vector3d(t[key][0].get<double>(), t[key][1].get<double>(), t[key][2].get<double>()), world, std::nullopt};
+      if (j.contains("t_s") && j["t_s"].is_number()) truth.t_s = j["t_s"].get<double>();  // the dataset's
       const std::filesystem::path image(j["image"].get<std::string>());
       by_path_[image.lexically_normal().generic_string()] = truth;
       by_name_[image.filename().string()] = truth;
@@ -178,7 +187,11 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
                            " but its camera model is " + std::to_string(eye.camera->width()) + "x" +
                            std::to_string(eye.camera->height()));
     }
-    const perception::Detection d = eye.detector->Detect(rgb.view(), {md.X_WE, md.t_s, md.frame}, std::nullopt);
+    // As in the loop: with an exposure, the eye's pose at shutter open too (older files lack it; a
+    // smear is then judged from the pixels alone).
+    perception::FrameInfo info(md.X_WE, md.t_s, md.frame);
+    if (md.exposure_s > 0) info.exposure_s = md.exposure_s, info.X_WE_open = md.X_WE_open;
+    const perception::Detection d = eye.detector->Detect(rgb.view(), info, std::nullopt);
     ordered_json f = {{"image", path}, {"t_s", md.t_s}, {"frame", md.frame}, {"measured", d.measurement.has_value()},
                       {"reason", perception::ReasonName(d.reason)}, {"blobs", d.blobs}, {"area_px", d.area_px},
                       {"centre_px", Vec(d.centre_px)}};
@@ -189,6 +202,7 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       const BallMeasurement& m = *d.measurement;
       ++measured;
       const Eigen::Vector3d p_E = PointFromEyeSpherical<double>(m.z);
+      f["t_measured_s"] = m.t_s;  // the ball's instant: mid-exposure with an exposure, else t_s
       f["visible_fraction"] = d.visible_fraction;
       f["inside_fraction"] = d.inside_fraction;
       f["smear"] = d.smear;
@@ -199,7 +213,7 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       f["sigma_direction_deg"] = RadToDeg(std::sqrt(0.5 * (m.R(0, 0) * std::pow(std::cos(m.z[1]), 2) + m.R(1, 1))));
       f["sigma_range_m"] = std::sqrt(m.R(2, 2));
       if (labels) {
-        if (const auto truth = labels->Find(path, md.t_s)) {
+        if (const auto truth = labels->Find(path, m.t_s)) {
           const Eigen::Vector3d t_E = truth->in_world ? Eigen::Vector3d(m.X_WE.inverse() * truth->p) : truth->p;
           const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(t_E);
           Eigen::Vector3d e = m.z - zt;
@@ -211,7 +225,8 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
           range_in += nd_range <= 3.0;
           dir_err_deg.push_back(RadToDeg(AngleBetween(p_E, t_E)));
           range_err_rel.push_back(std::abs(e[2]) / zt[2]);
-          f["truth"] = {{"p_E", Vec(t_E)},
+          f["truth"] = {{"t_s", truth->t_s ? ordered_json(*truth->t_s) : ordered_json(nullptr)},
+                        {"p_E", Vec(t_E)},
                         {"direction_error_deg", dir_err_deg.back()},
                         {"range_error_m", e[2]},
                         {"direction_mahalanobis", md_dir},

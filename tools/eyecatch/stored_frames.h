@@ -2,13 +2,15 @@
 // Perception on stored eye frames, shared by `eyecatch detect` and `eyecatch regress --images`: each
 // image's camera model and eye pose come from its metadata (core/frame_metadata.h) unless given;
 // what the observer knows (the ball's colour and size, perception.*) from the scene. Offline there is
-// no estimate, so no gate: the whole image is searched (the blob nearest the visual axis). The
-// exposure's open pose is not in the metadata: a smear is judged from the pixels alone.
+// no estimate, so no gate: the whole image is searched (the blob nearest the visual axis). A frame
+// with an exposure is perceived as in the loop, with the eye's pose at shutter open from the metadata
+// (files without it: a smear is judged from the pixels alone, the measurement stamped at the frame).
 //
-// With labels each measurement is scored against the truth. Labels are a trial's timeline.csv
-// (matched by the frame's time) or a labels.jsonl with "image" and "p_W" or "p_E" per line, or the
-// dataset's own labels.jsonl (the truth under "ball": "p_W"); a line's image is matched by its path
-// relative to the labels file, else by file name.
+// With labels each measurement is scored against the truth. Labels are a trial's timeline.csv (the
+// ball at the measurement's instant: its row there, or between the two around it, as a measurement
+// over an exposure is of the ball at mid-exposure) or a labels.jsonl with "image" and "p_W" or "p_E"
+// per line, or the dataset's own labels.jsonl (the truth under "ball": "p_W", at the frame's instant
+// "t_s"); a line's image is matched by its path relative to the labels file, else by file name.
 
 #include <optional>
 #include <string>
@@ -33,7 +35,8 @@ struct StoredFramesOptions {
 struct StoredFramesResult {
   // {"frames", "measured", "reasons", "score" (with labels), "detections": [one object per image,
   //  keys "image", "t_s", "frame", "measured", "reason", "blobs", "area_px", "centre_px", and with a
-  //  measurement "z", "R", "p_E", "p_W", sigmas, and "truth" when scored]}
+  //  measurement "t_measured_s", "z", "R", "p_E", "p_W", sigmas, and "truth" (its "t_s" when known)
+  //  when scored]}
   nlohmann::ordered_json doc;
   int measured = 0, scored = 0;
   double inside_direction = 0, inside_range = 0;  // fractions of the scored frames inside 3 sigma
