@@ -88,6 +88,7 @@ std::string LabelJsonLine(const FrameLabel& l, const FrameMetadata& m, const Eig
   j["camera"] = m.camera.ToString();
   j["X_WE"] = PoseToString(m.X_WE);
   j["exposure_s"] = m.exposure_s;
+  if (m.X_WE_open) j["X_WE_open"] = PoseToString(*m.X_WE_open);
   j["seed"] = m.seed;
   return j.dump() + "\n";
 }
