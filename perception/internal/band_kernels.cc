@@ -16,7 +16,7 @@ inline std::int32_t RoundHalfAway(double v) {
   return fmath::SelectInt(v < 0, -k, k);
 }
 
-// Pixel k's unit direction from the centroid (0 when on it), divided always (no branch).
+// A pixel's unit direction from the centroid (0 when on it), divided always (no branch).
 inline void Outwards(const RegionPixel& p, double cx, double cy, double* ox, double* oy) {
   const double dx = p.x - cx, dy = p.y - cy;
   const double norm = std::sqrt(dx * dx + dy * dy);

@@ -1,8 +1,9 @@
 #pragma once
 // The edge band's per-pixel arithmetic (internal/edge_coverage.h) in batches over a blob's hundred-odd
-// band pixels: the medians and the unmixing as kernels over structures of arrays, without branches,
-// so that they run in vector lanes (EYECATCH_SIMD_CLONES); the probe boxes a pixel at a time, since
-// the first box nearly always serves. Each gives the bits of its scalar definition on every machine.
+// band pixels, as kernels over structures of arrays without branches, so that they run in vector lanes
+// (EYECATCH_SIMD_CLONES): the probe boxes (the first two steps outwards; the few pixels that need more
+// go on one at a time), the ring medians, the unmixing. Each gives the bits of its scalar definition
+// on every machine.
 
 #include <cstdint>
 #include <span>

@@ -309,11 +309,7 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
   // The blob's mean radiance along the ball's colour (only a growing band needs it).
   float ball_ref = 0.0f;
   if (max_growth > 0) {
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (blob[static_cast<std::size_t>(y) * w + x]) ball_ref += cb.dot(colour.At(x, y));
-      }
-    }
+    ForEachSet(blob.data(), w, h, [&](int x, int y) { ball_ref += cb.dot(colour.At(x, y)); });
     ball_ref /= static_cast<float>(std::max(1, count));
   }
   if (max_growth > 0 && ball_ref > 0.0f) {
@@ -376,7 +372,7 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
     std::uint8_t any_interior = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint8_t near = d_out[i] <= 1, interior = d_in[i] >= 2;
-      a[i] = near & interior ? 1.0f : 0.0f;
+      a[i] = (near & interior) ? 1.0f : 0.0f;
       band[i] = near & !interior;
       any_interior |= near & interior;
     }
