@@ -214,7 +214,14 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       f["sigma_range_m"] = std::sqrt(m.R(2, 2));
       if (labels) {
         if (const auto truth = labels->Find(path, m.t_s)) {
-          const Eigen::Vector3d t_E = truth->in_world ? Eigen::Vector3d(m.X_WE.inverse() * truth->p) : truth->p;
+          // Into the measurement's eye frame (mid-exposure with an exposure); a label's p_E is in the
+          // frame's own (at its instant).
+          Eigen::Vector3d t_E = truth->p;
+          if (truth->in_world) {
+            t_E = m.X_WE.inverse() * truth->p;
+          } else if (m.X_WE.matrix() != md.X_WE.matrix()) {
+            t_E = m.X_WE.inverse() * (md.X_WE * truth->p);
+          }
           const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(t_E);
           Eigen::Vector3d e = m.z - zt;
           e[0] = WrapAngle(e[0]);
