@@ -232,8 +232,8 @@ bool ClosedLoop::Impl::Step() {
                                    scene_.ball.radius_m);
   }
   // With an exposure, the eye's pose at shutter open goes too (the efference copy of a saccade's smear).
-  const perception::FrameInfo info = scene_.eye.exposure_s > 0
-      ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, exposure.X_WC_open)
+  const perception::FrameInfo info = frame_X_WE_open_
+      ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, *frame_X_WE_open_)
       : perception::FrameInfo(now.X_WE, t, frame_index_);
   const perception::Detection det = detector_.Detect(frame_.rgb.view(), info, gate);
   auto t2 = Clock::now();

@@ -7,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "core/error.h"
 #include "core/eye_coordinates.h"
@@ -17,6 +16,7 @@
 #include "perception/ball_detector.h"
 #include "render/image_io.h"
 #include "sim/stage_options.h"
+#include "tools/eyecatch/csv_table.h"
 #include "tools/eyecatch/progress.h"
 
 namespace eyecatch::tools {
@@ -45,7 +45,7 @@ class Labels {
     if (!in) throw InputError(path, "", "cannot read the labels file");
     const std::string ext = std::filesystem::path(path).extension().string();
     if (ext == ".csv") {
-      ReadCsv(in);
+      ReadCsv();
     } else if (ext == ".jsonl" || ext == ".json") {
       ReadJsonl(in);
     } else {
@@ -74,28 +74,10 @@ class Labels {
   }
 
  private:
-  void ReadCsv(std::istream& in) {
-    std::string line;
-    if (!std::getline(in, line)) throw InputError(path_ + ":1", "", "empty labels file");
-    std::vector<std::string> header = Split(line);
-    auto column = [&](const std::string& name) {
-      const auto it = std::find(header.begin(), header.end(), name);
-      if (it == header.end()) throw InputError(path_ + ":1", name, "the timeline has no column '" + name + "'");
-      return static_cast<std::size_t>(it - header.begin());
-    };
-    const std::size_t t = column("t_s"), x = column("ball_x"), y = column("ball_y"), z = column("ball_z");
-    for (int row = 2; std::getline(in, line); ++row) {
-      if (line.empty()) continue;
-      const std::vector<std::string> f = Split(line);
-      auto num = [&](std::size_t c, const char* name) {
-        char* end = nullptr;
-        const double v = c < f.size() ? std::strtod(f[c].c_str(), &end) : NAN;
-        if (c >= f.size() || end == f[c].c_str() || *end != '\0' || !std::isfinite(v)) {
-          throw InputError(path_ + ":" + std::to_string(row), name, "expected a number");
-        }
-        return v;
-      };
-      by_time_.push_back({num(t, "t_s"), Eigen::Vector3d(num(x, "ball_x"), num(y, "ball_y"), num(z, "ball_z"))});
+  void ReadCsv() {
+    const CsvColumns c = ReadCsvColumns(path_, {"t_s", "ball_x", "ball_y", "ball_z"});
+    for (std::size_t r = 0; r < c.values[0].size(); ++r) {
+      by_time_.push_back({c.values[0][r], Eigen::Vector3d(c.values[1][r], c.values[2][r], c.values[3][r])});
     }
     std::sort(by_time_.begin(), by_time_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   }
@@ -128,14 +110,6 @@ class Labels {
       by_path_[image.lexically_normal().generic_string()] = truth;
       by_name_[image.filename().string()] = truth;
     }
-  }
-
-  static std::vector<std::string> Split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string item;
-    while (std::getline(ss, item, ',')) out.push_back(item);
-    return out;
   }
 
   std::string path_;
