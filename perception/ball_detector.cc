@@ -19,37 +19,17 @@
 #include "core/units.h"
 #include "perception/internal/arc_search.h"
 #include "perception/internal/chroma_classifier.h"
+#include "perception/internal/detector_impl.h"
 #include "perception/internal/edge_coverage.h"
 
 namespace eyecatch::perception {
 
+using internal::Blob;
+using internal::Components;
+using internal::PixelGeometry;
 using internal::Window;
 
 namespace {
-
-// What the detector knows of each pixel from the camera model alone.
-struct PixelGeometry {
-  Eigen::Vector3f ray = Eigen::Vector3f::UnitX();  // unit centre ray
-  Eigen::Vector3f d_du = Eigen::Vector3f::Zero();  // d ray / d u (rad per pixel)
-  Eigen::Vector3f d_dv = Eigen::Vector3f::Zero();
-  float solid_angle = 0.0f;                        // 0: the pixel sees nothing valid
-  float size = 0.0f;                               // largest angular step (rad)
-  float reach = 0.0f;                              // |d_du| + |d_dv|
-};
-
-struct Blob {
-  int label = 0;
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // image coordinates, [x0, x1) x [y0, y1)
-  int pixels = 0;
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-};
-
-struct Components {
-  Window window;
-  Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
-  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured (valid until the next Label)
-  std::vector<Blob> blobs;
-};
 
 // cos and sin of 2 pi k / 32, k = 0..31 (the cap's edge is probed at these angles).
 const std::array<std::array<double, 2>, 32> kCircle32 = [] {
@@ -148,6 +128,12 @@ bool DetectorOptions::IsValid(std::string* why) const {
   }
   if (!(smear_above >= 0 && smear_above <= max_smear)) return fail("need 0 <= smear_above <= max_smear");
   if (noise_model == NoiseModel::kNeural && !neural.IsValid(why)) return false;
+  if (!(color_jitter >= 0 && color_jitter < 1)) return fail("color_jitter must be in [0, 1)");
+  if (!(radius_min_m >= 0 && radius_max_m >= radius_min_m)) return fail("need 0 <= radius_min_m <= radius_max_m");
+  if (!sensor.IsValid(why)) return false;
+  if (!(pool_sigmas > 0)) return fail("pool_sigmas must be > 0");
+  if (max_pool_radius < 1 || max_pool_radius > 16) return fail("max_pool_radius must be in [1, 16]");
+  if (!(min_snr > 0)) return fail("min_snr must be > 0");
   return true;
 }
 
@@ -160,40 +146,44 @@ const char* ReasonName(Reason reason) {
     case Reason::kOutsideGate: return "outside_gate";
     case Reason::kOccluded: return "occluded";
     case Reason::kSmeared: return "smeared";
+    case Reason::kLowSnr: return "low_snr";
   }
   return "?";
 }
 
-class BallDetector::Impl {
- public:
-  Impl(const CameraModel& camera, const DetectorOptions& options);
-  Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate) const;
 
-  const CameraModel& camera_;
-  const DetectorOptions o_;
+namespace {
 
- private:
-  Window GateWindow(const Gate& gate) const;
-  Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window) const;
-  void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
-               const FrameInfo& frame, Detection* det) const;
-  // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
-  bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
-  // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.
-  double PredictedInImage(const Eigen::Vector3d& axis, double rho) const;
-  const PixelGeometry& At(int x, int y) const { return px_[static_cast<std::size_t>(y) * W_ + x]; }
+// The largest distance of the chromaticity of a colour drawn within +- jitter of c on each linear
+// channel (clamped to [0, 1], as trials draw it) from c's: at a corner of the box.
+double ChromaShift(const Eigen::Vector3d& c, double jitter) {
+  if (!(jitter > 0)) return 0.0;
+  const Eigen::Vector3d q = c / c.sum();
+  double most = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    Eigen::Vector3d d;
+    for (int j = 0; j < 3; ++j) d[j] = std::clamp(c[j] + ((corner >> j) & 1 ? jitter : -jitter), 0.0, 1.0);
+    if (d.sum() > 0) most = std::max(most, (d / d.sum() - q).norm());
+  }
+  return most;
+}
 
-  const internal::ChromaClassifier chroma_;
-  const int W_, H_;
-  std::vector<PixelGeometry> px_;
-  const Eigen::Vector3f c_ball_;
-  std::optional<NeuralNoise> neural_;
-  double inscribed_rad_ = 0.0;  // every direction this close to the visual axis lands on a valid pixel
-};
+// The tolerance for a pixel of the nominal ball: the chromaticity distance plus what the drawn colour
+// may differ by.
+double Tolerance(const DetectorOptions& o) { return o.chroma_tolerance + ChromaShift(o.ball_color, o.color_jitter); }
+
+// RMS of the drawn radius about the nominal one, relative to it: uniform on [lo, hi].
+double RadiusRelSigma(const DetectorOptions& o) {
+  if (!(o.radius_max_m > 0)) return 0.0;
+  const double lo = o.radius_min_m, hi = o.radius_max_m, mid = 0.5 * (lo + hi);
+  return std::sqrt((hi - lo) * (hi - lo) / 12.0 + (mid - o.ball_radius_m) * (mid - o.ball_radius_m)) / o.ball_radius_m;
+}
+
+}  // namespace
 
 BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& options)
     : camera_(camera), o_(options),
-      chroma_(options.ball_color, options.chroma_tolerance, options.min_brightness),
+      chroma_(options.ball_color, Tolerance(options), options.min_brightness),
       W_(camera.width()), H_(camera.height()), c_ball_(options.ball_color.normalized().cast<float>()) {
   std::string why;
   EYECATCH_CHECK(options.IsValid(&why), why);
@@ -219,6 +209,27 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
     }
   }
   if (options.noise_model == NoiseModel::kNeural) neural_.emplace(options.neural);
+  radius_rel_sigma_ = RadiusRelSigma(options);
+  // Pool when one pixel of the ball at half its albedo's brightness is too noisy to tell its colour:
+  // over (2k + 1)^2 pixels the chromaticity noise falls by 2k + 1, to tolerance / pool_sigmas.
+  const double tolerance = Tolerance(options);
+  const double sigma_px = options.sensor.ChromaSigma(0.5 * options.ball_color);
+  if (sigma_px * options.pool_sigmas > tolerance) {
+    const double side = sigma_px * options.pool_sigmas / tolerance;
+    pool_k_ = std::clamp(static_cast<int>(std::ceil(0.5 * (side - 1.0))), 1, options.max_pool_radius);
+    for (int k = 1; k <= options.max_pool_radius; ++k) {
+      // The pooled pixels' remaining noise widens the tolerance (two of its sigmas).
+      const double left = 2.0 * sigma_px / (2 * k + 1);
+      pooled_chroma_.emplace_back(options.ball_color, std::hypot(tolerance, left), options.min_brightness);
+    }
+    pooled_to_srgb_.resize(4097), unclamp_.resize(4097);
+    for (int i = 0; i <= 4096; ++i) {
+      const double x = options.sensor.Unclamp(i / 4096.0);
+      unclamp_[static_cast<std::size_t>(i)] = static_cast<float>(x);
+      const double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+      pooled_to_srgb_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
+    }
+  }
   // The cone about the visual axis that the image holds: the least angle of its border, sampled every
   // quarter pixel, less two of its pixels for the gaps between samples. Exact for the models here,
   // whose image is star-shaped about the axis; past its last valid pixel the foveated retina sees
@@ -250,7 +261,8 @@ Window BallDetector::Impl::GateWindow(const Gate& gate) const {
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
-Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, const Window& w) const {
+Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, const Window& w,
+                                     const internal::ChromaClassifier& chroma) const {
   Components c;
   c.window = w;
   if (w.area() == 0) return c;
@@ -261,7 +273,7 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
   thread_local cv::Mat stats, centroids;
   mask_store.resize(static_cast<std::size_t>(w.area()));
   cv::Mat mask(w.height, w.width, CV_8U, mask_store.data());
-  const Window set = chroma_.Classify(rgb, w, mask_store.data());
+  const Window set = chroma.Classify(rgb, w, mask_store.data());
   if (set.area() == 0) return c;
   // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
   c.labelled = {w.x + set.x, w.y + set.y, set.width, set.height};
@@ -290,10 +302,13 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
   EYECATCH_CHECK(rgb.width() == W_ && rgb.height() == H_ && rgb.channels() == 3, "image does not match the camera");
   const Window full{0, 0, W_, H_};
   Detection det;
-  Components comps = Label(rgb, gate ? GateWindow(*gate) : full);
+  // With a noisy sensor the segmentation runs on the pooled image (the measurement then on the raw one).
+  const int k = PoolingRadius(gate);
+  auto label = [&](const Window& w) { return k > 0 ? LabelPooled(rgb, w, k) : Label(rgb, w, chroma_); };
+  Components comps = label(gate ? GateWindow(*gate) : full);
   // Nothing ball-coloured where the gate looks: search the whole image, so that the reason says
   // whether there is no ball at all or one where it was not expected.
-  if (comps.blobs.empty() && !SameWindow(comps.window, full)) comps = Label(rgb, full);
+  if (comps.blobs.empty() && !SameWindow(comps.window, full)) comps = label(full);
 
   auto choose = [&](const Components& c) -> const Blob* {
     const Blob* best = nullptr;
@@ -305,6 +320,11 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
       if (gate) {
         const double d2 = gate->Distance2(b.centroid);
         if (d2 < best_d2) best_d2 = d2, best = &b;
+        continue;
+      }
+      // Pooled, noise leaves small specks of chance colour anywhere: the most evidence wins.
+      if (k > 0) {
+        if (!best || b.pixels > best->pixels) best = &b;
         continue;
       }
       const Eigen::Vector2d uv = b.centroid.array().round().matrix();
@@ -325,7 +345,7 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
                      (best->x1 + m > w.x + w.width && w.x + w.width < W_) ||
                      (best->y1 + m > w.y + w.height && w.y + w.height < H_);
     if (cut) {
-      comps = Label(rgb, full);
+      comps = label(full);
       best = choose(comps);
     }
   }
@@ -342,7 +362,11 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
     det.reason = Reason::kOutsideGate;
     return det;
   }
-  Measure(rgb, comps, *best, frame, &det);
+  if (k > 0) {
+    MeasurePooled(rgb, comps, *best, frame, k, &det);
+  } else {
+    Measure(rgb, comps, *best, frame, &det);
+  }
   return det;
 }
 
@@ -547,12 +571,7 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   fractions(*fit, &inside, &visible, &visible_sigma);
   double occluded_below = std::min(o_.occluded_below, 1.0 - 3.0 * visible_sigma);
   // The eye's own rotation during the exposure (the efference copy): every direction streaks by it.
-  double eye_sweep = 0.0;
-  if (frame.X_WE_open) {
-    const Eigen::AngleAxisd turn(Eigen::Quaterniond(frame.X_WE.linear()).inverse() *
-                                 Eigen::Quaterniond(frame.X_WE_open->linear()));
-    eye_sweep = turn.angle() * turn.axis().cross(axis0).norm();
-  }
+  const double eye_sweep = EyeSweep(frame, axis0);
   const double smear_px = std::max(0.0, sweep - 2.0 * pixel) / (2.0 * fit->rho);  // shorter: pixelisation
   const bool eye_smeared = eye_sweep / (2.0 * fit->rho) > o_.smear_above;
 
@@ -657,7 +676,18 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     inflate = o_.degraded_inflation;
   }
   cov *= inflate * inflate;
+  det->measurement = ToMeasurement(axis, rho, cov, frame);
+}
 
+double BallDetector::Impl::EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const {
+  if (!frame.X_WE_open) return 0.0;
+  const Eigen::AngleAxisd turn(Eigen::Quaterniond(frame.X_WE.linear()).inverse() *
+                               Eigen::Quaterniond(frame.X_WE_open->linear()));
+  return turn.angle() * turn.axis().cross(axis).norm();
+}
+
+BallMeasurement BallDetector::Impl::ToMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov,
+                                                  const FrameInfo& frame) const {
   // The measurement in z = [az, el, range], range = R / sin(rho), and its covariance by the Jacobian.
   const double R = o_.ball_radius_m;
   const double range = R / std::sin(rho);
@@ -675,8 +705,10 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   const Eigen::Matrix3d J = Eigen::Vector3d(1.0 / cos_el, 1.0, -range * range * std::cos(rho) / R).asDiagonal();
   m.R = J * cov * J.transpose();
   m.R(2, 2) += std::pow(o_.depth_weber * range, 2);
+  // The ball's size is known only to its range (vary.ball_radius_m): range scales with it.
+  if (radius_rel_sigma_ > 0) m.R(2, 2) += std::pow(radius_rel_sigma_ * range, 2);
   if (neural_) m = neural_->Apply(m, frame.frame_index);
-  det->measurement = m;
+  return m;
 }
 
 BallDetector::BallDetector(const CameraModel& camera, const DetectorOptions& options)

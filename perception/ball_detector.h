@@ -37,6 +37,10 @@
 //     blob's elongation; direction from the streak's centroid, rho from its width). A cut, hidden or
 //     smeared ball yields a measurement with the covariance inflated while enough of it is seen, and
 //     none beyond; either way `reason` says which.
+//  With a noisy sensor (the observer knows its own: DetectorOptions::sensor), steps 1-6 pool the
+//     evidence instead (internal/detector_impl.h, pooled_measure.cc): segmentation on the image
+//     box-filtered at the scale the noise needs, and the cap fitted to all raw pixels' coverages, whose
+//     noise the sensor model predicts; a ball the noise hides is low_snr.
 //  7. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
 
 #include <cstdint>
@@ -54,6 +58,7 @@
 #include "perception/cap_fit.h"
 #include "perception/gate.h"
 #include "perception/neural_noise.h"
+#include "perception/sensor_model.h"
 
 namespace eyecatch::perception {
 
@@ -61,8 +66,23 @@ enum class NoiseModel { kImage, kNeural };
 const char* NoiseModelName(NoiseModel model);  // "image" | "neural"
 
 struct DetectorOptions {
-  Eigen::Vector3d ball_color{1.0, 0.45, 0.05};  // linear RGB, known to the observer
-  double ball_radius_m = 0.035;                 // known to the observer
+  // What the observer knows in advance: the ball's nominal colour and size and, when trials draw them
+  // (vary.*), the range they are drawn from: each linear channel within +- color_jitter of the
+  // nominal, the radius uniform in [radius_min_m, radius_max_m] (both 0: exactly ball_radius_m). The
+  // colour's range widens the chromaticity tolerance; the radius's enters the depth covariance.
+  Eigen::Vector3d ball_color{1.0, 0.45, 0.05};  // linear RGB, nominal
+  double ball_radius_m = 0.035;                 // nominal
+  double color_jitter = 0.0;
+  double radius_min_m = 0.0, radius_max_m = 0.0;
+  // The observer's own sensor (its noise model). When one pixel's chromaticity noise exceeds
+  // chroma_tolerance / pool_sigmas, the evidence is pooled (pooled_measure.cc): the image is
+  // box-filtered over up to (2 max_pool_radius + 1)^2 pixels (capped by the gate's predicted ball
+  // radius) to find the ball, and the cap fitted to every raw pixel's coverage; a ball whose
+  // matched-filter signal-to-noise ratio is below min_snr is low_snr, not measured.
+  SensorModel sensor;
+  double pool_sigmas = 3.0;
+  int max_pool_radius = 6;
+  double min_snr = 8.0;
   int min_blob_px = 3;              // less seen coverage (pixels) than this: too_small
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball
@@ -90,8 +110,8 @@ struct DetectorOptions {
 };
 
 // Why there is no measurement, or (with one) why its covariance was inflated.
-enum class Reason { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared };
-// "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared"
+enum class Reason { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared, kLowSnr };
+// "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared", "low_snr"
 const char* ReasonName(Reason reason);
 
 // What the frame is: the eye pose and time it was taken at, and its index (keys the neural noise).

@@ -185,6 +185,10 @@ struct Scene {
   std::uint64_t seed = 1;
   double duration_s = 2.5;
   BallOptions ball;
+  // The ball the observer expects: the scene's own values, which VaryScene keeps here when it draws a
+  // trial's ball (ball is then that trial's truth; the ranges stay in vary). Unset: ball is nominal.
+  std::optional<BallOptions> nominal_ball;
+  const BallOptions& known_ball() const { return nominal_ball ? *nominal_ball : ball; }
   CharacterOptions character;
   EyeOptions eye;
   PerceptionOptions perception;

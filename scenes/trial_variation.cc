@@ -18,6 +18,7 @@ std::uint64_t TrialSeed(std::uint64_t base_seed, std::uint64_t trial_index) {
 
 Scene VaryScene(const Scene& base, std::uint64_t trial) {
   Scene s = base;
+  s.nominal_ball = base.known_ball();  // what the observer expects, whatever is drawn below
   const VaryOptions& v = base.vary;
   RandomStream rng(base.seed, StreamPurpose::kTrialVariation, {trial});
   // Every draw happens whether or not its range is empty, so adding one range does not reshuffle the

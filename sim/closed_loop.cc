@@ -114,7 +114,7 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
     : scene_(scene),
       body_(scene.character),
       flight_(scene.ball, scene.duration_s + 1.0),
-      model_(scenes::BallFlight::Model(scene.ball)),
+      model_(scenes::BallFlight::Model(scene.known_ball())),
       camera_(render::MakeEyeCamera(scene.eye)),
       renderer_(scene_, body_),
       detector_(*camera_, DetectorOptionsFor(scene)),
@@ -229,7 +229,7 @@ bool ClosedLoop::Impl::Step() {
   std::optional<perception::Gate> gate;
   if (tracker_.estimate()) {
     gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_,
-                                   scene_.ball.radius_m);
+                                   detector_.options().ball_radius_m);
   }
   // With an exposure, the eye's pose at shutter open goes too (the efference copy of a saccade's smear).
   const perception::FrameInfo info = frame_X_WE_open_

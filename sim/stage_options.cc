@@ -7,8 +7,14 @@ namespace eyecatch::sim {
 
 perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   perception::DetectorOptions o;
-  o.ball_color = s.ball.color;
-  o.ball_radius_m = s.ball.radius_m;
+  // What the observer knows: the nominal ball, the ranges trials draw it from, its own sensor.
+  const scenes::BallOptions& known = s.known_ball();
+  o.ball_color = known.color;
+  o.ball_radius_m = known.radius_m;
+  o.color_jitter = s.vary.ball_color_jitter;
+  if (s.vary.ball_radius_m.size() == 2) o.radius_min_m = s.vary.ball_radius_m[0], o.radius_max_m = s.vary.ball_radius_m[1];
+  o.sensor.light_level = s.eye.light_level;
+  o.sensor.read_noise_e = s.eye.read_noise_e;
   o.min_blob_px = s.perception.min_blob_px;
   o.fit.prior_sigma = s.perception.coverage_noise;
   o.depth_weber = s.perception.depth_weber;
@@ -25,7 +31,7 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
 estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& s) {
   estimator::TrackerOptions o;
   o.filter = s.estimator.filter;
-  o.model = scenes::BallFlight::Model(s.ball);
+  o.model = scenes::BallFlight::Model(s.known_ball());  // the observer's internal model: the nominal ball
   o.accel_noise_psd = s.estimator.accel_noise_psd;
   o.initial_velocity_sigma_mps = s.estimator.initial_velocity_sigma_mps;
   o.ukf_alpha = s.estimator.ukf_alpha;

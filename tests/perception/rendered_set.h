@@ -69,8 +69,7 @@ struct TestWorld {
 struct ShadowWorld : TestWorld {
   static constexpr double kCasterRadius = 0.3;
   static Eigen::Vector3d CasterCentre() { return {3.0, 0.6, 2.4}; }
-  static scenes::Scene MakeScene() {
-    scenes::Scene s = scenes::DefaultScene();
+  static scenes::Scene MakeScene(scenes::Scene s = scenes::DefaultScene()) {
     scenes::Distractor caster;
     caster.position = CasterCentre();
     caster.radius_m = kCasterRadius;
@@ -79,6 +78,8 @@ struct ShadowWorld : TestWorld {
     return s;
   }
   ShadowWorld() : TestWorld(MakeScene()) {}
+  // The same room seen through another eye (e.g. a noisy sensor: scene.eye.light_level).
+  explicit ShadowWorld(scenes::Scene s) : TestWorld(MakeScene(std::move(s))) {}
 };
 
 struct RenderedSample {

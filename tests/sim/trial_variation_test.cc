@@ -6,6 +6,7 @@
 #include "scenes/ball_flight.h"
 #include "scenes/scene_loader.h"
 #include "scenes/trial_variation.h"
+#include "sim/stage_options.h"
 
 namespace eyecatch::scenes {
 namespace {
@@ -82,3 +83,33 @@ TEST(TrialVariation, WorldAppearanceIsDrawnPerTrialWithinItsRanges) {
 
 }  // namespace
 }  // namespace eyecatch::scenes
+
+namespace eyecatch::sim {
+namespace {
+
+// The observer is told the scene's nominal ball and the ranges trials draw it from, never a trial's
+// drawn radius or colour: the detector and the tracker's model get the nominal values, the radius's
+// range enters the depth covariance and the colour's widens what counts as the ball's colour.
+TEST(TrialVariation, TheObserverKnowsTheNominalBallAndTheRangesNotTheDraw) {
+  const scenes::Scene base = scenes::LoadSceneText(
+      "ball:\n  radius_m: 0.035\n  drag_coefficient: 0.5\n  color: [1.0, 0.45, 0.05]\nvary:\n  ball_radius_m: [0.03, 0.045]\n"
+      "  ball_color_jitter: 0.1\n", "v.yaml");
+  const scenes::Scene trial = scenes::VaryScene(base, 2);
+  ASSERT_NE(trial.ball.radius_m, base.ball.radius_m);
+  ASSERT_NE(trial.ball.color, base.ball.color);
+  const perception::DetectorOptions o = DetectorOptionsFor(trial);
+  EXPECT_EQ(o.ball_radius_m, 0.035);
+  EXPECT_EQ(o.ball_color, base.ball.color);
+  EXPECT_EQ(o.radius_min_m, 0.03);
+  EXPECT_EQ(o.radius_max_m, 0.045);
+  EXPECT_EQ(o.color_jitter, 0.1);
+  EXPECT_GT(TrackerOptionsFor(base).model.drag_k, 0.0);
+  EXPECT_EQ(TrackerOptionsFor(trial).model.drag_k, TrackerOptionsFor(base).model.drag_k);
+  // A varied scene's own variation keeps the first nominal ball.
+  EXPECT_EQ(scenes::VaryScene(trial, 5).known_ball().radius_m, 0.035);
+  // Without vary, the scene's ball is what the observer knows.
+  EXPECT_EQ(DetectorOptionsFor(base).ball_radius_m, base.ball.radius_m);
+}
+
+}  // namespace
+}  // namespace eyecatch::sim

@@ -1,0 +1,102 @@
+#pragma once
+// The detector's private state and steps, shared by its implementation files: ball_detector.cc (the
+// search, the choice of blob, and the measurement of a clean image) and pooled_measure.cc (the
+// measurement when the observer's own sensor is too noisy for one pixel to tell ball from background).
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <Eigen/Core>
+
+#include "perception/ball_detector.h"
+#include "perception/internal/chroma_classifier.h"
+
+namespace eyecatch::perception {
+namespace internal {
+
+// What the detector knows of each pixel from the camera model alone.
+struct PixelGeometry {
+  Eigen::Vector3f ray = Eigen::Vector3f::UnitX();  // unit centre ray
+  Eigen::Vector3f d_du = Eigen::Vector3f::Zero();  // d ray / d u (rad per pixel)
+  Eigen::Vector3f d_dv = Eigen::Vector3f::Zero();
+  float solid_angle = 0.0f;                        // 0: the pixel sees nothing valid
+  float size = 0.0f;                               // largest angular step (rad)
+  float reach = 0.0f;                              // |d_du| + |d_dv|
+};
+
+struct Blob {
+  int label = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // image coordinates, [x0, x1) x [y0, y1)
+  int pixels = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+
+struct Components {
+  Window window;
+  Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
+  cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured (valid until the next Label)
+  std::vector<Blob> blobs;
+};
+
+}  // namespace internal
+
+class BallDetector::Impl {
+ public:
+  Impl(const CameraModel& camera, const DetectorOptions& options);
+  Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate) const;
+
+  const CameraModel& camera_;
+  const DetectorOptions o_;
+
+ private:
+  using Blob = internal::Blob;
+  using Components = internal::Components;
+  using PixelGeometry = internal::PixelGeometry;
+  using Window = internal::Window;
+
+  Window GateWindow(const Gate& gate) const;
+  // The ball-coloured components of the window by `chroma`.
+  Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
+                   const internal::ChromaClassifier& chroma) const;
+  // With a noisy sensor: the same on the image box-filtered over (2k + 1)^2 pixels, with the
+  // tolerance widened by what is left of the noise there.
+  Components LabelPooled(const ImageView<const std::uint8_t>& rgb, const Window& window, int k) const;
+  // How far to pool for a gate (or none): the noise's need, capped by the ball's predicted size.
+  int PoolingRadius(const std::optional<Gate>& gate) const;
+  void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
+               const FrameInfo& frame, Detection* det) const;
+  // pooled_measure.cc: the cap fitted to every pixel's coverage, unmixed from the raw (noisy) pixels
+  // between the ball's and the background's mean colours, with the noise the sensor model predicts.
+  void MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
+                     const FrameInfo& frame, int k, Detection* det) const;
+  // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).
+  double EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const;
+  // The measurement from the cone (axis, rho) with the covariance of (t_az, t_el, rho): stamped at
+  // mid-exposure, range = R / sin(rho), and its covariance by the Jacobian plus the depth floors.
+  BallMeasurement ToMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov,
+                                const FrameInfo& frame) const;
+  // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
+  bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
+  // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.
+  double PredictedInImage(const Eigen::Vector3d& axis, double rho) const;
+  const PixelGeometry& At(int x, int y) const { return px_[static_cast<std::size_t>(y) * W_ + x]; }
+
+  const internal::ChromaClassifier chroma_;
+  const int W_, H_;
+  std::vector<PixelGeometry> px_;
+  const Eigen::Vector3f c_ball_;
+  std::optional<NeuralNoise> neural_;
+  double inscribed_rad_ = 0.0;  // every direction this close to the visual axis lands on a valid pixel
+  // With a noisy sensor: the pooling radius the noise asks for (0: a pixel tells), and the
+  // classifiers of the pooled image, [k - 1] for radius k.
+  int pool_k_ = 0;
+  std::vector<internal::ChromaClassifier> pooled_chroma_;
+  std::vector<float> unclamp_;                // a pooled mean in [0, 1] (4096 steps) -> the colour it says
+  std::vector<std::uint8_t> pooled_to_srgb_;  // ... as an sRGB byte
+  double radius_rel_sigma_ = 0.0;  // the observer's uncertainty of the ball's size (vary.*), relative
+};
+
+}  // namespace eyecatch::perception
