@@ -134,6 +134,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(pool_sigmas > 0)) return fail("pool_sigmas must be > 0");
   if (max_pool_radius < 1 || max_pool_radius > 16) return fail("max_pool_radius must be in [1, 16]");
   if (!(min_snr > 0)) return fail("min_snr must be > 0");
+  if (!(pooled_floor_px >= 0)) return fail("pooled_floor_px must be >= 0");
   return true;
 }
 
@@ -210,6 +211,7 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
   }
   if (options.noise_model == NoiseModel::kNeural) neural_.emplace(options.neural);
   radius_rel_sigma_ = RadiusRelSigma(options);
+  tolerance_ = Tolerance(options);
   // Pool when one pixel of the ball at half its albedo's brightness is too noisy to tell its colour:
   // over (2k + 1)^2 pixels the chromaticity noise falls by 2k + 1, to tolerance / pool_sigmas.
   const double tolerance = Tolerance(options);
@@ -300,15 +302,32 @@ Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, c
 Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                                      const std::optional<Gate>& gate) const {
   EYECATCH_CHECK(rgb.width() == W_ && rgb.height() == H_ && rgb.channels() == 3, "image does not match the camera");
+  const int k_max = PoolingRadius(gate);
+  if (k_max == 0) return DetectAt(rgb, frame, gate, 0);
+  // Pooled: from the scale the noise asks for down to half of it. A box wider than the ball mixes the
+  // background into its colour (a dim ball against a bright sky is lost at once), a narrower one keeps
+  // more noise: the first scale that measures the ball decides; else the most telling failure.
+  std::optional<Detection> failed;
+  for (int k = k_max; k >= std::max(1, k_max / 2); --k) {
+    Detection det = DetectAt(rgb, frame, gate, k);
+    if (det.measurement) return det;
+    if (!failed || (failed->reason == Reason::kNoBlob && det.reason != Reason::kNoBlob)) failed = std::move(det);
+  }
+  return *failed;
+}
+
+Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                                       const std::optional<Gate>& gate, int k) const {
   const Window full{0, 0, W_, H_};
   Detection det;
-  // With a noisy sensor the segmentation runs on the pooled image (the measurement then on the raw one).
-  const int k = PoolingRadius(gate);
+  // With a noisy sensor the segmentation runs on the image pooled over (2k + 1)^2 pixels (the
+  // measurement then on the raw one).
   auto label = [&](const Window& w) { return k > 0 ? LabelPooled(rgb, w, k) : Label(rgb, w, chroma_); };
   Components comps = label(gate ? GateWindow(*gate) : full);
   // Nothing ball-coloured where the gate looks: search the whole image, so that the reason says
-  // whether there is no ball at all or one where it was not expected.
-  if (comps.blobs.empty() && !SameWindow(comps.window, full)) comps = label(full);
+  // whether there is no ball at all or one where it was not expected. Pooled, chance specks of the
+  // ball's colour lie anywhere: the whole image would say nothing.
+  if (comps.blobs.empty() && !SameWindow(comps.window, full) && k == 0) comps = label(full);
 
   auto choose = [&](const Components& c) -> const Blob* {
     const Blob* best = nullptr;
@@ -337,8 +356,8 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
     return best;
   };
   const Blob* best = choose(comps);
-  // The window cuts the chosen blob: look again at the whole image.
-  if (best && !SameWindow(comps.window, full)) {
+  // The window cuts the chosen blob: look again at the whole image (not pooled: see above).
+  if (best && !SameWindow(comps.window, full) && k == 0) {
     const Window& w = comps.window;
     const int m = 4;
     const bool cut = (best->x0 - m < w.x && w.x > 0) || (best->y0 - m < w.y && w.y > 0) ||

@@ -35,13 +35,37 @@
 namespace eyecatch::perception {
 namespace {
 
-double Mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (const double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-}
 
 }  // namespace
+
+void BallDetector::Impl::PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw,
+                                    cv::Mat* pooled) const {
+  // The mean over the box of the valid pixels only: the foveated retina's corners see nothing (black),
+  // which would darken every box that reaches them.
+  thread_local cv::Mat valid, count;
+  raw->create(w.height, w.width, CV_32FC3);
+  valid.create(w.height, w.width, CV_32F);
+  const auto& lin = chroma_.linear_table();
+  for (int y = 0; y < w.height; ++y) {
+    const std::uint8_t* row = rgb.row(w.y + y) + 3 * w.x;
+    float* out = raw->ptr<float>(y);
+    float* v = valid.ptr<float>(y);
+    for (int x = 0; x < w.width; ++x) {
+      v[x] = At(w.x + x, w.y + y).solid_angle > 0.0f ? 1.0f : 0.0f;
+      for (int c = 0; c < 3; ++c) out[3 * x + c] = v[x] * lin[row[3 * x + c]];
+    }
+  }
+  const cv::Size box(2 * k + 1, 2 * k + 1);
+  cv::boxFilter(*raw, *pooled, -1, box, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  cv::boxFilter(valid, count, -1, box, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  for (int y = 0; y < w.height; ++y) {
+    float* p = pooled->ptr<float>(y);
+    const float* n = count.ptr<float>(y);
+    for (int x = 0; x < w.width; ++x) {
+      for (int c = 0; c < 3; ++c) p[3 * x + c] = n[x] > 0.0f ? p[3 * x + c] / n[x] : 0.0f;
+    }
+  }
+}
 
 int BallDetector::Impl::PoolingRadius(const std::optional<Gate>& gate) const {
   if (pool_k_ == 0) return 0;
@@ -56,14 +80,7 @@ internal::Components BallDetector::Impl::LabelPooled(const ImageView<const std::
   if (w.area() == 0) return Label(rgb, w, pooled_chroma_[static_cast<std::size_t>(k - 1)]);
   thread_local cv::Mat linear, smooth;
   thread_local std::vector<std::uint8_t> pooled;
-  linear.create(w.height, w.width, CV_32FC3);
-  const auto& lin = chroma_.linear_table();
-  for (int y = 0; y < w.height; ++y) {
-    const std::uint8_t* row = rgb.row(w.y + y) + 3 * w.x;
-    float* out = linear.ptr<float>(y);
-    for (int i = 0; i < 3 * w.width; ++i) out[i] = lin[row[i]];
-  }
-  cv::boxFilter(linear, smooth, -1, cv::Size(2 * k + 1, 2 * k + 1), cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  PoolWindow(rgb, w, k, &linear, &smooth);
   // Back to sRGB bytes (of the colour the pooled mean says, clamping undone) in an image of the frame's
   // size (only the window is written or read).
   pooled.resize(static_cast<std::size_t>(W_) * H_ * 3);
@@ -79,157 +96,211 @@ internal::Components BallDetector::Impl::LabelPooled(const ImageView<const std::
   return Label(view, w, pooled_chroma_[static_cast<std::size_t>(k - 1)]);
 }
 
-void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps,
-                                       const Blob& blob, const FrameInfo& frame, int k, Detection* det) const {
-  // The region: the blob's box grown by the ring's outer radius, within the image.
-  const int pad = k + 5;
-  const int x0 = std::max(0, blob.x0 - pad), y0 = std::max(0, blob.y0 - pad);
-  const int x1 = std::min(W_, blob.x1 + pad), y1 = std::min(H_, blob.y1 + pad);
+bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, const Eigen::Vector3d& axis, double rho,
+                                      int k, internal::PooledPass* out) const {
+  // The box that holds the cap with its margins: its radius over the smaller of the pixel's steps
+  // there (the foveated warp stretches a pixel radially), plus the ring and the pooling.
+  const auto centre = camera_.RayToPixel(axis);
+  if (!centre || !camera_.IsValidPixel(*centre)) return false;
+  const PixelGeometry& gc = At(static_cast<int>(std::lround(std::clamp(centre->x(), 0.0, W_ - 1.0))),
+                               static_cast<int>(std::lround(std::clamp(centre->y(), 0.0, H_ - 1.0))));
+  const double step = std::max(1e-9, static_cast<double>(std::min(gc.d_du.norm(), gc.d_dv.norm())));
+  const double extent = 1.5 * rho / step + k + 7;
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre->x() - extent)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre->y() - extent)));
+  const int x1 = std::min(W_, static_cast<int>(std::ceil(centre->x() + extent)) + 1);
+  const int y1 = std::min(H_, static_cast<int>(std::ceil(centre->y() + extent)) + 1);
   const int w = x1 - x0, h = y1 - y0;
-  cv::Mat not_blob(h, w, CV_8U, cv::Scalar(255)), not_other(h, w, CV_8U, cv::Scalar(255));
-  const Window& lw = comps.labelled;
-  for (int y = std::max(y0, lw.y); y < std::min(y1, lw.y + lw.height); ++y) {
-    const int* row = comps.labels.ptr<int>(y - lw.y);
-    for (int x = std::max(x0, lw.x); x < std::min(x1, lw.x + lw.width); ++x) {
-      const int lab = row[x - lw.x];
-      if (lab == blob.label) not_blob.at<std::uint8_t>(y - y0, x - x0) = 0;
-      if (lab != 0 && lab != blob.label) not_other.at<std::uint8_t>(y - y0, x - x0) = 0;
-    }
-  }
-  // Chessboard distances (exact for DIST_C) from the blob, into it, and from the other blobs.
-  cv::Mat d_out, d_in, d_other;
-  cv::distanceTransform(not_blob, d_out, cv::DIST_C, 3, CV_32F);
-  cv::Mat is_blob = 255 - not_blob;
-  cv::distanceTransform(is_blob, d_in, cv::DIST_C, 3, CV_32F);
-  cv::distanceTransform(not_other, d_other, cv::DIST_C, 3, CV_32F);
-
-  // Raw linear colours, each with its clamping bias taken off: p' = p - (m - U(m)), m the region's
-  // pooled (box-filtered) value there and U(m) = SensorModel::Unclamp(m) the colour that pooled value
-  // says, so E[p'] is the pixel's true mean also where read noise was clamped at black.
-  const auto& lin = chroma_.linear_table();
+  if (w <= 0 || h <= 0) return false;
+  // Raw linear colours, each with its clamping bias taken off: p' = p - (m - U(m)), m the pooled
+  // (box-filtered) value there and U(m) = SensorModel::Unclamp(m) the colour that pooled value says, so
+  // E[p'] is the pixel's true mean also where read noise was clamped at black.
   thread_local cv::Mat raw, pooled;
-  raw.create(h, w, CV_32FC3);
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = rgb.row(y0 + y) + 3 * x0;
-    float* out = raw.ptr<float>(y);
-    for (int i = 0; i < 3 * w; ++i) out[i] = lin[row[i]];
-  }
-  cv::boxFilter(raw, pooled, -1, cv::Size(2 * k + 1, 2 * k + 1), cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
-  struct Px {
-    int x, y;
-    Eigen::Vector3d p;    // debiased colour
-    Eigen::Vector3d var;  // its variance per channel, at the pooled colour
-  };
-  std::vector<Px> fit_px;
+  PoolWindow(rgb, {x0, y0, w, h}, k, &raw, &pooled);
+  const Eigen::Vector3f a = axis.cast<float>();
+  *out = internal::PooledPass{};
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
-  int ring = 0;
   for (int y = 0; y < h; ++y) {
     const float* r = raw.ptr<float>(y);
     const float* m = pooled.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const PixelGeometry& g = At(x0 + x, y0 + y);
-      const float dout = d_out.at<float>(y, x), dother = d_other.at<float>(y, x);
-      if (g.solid_angle == 0.0f || dother <= k + 1) continue;
-      Px q{x0 + x, y0 + y, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+      if (g.solid_angle == 0.0f) continue;
+      // How far outside the cap's edge, in the pixel's own steps.
+      const double phi = std::acos(std::clamp(static_cast<double>(a.dot(g.ray)), -1.0, 1.0));
+      const double beyond = (phi - rho) / g.size;
+      const bool fit = beyond <= k + 3, ring = beyond >= k + 2 && beyond <= k + 5;
+      if (!fit && !ring) continue;
+      Eigen::Vector3d p, var;
       for (int c = 0; c < 3; ++c) {
         const double mc = m[3 * x + c];
         const double u = unclamp_[static_cast<std::size_t>(std::lround(std::clamp(mc, 0.0, 1.0) * 4096.0))];
-        q.p[c] = r[3 * x + c] - mc + u;
-        q.var[c] = o_.sensor.Variance(u);
+        p[c] = r[3 * x + c] - mc + u;
+        var[c] = o_.sensor.Variance(u);
       }
-      if (dout <= k + 3) fit_px.push_back(q);
-      if (dout >= k + 2 && dout <= k + 4) G += q.p, ++ring;
+      if (ring) G += p, ++out->ring;
+      if (fit) {
+        out->samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, 0.0f, true, g.reach});
+        out->colour.push_back(p);
+        out->var.push_back(var);
+      }
     }
   }
-  if (ring < 8 || fit_px.size() < 8) {
-    det->reason = Reason::kTooSmall;
-    return;
-  }
-  G /= ring;
+  if (out->ring < 8 || out->samples.size() < 8) return false;
+  out->G = G / out->ring;
   // Each pixel unmixed into the ball's colour direction c (any brightness: shading varies over the
   // ball) and the background G, weighted by its channels' noise W = Sigma^-1:
   //   p' = a c + beta G,  [a, beta] = (A^T W A)^-1 A^T W p',  alpha = 1 - beta,
   //   Var[alpha] = [(A^T W A)^-1]_11 .
   Eigen::Matrix<double, 3, 2> A;
   A.col(0) = c_ball_.cast<double>();
-  A.col(1) = G;
-  std::vector<CoverageSample> samples(fit_px.size());
-  std::vector<double> var_alpha(fit_px.size());
-  Eigen::Vector3d axis0 = Eigen::Vector3d::Zero();
-  double omega = 0.0, var_sum = 0.0;
-  for (std::size_t i = 0; i < fit_px.size(); ++i) {
-    const PixelGeometry& g = At(fit_px[i].x, fit_px[i].y);
-    const Eigen::Vector3d wdiag = fit_px[i].var.cwiseMax(1e-9).cwiseInverse();
+  A.col(1) = out->G;
+  out->var_alpha.resize(out->samples.size());
+  for (std::size_t i = 0; i < out->samples.size(); ++i) {
+    const Eigen::Vector3d wdiag = out->var[i].cwiseMax(1e-9).cwiseInverse();
     const Eigen::Matrix2d N = A.transpose() * wdiag.asDiagonal() * A;
+    if (!(std::abs(N.determinant()) > 1e-9 * N.trace() * N.trace())) return false;  // background of the ball's colour
     const Eigen::Matrix2d Ninv = N.inverse();
-    const Eigen::Vector2d ab = Ninv * (A.transpose() * wdiag.cwiseProduct(fit_px[i].p));
-    const double alpha = 1.0 - ab[1];
-    var_alpha[i] = Ninv(1, 1);
-    samples[i] = {g.ray, g.d_du, g.d_dv, g.solid_angle, static_cast<float>(alpha), true, g.reach};
-    omega += alpha * g.solid_angle;
-    var_sum += var_alpha[i];
-    if (d_out.at<float>(fit_px[i].y - y0, fit_px[i].x - x0) == 0) axis0 += g.solid_angle * g.ray.cast<double>();
+    const Eigen::Vector2d ab = Ninv * (A.transpose() * wdiag.cwiseProduct(out->colour[i]));
+    out->samples[i].alpha = static_cast<float>(1.0 - ab[1]);
+    out->var_alpha[i] = Ninv(1, 1);
   }
-  const double pixel = camera_.PixelAngularSize(blob.centroid);
-  const double pred_var = var_sum / static_cast<double>(fit_px.size());
-  CapFitOptions fit_options = o_.fit;
-  fit_options.tolerance_rad = 0.005 * pixel;
-  fit_options.prior_sigma = std::sqrt(pred_var + o_.fit.prior_sigma * o_.fit.prior_sigma);
-  const double rho0 = std::acos(std::clamp(1.0 - std::max(omega, 0.25 * pixel * pixel) / (2.0 * kPi), -1.0, 1.0));
-  const std::optional<CapFit> fit = FitCap(samples, axis0.normalized(), rho0, fit_options);
-  if (!fit) {
+  return true;
+}
+
+void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps,
+                                       const Blob& blob, const FrameInfo& frame, int k, Detection* det) const {
+  // The first cap from the pooled blob: its mean ray and its solid angle.
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  double omega = 0.0;
+  const Window& lw = comps.labelled;
+  for (int y = blob.y0; y < blob.y1; ++y) {
+    const int* row = comps.labels.ptr<int>(y - lw.y);
+    for (int x = blob.x0; x < blob.x1; ++x) {
+      if (row[x - lw.x] != blob.label) continue;
+      const PixelGeometry& g = At(x, y);
+      axis += g.solid_angle * g.ray.cast<double>();
+      omega += g.solid_angle;
+    }
+  }
+  if (!(omega > 0)) {
     det->reason = Reason::kTooSmall;
     return;
   }
-  // The matched filter's signal to noise.
-  double signal = 0.0, noise2 = 0.0, area = 0.0;
-  for (std::size_t i = 0; i < fit_px.size(); ++i) {
-    const double ah = CapCoverage(samples[i], fit->axis, fit->rho);
-    signal += ah;
-    noise2 += ah * ah * var_alpha[i];
-    area += samples[i].alpha;
+  axis.normalize();
+  double rho = std::acos(std::clamp(1.0 - omega / (2.0 * kPi), -1.0, 1.0));
+  const double pixel = camera_.PixelAngularSize(blob.centroid);
+  CapFitOptions fit_options = o_.fit;
+  fit_options.tolerance_rad = 0.005 * pixel;
+  // The pixels follow the cap: a fragment of a large ball's pooled blob grows to the whole ball.
+  thread_local internal::PooledPass pass;
+  std::optional<CapFit> fit;
+  double pred_var = 0.0;
+  for (int it = 0; it < 3; ++it) {
+    if (!PooledPixels(rgb, axis, rho, k, &pass)) {
+      det->reason = Reason::kLowSnr;  // too little around it, or a background of the ball's colour
+      return;
+    }
+    double var_sum = 0.0;
+    for (const double v : pass.var_alpha) var_sum += v;
+    pred_var = var_sum / static_cast<double>(pass.var_alpha.size());
+    fit_options.prior_sigma = std::sqrt(pred_var + o_.fit.prior_sigma * o_.fit.prior_sigma);
+    fit = FitCap(pass.samples, axis, rho, fit_options);
+    if (!fit) {
+      det->reason = Reason::kTooSmall;
+      return;
+    }
+    const double moved = std::atan2(axis.cross(fit->axis).norm(), axis.dot(fit->axis)) + std::abs(fit->rho - rho);
+    axis = fit->axis, rho = fit->rho;
+    if (moved < 0.3 * pixel) break;
   }
-  const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
+  PooledVerdict(pass, *fit, pred_var, frame, k, det);
+}
+
+void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
+                                       const FrameInfo& frame, int k, Detection* det) const {
+  // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
+  // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
+  double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
+  Eigen::Vector3d num = Eigen::Vector3d::Zero(), num_var = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < pass.samples.size(); ++i) {
+    const double ah = CapCoverage(pass.samples[i], fit.axis, fit.rho);
+    signal += ah;
+    noise2 += ah * ah * pass.var_alpha[i];
+    area += pass.samples[i].alpha;
+    s2 += ah * ah;
+    num += ah * (pass.colour[i] - pass.G);
+    num_var += ah * ah * pass.var[i];
+  }
+  const double pixel = camera_.PixelAngularSize(det->centre_px);
   det->area_px = area;
   det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
-  det->axis_E = fit->axis;
-  det->rho_rad = fit->rho;
-  det->coverage_sigma = fit->sigma;
-  det->fit_unit_cov = fit->unit_cov;
-  det->pixel_rad = pixel;
+  det->axis_E = fit.axis;
+  det->rho_rad = fit.rho;
+  det->coverage_sigma = fit.sigma;
+  det->fit_unit_cov = fit.unit_cov;
   det->visible_fraction = 1.0;
-  if (const auto uv = camera_.RayToPixel(fit->axis)) det->centre_px = *uv;
-  if (snr < o_.min_snr) {
+  if (const auto uv = camera_.RayToPixel(fit.axis)) det->centre_px = *uv;
+  det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
+  const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
+  if (!(s2 > 0) || snr < o_.min_snr) {
     det->reason = Reason::kLowSnr;
     return;
   }
-  const double cap = 2.0 * kPi * (1.0 - std::cos(fit->rho));
-  det->inside_fraction = CapInsideImage(fit->axis, fit->rho, pixel) ? 1.0 : std::min(1.0, PredictedInImage(fit->axis, fit->rho) / cap);
+  // The ball's colour must show: a patch merely darker or brighter than its surround also unmixes to
+  // some coverage (a dark one as a ball of no brightness). Its chromaticity must differ from the
+  // background's by more than 3 sigma of its own noise, else its colour cannot be told (low_snr), and
+  // lie within the tolerance and those 3 sigma of the nominal, else it is something else (a brick, the
+  // skin: no_blob).
+  const Eigen::Vector3d B = pass.G + num / s2, B_var = num_var / (s2 * s2);
+  if (!(B.sum() > 0)) {
+    det->reason = Reason::kLowSnr;
+    return;
+  }
+  const Eigen::Vector3d q = B / B.sum(), q_ball = o_.ball_color / o_.ball_color.sum();
+  double v = 0.0;
+  for (int c = 0; c < 3; ++c) v += B_var[c] * (1.0 - 2.0 * q[c] + q.squaredNorm());
+  const double chroma_3sigma = 3.0 * std::sqrt(v) / B.sum();
+  if ((q - pass.G / pass.G.sum()).norm() <= chroma_3sigma) {
+    det->reason = Reason::kLowSnr;
+    return;
+  }
+  if ((q - q_ball).norm() > tolerance_ + chroma_3sigma) {
+    det->reason = Reason::kNoBlob;
+    return;
+  }
+  const double cap = 2.0 * kPi * (1.0 - std::cos(fit.rho));
+  det->inside_fraction = CapInsideImage(fit.axis, fit.rho, pixel) ? 1.0 : std::min(1.0, PredictedInImage(fit.axis, fit.rho) / cap);
+  // The ring and the pooling reach k + 5 pixels past the edge: they must find the image there too.
+  if (det->inside_fraction >= 0.995 && !CapInsideImage(fit.axis, fit.rho + (k + 4) * pixel, pixel)) det->inside_fraction = 0.99;
 
   // The covariance: the residual noise, once where the sensor explains it, correlated beyond.
-  const double s2 = fit->sigma * fit->sigma, s0 = o_.fit.prior_sigma;
-  const double noise = s2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, s2 - pred_var - s0 * s0);
-  Eigen::Matrix3d cov = noise * fit->unit_cov;
-  cov += Eigen::Vector3d(std::pow(o_.direction_floor_px * pixel, 2), std::pow(o_.direction_floor_px * pixel, 2),
-                         std::pow(o_.radius_floor_px * pixel, 2)).asDiagonal();
+  const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
+  const double noise = f2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
+  Eigen::Matrix3d cov = noise * fit.unit_cov;
+  // Floors in local pixels: the clean image's, and the pooled model's own (a constant background
+  // around the ball, the clamping undone from pooled values at its edge), which no residual shows.
+  const double floor_dir = std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel;
+  const double floor_rho = std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel;
+  cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
   cov *= o_.covariance_scale * o_.covariance_scale;
   // The eye's sweep over the exposure smears the disc along it (the efference copy tells how far).
-  const double sweep = EyeSweep(frame, fit->axis);
-  det->smear = sweep / (2.0 * fit->rho);
+  const double sweep = EyeSweep(frame, fit.axis);
+  det->smear = sweep / (2.0 * fit.rho);
   cov(2, 2) += std::pow(0.3 * sweep, 2);
   cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.25 * sweep, 2);
   double inflate = 1.0;
   if (det->inside_fraction < 0.995) {
+    // The pooling and the ring reach past the border, where the model of neither holds.
     det->reason = Reason::kAtBorder;
-    if (det->inside_fraction < o_.min_inside_fraction) return;
-    inflate = o_.degraded_inflation;
+    return;
   } else if (det->smear > o_.smear_above) {
     det->reason = Reason::kSmeared;
     if (det->smear > o_.max_smear) return;
     inflate = o_.degraded_inflation;
   }
   cov *= inflate * inflate;
-  det->measurement = ToMeasurement(fit->axis, fit->rho, cov, frame);
+  det->measurement = ToMeasurement(fit.axis, fit.rho, cov, frame);
 }
 
 }  // namespace eyecatch::perception

@@ -41,6 +41,16 @@ struct Components {
   std::vector<Blob> blobs;
 };
 
+// The pooled measurement's pixels around a cap (pooled_measure.cc): each one's coverage, debiased
+// colour, per-channel variance and coverage variance, and the background's mean colour.
+struct PooledPass {
+  std::vector<CoverageSample> samples;
+  std::vector<Eigen::Vector3d> colour, var;
+  std::vector<double> var_alpha;
+  Eigen::Vector3d G = Eigen::Vector3d::Zero();
+  int ring = 0;
+};
+
 }  // namespace internal
 
 class BallDetector::Impl {
@@ -57,6 +67,9 @@ class BallDetector::Impl {
   using PixelGeometry = internal::PixelGeometry;
   using Window = internal::Window;
 
+  // One search and measurement, pooled over (2k + 1)^2 pixels (k = 0: per pixel).
+  Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
+                     int k) const;
   Window GateWindow(const Gate& gate) const;
   // The ball-coloured components of the window by `chroma`.
   Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
@@ -64,6 +77,9 @@ class BallDetector::Impl {
   // With a noisy sensor: the same on the image box-filtered over (2k + 1)^2 pixels, with the
   // tolerance widened by what is left of the noise there.
   Components LabelPooled(const ImageView<const std::uint8_t>& rgb, const Window& window, int k) const;
+  // The window's linear colours (0 where the camera sees nothing) and their mean over the valid
+  // pixels of each (2k + 1)^2 box.
+  void PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw, cv::Mat* pooled) const;
   // How far to pool for a gate (or none): the noise's need, capped by the ball's predicted size.
   int PoolingRadius(const std::optional<Gate>& gate) const;
   void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
@@ -72,6 +88,13 @@ class BallDetector::Impl {
   // between the ball's and the background's mean colours, with the noise the sensor model predicts.
   void MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
                      const FrameInfo& frame, int k, Detection* det) const;
+  // The pixels within k + 3 of the cap's edge (the fit's) and k + 2 to k + 5 beyond it (the ring's),
+  // unmixed; false when there are too few or the background has the ball's colour.
+  bool PooledPixels(const ImageView<const std::uint8_t>& rgb, const Eigen::Vector3d& axis, double rho, int k,
+                    internal::PooledPass* out) const;
+  // The fitted cap's signal to noise, colour, covariance and reason, and its measurement.
+  void PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var, const FrameInfo& frame,
+                     int k, Detection* det) const;
   // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).
   double EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const;
   // The measurement from the cone (axis, rho) with the covariance of (t_az, t_el, rho): stamped at
@@ -96,6 +119,7 @@ class BallDetector::Impl {
   std::vector<internal::ChromaClassifier> pooled_chroma_;
   std::vector<float> unclamp_;                // a pooled mean in [0, 1] (4096 steps) -> the colour it says
   std::vector<std::uint8_t> pooled_to_srgb_;  // ... as an sRGB byte
+  double tolerance_ = 0.0;         // chromaticity tolerance, widened by the colour's range (vary.*)
   double radius_rel_sigma_ = 0.0;  // the observer's uncertainty of the ball's size (vary.*), relative
 };
 

@@ -35,6 +35,19 @@ double TrueAreaPx(const CameraModel& camera, const Eigen::Vector3d& p_E, double 
   return 2 * kPi * (1 - std::cos(rho)) / du.cross(dv).norm();
 }
 
+// Whether the ball's cap grown by `margin_px` local pixels lies on valid pixels of the image.
+bool Surrounded(const CameraModel& camera, const Eigen::Vector3d& p_E, double R, double margin_px) {
+  const Eigen::Vector3d a = p_E.normalized();
+  const double r = std::asin(R / p_E.norm()) + margin_px * camera.PixelAngularSize(*camera.RayToPixel(p_E));
+  const Eigen::Vector3d t1 = a.unitOrthogonal(), t2 = a.cross(t1);
+  for (int k = 0; k < 32; ++k) {
+    const double phi = 2 * kPi * k / 32;
+    const auto uv = camera.RayToPixel(std::cos(r) * a + std::sin(r) * (std::cos(phi) * t1 + std::sin(phi) * t2));
+    if (!uv || !camera.IsValidPixel(*uv)) return false;
+  }
+  return true;
+}
+
 LevelStats RunLevel(double light_level, std::uint64_t seed, bool pooled) {
   scenes::Scene scene = scenes::DefaultScene();
   scene.eye.light_level = light_level;
@@ -56,8 +69,10 @@ LevelStats RunLevel(double light_level, std::uint64_t seed, bool pooled) {
     const Detection d = (s.pinhole ? on_pin : on_fov).Detect(s.frame.rgb.view(), {s.X_WE, 0.0, 0}, std::nullopt);
     ++st.frames;
     ++st.reasons[ReasonName(d.reason)];
-    // A ball of 40 pixels or more, not in the caster's shadow: clearly visible at these levels.
-    const bool clear = !s.shadowed && TrueAreaPx(camera, s.p_E, o.ball_radius_m) >= 40.0;
+    // A ball of 40 pixels or more, not in the caster's shadow, with 12 pixels of image around it (the
+    // pooling's context): clearly visible at these levels.
+    const bool clear = !s.shadowed && TrueAreaPx(camera, s.p_E, o.ball_radius_m) >= 40.0 &&
+                       Surrounded(camera, s.p_E, o.ball_radius_m, 12.0);
     st.clear += clear;
     if (!d.measurement) continue;
     st.clear_measured += clear;
@@ -87,26 +102,29 @@ LevelStats RunLevel(double light_level, std::uint64_t seed, bool pooled) {
 }
 
 // What holds today (the bar is 97% inside 3 sigma and 95% of the clear balls measured at every
-// level; the pooled path does not reach it yet): pooling turns a detector that is confidently wrong in
-// most dim frames into one that is mostly honest, measuring fewer of them and naming why not.
-TEST(PooledMeasure, DimLightMeasurementsAreMostlyHonestWherePerPixelColourIsConfidentlyWrong) {
+// level; the pooled path does not reach it yet at 40 e-): pooling turns a detector that is confidently
+// wrong in most dim frames into one that is honest in nearly all it measures, and names why not.
+TEST(PooledMeasure, DimLightMeasurementsAreHonestWherePerPixelColourIsConfidentlyWrong) {
   for (const double level : {100.0, 40.0}) {
     const std::uint64_t seed = 9100 + static_cast<std::uint64_t>(level);
     const LevelStats pooled = RunLevel(level, seed, true), single = RunLevel(level, seed, false);
-    ASSERT_GE(pooled.measured, 10) << level;
+    ASSERT_GE(pooled.measured, 20) << level;
     const double pooled_in = static_cast<double>(pooled.dir_in) / pooled.measured;
     const double single_in = static_cast<double>(single.dir_in) / std::max(1, single.measured);
-    EXPECT_GE(pooled_in, 0.75) << level;
-    EXPECT_GT(pooled_in, single_in + 0.3) << level;
+    EXPECT_GE(pooled_in, level >= 100 ? 0.97 : 0.85) << level;
+    EXPECT_GE(static_cast<double>(pooled.depth_in) / pooled.measured, level >= 100 ? 0.97 : 0.85) << level;
+    EXPECT_GT(pooled_in, single_in + 0.4) << level;
+    EXPECT_GE(pooled.clear_measured, (level >= 100 ? 0.95 : 0.85) * pooled.clear) << level;
     for (const auto& [reason, n] : pooled.reasons) {
       EXPECT_TRUE(reason.empty() || reason == "low_snr" || reason == "too_small" || reason == "no_blob" ||
                   reason == "at_border")
           << reason;
     }
   }
-  // The brightest of the dim levels measures every clearly visible ball.
-  const LevelStats bright = RunLevel(100.0, 9300, true);
-  EXPECT_GE(bright.clear_measured, 0.9 * bright.clear);
+  // Held out: another seed at 100 e-.
+  const LevelStats held = RunLevel(100.0, 9300, true);
+  EXPECT_GE(held.clear_measured, 0.95 * held.clear);
+  EXPECT_GE(static_cast<double>(held.dir_in) / held.measured, 0.94);
 }
 
 }  // namespace
