@@ -4,6 +4,7 @@
 
 #include "perception/ball_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -396,6 +397,7 @@ TEST(BallDetector, AMotionBlurredBallIsMeasuredHonestlyAtMidExposure) {
   for (const double exposure : {0.005, 0.01}) {
     int frames = 0, measured = 0, dir_in = 0, depth_in = 0, smeared = 0;
     double dir_sq = 0, depth_sq = 0, smear_max = 0;
+    std::vector<double> angle_err, depth_err;
     for (int i = 0; frames < 80 && i < 400; ++i) {
       RandomStream rng(777, StreamPurpose::kTest, {static_cast<std::uint64_t>(i)});
       const double az = rng.Uniform(DegToRad(-40), DegToRad(40)), el = rng.Uniform(DegToRad(-30), DegToRad(20));
@@ -451,6 +453,8 @@ TEST(BallDetector, AMotionBlurredBallIsMeasuredHonestlyAtMidExposure) {
       depth_in += sc.depth_nd <= 3.0;
       dir_sq += sc.normalised.squaredNorm() / 2;
       depth_sq += sc.depth_norm * sc.depth_norm;
+      angle_err.push_back(sc.angle_rad);
+      depth_err.push_back(std::abs(d.measurement->z[2] / (d.measurement->X_WE.inverse() * p_mid).norm() - 1.0));
       if (sc.direction_md > 3.0 || sc.depth_nd > 3.0) {
         std::printf("outside 3 sigma: #%d %s, streak %.2f diameters, depth %.2f m: direction %.2f, depth %.2f\n", i,
                     ReasonName(d.reason), d.smear, depth, sc.direction_md, sc.depth_nd);
@@ -461,6 +465,9 @@ TEST(BallDetector, AMotionBlurredBallIsMeasuredHonestlyAtMidExposure) {
                 "direction %.3f, depth %.3f; rms normalised error: direction %.2f, depth %.2f\n",
                 1e3 * exposure, measured, frames, smeared, smear_max, dir_frac, depth_frac,
                 std::sqrt(dir_sq / measured), std::sqrt(depth_sq / measured));
+    std::sort(angle_err.begin(), angle_err.end()), std::sort(depth_err.begin(), depth_err.end());
+    std::printf("  median errors: direction %.2f arcmin, depth %.2f%%\n", RadToDeg(angle_err[angle_err.size() / 2]) * 60,
+                100 * depth_err[depth_err.size() / 2]);
     EXPECT_GE(frames, 60);
     EXPECT_GE(measured, 0.8 * frames);
     EXPECT_GE(dir_frac, 0.97) << exposure;
