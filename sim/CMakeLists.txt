@@ -1,6 +1,6 @@
 eyecatch_module(sim
   SOURCES atomic_file.cc read_file.cc batch.cc batch_report.cc build_info.cc closed_loop.cc dataset.cc frame_label.cc sha256.cc
-          regression.cc stage_options.cc sweep.cc trial_outcome.cc trial_runner.cc trial_writer.cc
+          perception_grid.cc regression.cc stage_options.cc sweep.cc trial_outcome.cc trial_runner.cc trial_writer.cc
   PUBLIC_DEPS eyecatch::core eyecatch::scenes eyecatch::render eyecatch::perception eyecatch::estimator
               eyecatch::motor
   PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)

@@ -20,5 +20,6 @@ void AddRegressCommand(CLI::App& app, ExitCode& exit_code);
 void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code);
 void AddRenderCommand(CLI::App& app, ExitCode& exit_code);
 void AddDetectCommand(CLI::App& app, ExitCode& exit_code);
+void AddPerceptionGridCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools

@@ -1,0 +1,78 @@
+#pragma once
+// The perception test set: how well the detector measures the ball over the conditions people will
+// hit, cell by cell. A cell is a light level (no sensor noise, or photo-electrons at white with read
+// noise) x an exposure (still, or 5-20 ms with the eye pursuing or in a saccade) x an eye camera
+// (foveated, pinhole, fisheye) x a ball colour; within it each frame draws the gaze (walls, ground,
+// sky behind), the ball's distance (log-uniform), eccentricity and, with an exposure, its velocity
+// and the eye's rotation. Only frames whose ball is wholly visible (on min_visible_px pixel centres or
+// more) and inside the image at both ends of the exposure count (the id AOV; truth labels only).
+// Each frame is rendered through the renderer's public API and measured by the detector the scene
+// configures (sim/stage_options.h), ungated; the measurement is scored against the ball at
+// mid-exposure in the measurement's own eye frame. Deterministic: every draw comes from
+// RandomStream(seed, kTest, {cell, attempt}).
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scenes/scene.h"
+
+namespace eyecatch::sim {
+
+enum class EyeMotion { kStill, kPursuit, kSaccade };
+const char* EyeMotionName(EyeMotion motion);  // "still" | "pursuit" | "saccade"
+
+struct ExposureCase {
+  double exposure_s = 0.0;
+  EyeMotion motion = EyeMotion::kStill;
+};
+
+struct PerceptionGridOptions {
+  std::vector<double> light_levels{0.0, 100.0, 40.0, 20.0};  // 0: no sensor noise
+  double read_noise_e = 3.0;
+  std::vector<ExposureCase> exposures{{0.0, EyeMotion::kStill},    {0.005, EyeMotion::kPursuit},
+                                      {0.01, EyeMotion::kPursuit}, {0.02, EyeMotion::kPursuit},
+                                      {0.01, EyeMotion::kSaccade}, {0.02, EyeMotion::kSaccade}};
+  std::vector<std::string> cameras{"foveated", "pinhole", "fisheye"};
+  // The ball's colours, taken in turn: the scene's orange and a yellow-green tennis ball.
+  std::vector<Eigen::Vector3d> colors{{1.0, 0.45, 0.05}, {0.55, 0.75, 0.08}};
+  int frames_per_cell = 16;
+  int min_visible_px = 3;
+  int image_size = 128;
+  double min_depth_m = 0.5, max_depth_m = 8.0;
+  double max_ecc_deg = 40.0;                   // and 0.9 of the camera's half field of view
+  double pursuit_deg_s[2] = {10.0, 60.0};      // the eye's speed while the shutter is open
+  double saccade_deg_s[2] = {150.0, 400.0};
+  double ball_speed_mps[2] = {1.0, 10.0};
+  std::uint64_t seed = 1;
+  std::function<void(int done, int total)> progress;
+};
+
+struct GridCell {
+  double light_level = 0.0;
+  ExposureCase exposure;
+  std::string camera;
+  Eigen::Vector3d color = Eigen::Vector3d::Zero();
+  int frames = 0;              // ball wholly visible and inside the image
+  int measured = 0;
+  int direction_inside = 0;    // of the measured: inside 3 sigma in direction (Mahalanobis, 2 dof)
+  int range_inside = 0;        // ... and in range
+  double median_direction_arcmin = 0.0, median_range_percent = 0.0;  // of the measured
+  double median_direction_px = 0.0;  // in local pixels (the camera's angular pixel size there)
+  std::map<std::string, int> reasons;  // why not measured (or why inflated), by name
+  std::vector<double> direction_errors_arcmin, range_errors_percent;  // of the measured, frame by frame
+};
+
+std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const PerceptionGridOptions& options);
+
+// One row a cell: the CSV with a header, and a Markdown table. GridSummary: the cells of one light
+// level and exposure pooled over the cameras and balls, a row each (the README's table).
+std::string GridCsv(const std::vector<GridCell>& cells);
+std::string GridMarkdown(const std::vector<GridCell>& cells);
+std::string GridSummary(const std::vector<GridCell>& cells);
+
+}  // namespace eyecatch::sim

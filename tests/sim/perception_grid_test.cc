@@ -1,0 +1,69 @@
+// The perception test set (sim/perception_grid.h) on a reduced grid: what holds in every cell of it
+// today, asserted; the full grid and its table come from `eyecatch perception-grid` (README).
+
+#include "sim/perception_grid.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "scenes/scene_loader.h"
+
+namespace eyecatch::sim {
+namespace {
+
+int Sum(const std::vector<GridCell>& cells, int GridCell::*field) {
+  int n = 0;
+  for (const auto& c : cells) n += c.*field;
+  return n;
+}
+
+TEST(PerceptionGrid, TheSameSeedGivesTheSameTableWithAnyThreadCount) {
+  PerceptionGridOptions o;
+  o.light_levels = {40.0};
+  o.exposures = {{0.01, EyeMotion::kPursuit}};
+  o.cameras = {"foveated"};
+  o.frames_per_cell = 4;
+  const std::string many = GridCsv(RunPerceptionGrid(scenes::DefaultScene(), o));
+  std::string one;
+  {
+    tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = GridCsv(RunPerceptionGrid(scenes::DefaultScene(), o));
+  }
+  EXPECT_EQ(many, one);
+  o.seed = 2;
+  EXPECT_NE(GridCsv(RunPerceptionGrid(scenes::DefaultScene(), o)), many);
+}
+
+TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
+  // Bright light, still and 5 ms pursuit, the three cameras and both balls: 12 cells of 10 frames.
+  PerceptionGridOptions o;
+  o.light_levels = {0.0};
+  o.exposures = {{0.0, EyeMotion::kStill}, {0.005, EyeMotion::kPursuit}};
+  o.frames_per_cell = 10;
+  o.seed = 31;
+  const std::vector<GridCell> cells = RunPerceptionGrid(scenes::DefaultScene(), o);
+  ASSERT_EQ(cells.size(), 12u);
+  std::fputs(GridMarkdown(cells).c_str(), stdout);
+  const int frames = Sum(cells, &GridCell::frames), measured = Sum(cells, &GridCell::measured);
+  EXPECT_EQ(frames, 120);
+  EXPECT_GE(measured, 0.85 * frames);
+  EXPECT_GE(Sum(cells, &GridCell::direction_inside), 0.97 * measured);
+  EXPECT_GE(Sum(cells, &GridCell::range_inside), 0.97 * measured);
+  for (const GridCell& c : cells) {
+    // Sub-pixel: the median direction error of a still frame below a local pixel.
+    if (c.exposure.exposure_s == 0.0 && c.measured > 0) {
+      EXPECT_LT(c.median_direction_px, 1.0) << c.camera;
+    }
+    for (const auto& [reason, n] : c.reasons) {
+      EXPECT_TRUE(reason.empty() || reason == "too_small" || reason == "no_blob" || reason == "smeared" ||
+                  reason == "occluded" || reason == "at_border")
+          << reason;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eyecatch::sim
