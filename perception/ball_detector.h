@@ -82,8 +82,9 @@ struct DetectorOptions {
   SensorModel sensor;
   double pool_sigmas = 3.0;
   int max_pool_radius = 6;
-  double min_snr = 5.0;
+  double min_snr = 8.0;
   double pooled_floor_px = 0.2;     // pooled: floor of the direction's and rho's sigma, local pixels
+  double pooled_floor_rel = 0.03;   // ... and as a share of rho
   int min_blob_px = 3;              // less seen coverage (pixels) than this: too_small
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball

@@ -278,10 +278,12 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
   const double noise = f2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
   Eigen::Matrix3d cov = noise * fit.unit_cov;
-  // Floors in local pixels: the clean image's, and the pooled model's own (a constant background
-  // around the ball, the clamping undone from pooled values at its edge), which no residual shows.
-  const double floor_dir = std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel;
-  const double floor_rho = std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel;
+  // Floors in local pixels, the clean image's and the pooled model's own (a constant background
+  // around the ball, the clamping undone from pooled values at its edge, the shading of a large
+  // ball's unlit side: errors no residual shows), and a share of the ball's radius (they grow with it).
+  const double floor_rel = o_.pooled_floor_rel * fit.rho;
+  const double floor_dir = std::hypot(std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
+  const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
   cov *= o_.covariance_scale * o_.covariance_scale;
   // The eye's sweep over the exposure smears the disc along it (the efference copy tells how far).

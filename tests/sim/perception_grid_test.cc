@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -63,6 +65,33 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
           << reason;
     }
   }
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define EYECATCH_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define EYECATCH_UNDER_ASAN 1
+#endif
+
+TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "a minute of rendering under the sanitizers; the release suite checks it";
+#endif
+  std::ifstream in(std::string(EYECATCH_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string readme = text.str();
+  const std::string open = "<!-- perception-grid: eyecatch perception-grid --frames 16 -->\n", close = "<!-- /perception-grid -->";
+  const auto a = readme.find(open), b = readme.find(close);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  PerceptionGridOptions o;  // the command's defaults with --frames 16
+  o.frames_per_cell = 16;
+  EXPECT_EQ(readme.substr(a + open.size(), b - a - open.size()), GridSummary(RunPerceptionGrid(scenes::DefaultScene(), o)));
 }
 
 }  // namespace
