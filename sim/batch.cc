@@ -17,6 +17,7 @@
 #include "scenes/scene_loader.h"
 #include "scenes/trial_variation.h"
 #include "sim/atomic_file.h"
+#include "sim/internal/batch_layout.h"
 #include "sim/internal/batch_report.h"
 #include "sim/build_info.h"
 #include "sim/read_file.h"
@@ -41,11 +42,7 @@ Shard Shard::Parse(const std::string& text, const std::string& where) {
 
 namespace {
 
-std::string TrialName(int i) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%06d", i);
-  return buf;
-}
+using internal::TrialName;
 
 // What makes two runs the same batch: the scene, the trial count, the shard and what each trial writes
 // (eye frames; a dataset's frames every K ticks), so a resume never mixes outputs of another kind.
@@ -142,11 +139,11 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   result.ran = static_cast<int>(todo.size());
-  WriteBatchIndex(dir.string());
+  WriteBatchIndex(dir.string(), o.write_index);
   return result;
 }
 
-void WriteBatchIndex(const std::string& dir_text) {
+void WriteBatchIndex(const std::string& dir_text, const std::function<void(const std::string&)>& write_index) {
   const fs::path dir(dir_text), trials_dir = dir / "trials";
   const ordered_json identity = ReadJsonFile(dir / "batch.json");
   const int trials = identity.at("trials").get<int>();
@@ -170,7 +167,7 @@ void WriteBatchIndex(const std::string& dir_text) {
     for (const auto& e : fs::recursive_directory_iterator(t)) {
       if (!e.is_regular_file()) continue;
       const std::string rel = fs::relative(e.path(), t).generic_string();
-      if (rel != "timing.json") names.push_back(rel);
+      if (rel != internal::kUnhashedTrialFile) names.push_back(rel);
     }
     std::sort(names.begin(), names.end());
     for (const auto& n : names) files[n] = Sha256File((t / n).string());
@@ -184,47 +181,14 @@ void WriteBatchIndex(const std::string& dir_text) {
   const std::string report = ReportMarkdown(identity, results);
   WriteFileAtomic((dir / "summary.csv").string(), summary);
   WriteFileAtomic((dir / "report.md").string(), report);
-  manifest["summary.csv"] = Sha256Hex(summary);
-  manifest["report.md"] = Sha256Hex(report);
+  if (write_index) write_index(dir.string());
+  ordered_json files = ordered_json::object();
+  for (const std::string_view name : internal::kIndexFiles) {
+    const fs::path p = dir / name;
+    if (fs::exists(p)) files[std::string(name)] = Sha256File(p.string());
+  }
+  manifest["files"] = files;
   WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
-}
-
-}  // namespace eyecatch::sim
-
-namespace eyecatch::sim {
-
-bool VerifyBatch(const std::string& dir_text, std::vector<std::string>* problems, int* files_checked) {
-  const fs::path dir(dir_text);
-  if (!fs::exists(dir / "manifest.json")) throw InputError(dir_text, "", "not a batch directory (no manifest.json)");
-  const ordered_json manifest = ReadJsonFile(dir / "manifest.json");
-  int checked = 0;
-  auto check = [&](const fs::path& p, const std::string& want) {
-    ++checked;
-    if (!fs::exists(p)) {
-      problems->push_back("missing: " + fs::relative(p, dir).generic_string());
-    } else if (Sha256File(p.string()) != want) {
-      problems->push_back("changed: " + fs::relative(p, dir).generic_string());
-    }
-  };
-  std::vector<int> listed;
-  for (const auto& t : manifest.at("trials")) {
-    const int i = t.at("index").get<int>();
-    listed.push_back(i);
-    for (const auto& [name, sha] : t.at("files").items()) check(dir / "trials" / TrialName(i) / name, sha.get<std::string>());
-  }
-  for (const char* f : {"summary.csv", "report.md"}) {
-    if (manifest.contains(f)) check(dir / f, manifest[f].get<std::string>());
-  }
-  if (fs::exists(dir / "trials")) {
-    for (const auto& e : fs::directory_iterator(dir / "trials")) {
-      const std::string name = e.path().filename().string();
-      if (name.find(".partial") != std::string::npos) continue;
-      const int i = std::atoi(name.c_str());
-      if (std::find(listed.begin(), listed.end(), i) == listed.end()) problems->push_back("not in the manifest: trials/" + name);
-    }
-  }
-  if (files_checked) *files_checked = checked;
-  return problems->empty();
 }
 
 void MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_text) {

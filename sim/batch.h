@@ -2,8 +2,10 @@
 // Batches: N closed-loop trials of one base scene, trial i being scenes::VaryScene(base, i). Layout:
 //   DIR/batch.json             what this directory holds (base scene hash, trial count, shard)
 //   DIR/trials/NNNNNN/         one finished trial: scene.yaml, trial.json, timeline.csv, timing.json
-//   DIR/manifest.json          build, Embree ISA, and every finished trial with its seed and file hashes
 //   DIR/summary.csv, report.md one row per trial; catch rate with a confidence interval, distributions
+//   DIR/manifest.json          build, Embree ISA, every finished trial with its seed and the hash of
+//                              each of its files, and the hash of each file above (and of a sweep's
+//                              setting.json, a dataset's labels.jsonl and annotations.json)
 // A trial is written into DIR/trials/.NNNNNN.partial and renamed into place when complete, so running
 // the same command again skips finished trials, and a run killed at any moment (even kill -9) and
 // restarted ends with the same bytes as an uninterrupted one. Every file is a pure function of the
@@ -42,6 +44,9 @@ struct BatchOptions {
   int dataset_every = 1;
   // Called as trials finish (or are found finished) with (done, total) of this shard.
   std::function<void(int, int)> progress;
+  // Writes more index files at the top of DIR (a dataset's labels), after the trials and before the
+  // manifest, which hashes them; nothing when empty.
+  std::function<void(const std::string& dir)> write_index;
 };
 
 struct BatchResult {
@@ -52,11 +57,14 @@ struct BatchResult {
 // Throws InputError for a bad directory (unwritable, or holding another batch).
 BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& options);
 
-// Rebuilds DIR/manifest.json, summary.csv and report.md from the finished trials on disk.
-void WriteBatchIndex(const std::string& dir);
+// Rebuilds summary.csv, report.md, then (through `write_index`) any other index file, and last
+// DIR/manifest.json from the finished trials on disk.
+void WriteBatchIndex(const std::string& dir, const std::function<void(const std::string& dir)>& write_index = {});
 
-// Re-hashes every file the manifest lists. `problems` gets one line per mismatch, missing file or
-// unlisted trial; true when there are none. Throws InputError when DIR is not a batch.
+// Re-hashes every file the manifest lists and looks for files it does not list (anywhere in DIR but
+// the unhashed report.png and the trials' timing.json). `problems` gets one line per file: "changed: ",
+// "missing: " or "not in the manifest: " and its path relative to DIR; true when there are none.
+// Throws InputError when DIR is not a batch or its manifest is malformed. (sim/batch_verify.cc)
 bool VerifyBatch(const std::string& dir, std::vector<std::string>* problems, int* files_checked);
 
 // Joins shard directories of one batch into `out_dir`, equal byte for byte to an unsharded run.

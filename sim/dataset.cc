@@ -21,8 +21,9 @@ void RunDataset(const scenes::Scene& base, const DatasetOptions& o) {
   BatchOptions b = o.batch;
   b.dataset = true;
   b.dataset_every = o.every;
+  const bool coco = o.coco;
+  b.write_index = [coco](const std::string& dir) { WriteDatasetIndex(dir, coco); };
   RunBatch(base, b);
-  WriteDatasetIndex(b.out_dir, o.coco);
 }
 
 void WriteDatasetIndex(const std::string& dir_text, bool coco) {
@@ -77,6 +78,8 @@ void WriteDatasetIndex(const std::string& dir_text, bool coco) {
     c["categories"] = ordered_json::array({{{"id", 1}, {"name", "ball"}, {"supercategory", "object"},
                                             {"keypoints", {"centre"}}, {"skeleton", ordered_json::array()}}});
     WriteFileAtomic((dir / "annotations.json").string(), c.dump(1) + "\n");
+  } else {
+    fs::remove(dir / "annotations.json");  // a previous run's, with --format coco: no longer true
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,6 +15,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/e2e/run_eyecatch.h"
 
 namespace {
 
@@ -153,6 +156,87 @@ TEST_F(BatchCli, VerifyFindsAChangedFile) {
   { std::ofstream(copy / "trials/000002/timeline.csv", std::ios::app) << "tampered\n"; }
   EXPECT_EQ(Eyecatch("verify " + copy.string()), 1);
   EXPECT_EQ(Eyecatch("verify " + (root_ / "nothing").string()), 2);
+}
+
+// `verify` on a copy of `src` changed by `tamper`: its exit code and what it printed.
+eyecatch::testing::RunResult VerifyTampered(const fs::path& src, const fs::path& copy,
+                                            const std::function<void(const fs::path&)>& tamper) {
+  fs::remove_all(copy);
+  fs::copy(src, copy, fs::copy_options::recursive);
+  tamper(copy);
+  return eyecatch::testing::RunEyecatch("verify " + copy.string());
+}
+
+void Append(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::app | std::ios::binary) << bytes; }
+
+TEST_F(BatchCli, VerifyCoversTheBatchIdentityAndReportsUnlistedFiles) {
+  const fs::path ref = root_ / "ref";
+  const auto untouched = VerifyTampered(ref, root_ / "v_none", [](const fs::path&) {});
+  EXPECT_EQ(untouched.code, 0) << untouched.out;
+  EXPECT_NE(untouched.out.find("ok: "), std::string::npos) << untouched.out;
+
+  const auto identity = VerifyTampered(ref, root_ / "v_identity", [](const fs::path& d) {
+    std::string j = Slurp(d / "batch.json");
+    j.replace(j.find("\"trials\": 4"), 11, "\"trials\": 5");
+    std::ofstream(d / "batch.json", std::ios::binary) << j;
+  });
+  EXPECT_EQ(identity.code, 1);
+  EXPECT_NE(identity.out.find("changed: batch.json\n"), std::string::npos) << identity.out;
+
+  const auto extra = VerifyTampered(ref, root_ / "v_extra", [](const fs::path& d) { Append(d / "trials/000001/notes.txt", "x"); });
+  EXPECT_EQ(extra.code, 1);
+  EXPECT_NE(extra.out.find("not in the manifest: trials/000001/notes.txt\n"), std::string::npos) << extra.out;
+
+  const auto nested = VerifyTampered(ref, root_ / "v_nested", [](const fs::path& d) {
+    fs::create_directories(d / "trials/000003/eye");
+    Append(d / "trials/000003/eye/000000.png", "x");
+  });
+  EXPECT_EQ(nested.code, 1);
+  EXPECT_NE(nested.out.find("not in the manifest: trials/000003/eye/000000.png\n"), std::string::npos) << nested.out;
+
+  const auto top = VerifyTampered(ref, root_ / "v_top", [](const fs::path& d) { Append(d / "extra.csv", "x"); });
+  EXPECT_EQ(top.code, 1);
+  EXPECT_NE(top.out.find("not in the manifest: extra.csv\n"), std::string::npos) << top.out;
+
+  // The unhashed files may change: the wall-clock seconds and the report plot.
+  const auto unhashed = VerifyTampered(ref, root_ / "v_unhashed", [](const fs::path& d) {
+    Append(d / "trials/000000/timing.json", " ");
+    Append(d / "report.png", "x");
+  });
+  EXPECT_EQ(unhashed.code, 0) << unhashed.out;
+}
+
+TEST_F(BatchCli, VerifyCoversADatasetsLabelsAnnotationsAndFrames) {
+  const fs::path dir = root_ / "v_dataset";
+  ASSERT_EQ(Eyecatch("dataset " + kScene + " --trials 1 --every 8 --format coco --out " + dir.string()), 0);
+  const auto untouched = VerifyTampered(dir, root_ / "vd_none", [](const fs::path&) {});
+  EXPECT_EQ(untouched.code, 0) << untouched.out;
+
+  const auto coco = VerifyTampered(dir, root_ / "vd_coco", [](const fs::path& d) {
+    std::ofstream(d / "annotations.json", std::ios::binary) << "{}";
+  });
+  EXPECT_EQ(coco.code, 1);
+  EXPECT_NE(coco.out.find("changed: annotations.json\n"), std::string::npos) << coco.out;
+
+  const auto labels = VerifyTampered(dir, root_ / "vd_labels", [](const fs::path& d) {
+    std::string text = Slurp(d / "labels.jsonl");
+    ASSERT_GE(std::count(text.begin(), text.end(), '\n'), 2);
+    text.erase(text.rfind('\n', text.size() - 2) + 1);  // the last line
+    std::ofstream(d / "labels.jsonl", std::ios::binary) << text;
+  });
+  EXPECT_EQ(labels.code, 1);
+  EXPECT_NE(labels.out.find("changed: labels.jsonl\n"), std::string::npos) << labels.out;
+
+  const auto frame = VerifyTampered(dir, root_ / "vd_frame", [](const fs::path& d) {
+    ASSERT_TRUE(fs::exists(d / "trials/000000/eye/000000.png"));
+    Append(d / "trials/000000/eye/000000.png", std::string(1, '\0'));
+  });
+  EXPECT_EQ(frame.code, 1);
+  EXPECT_NE(frame.out.find("changed: trials/000000/eye/000000.png\n"), std::string::npos) << frame.out;
+
+  const auto gone = VerifyTampered(dir, root_ / "vd_gone", [](const fs::path& d) { fs::remove(d / "annotations.json"); });
+  EXPECT_EQ(gone.code, 1);
+  EXPECT_NE(gone.out.find("missing: annotations.json\n"), std::string::npos) << gone.out;
 }
 
 TEST_F(BatchCli, SweepSettingsShareTheirThrows) {
