@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,52 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   }
+}
+
+// The eye frames in DIR/eye (PNGs only: a user's other files there are not frames).
+long EyeFrames(const fs::path& dir) {
+  long n = 0;
+  if (!fs::is_directory(dir / "eye")) return 0;
+  for (const auto& e : fs::directory_iterator(dir / "eye")) n += e.path().extension() == ".png";
+  return n;
+}
+
+long TimelineRows(const fs::path& dir) {
+  const std::string csv = Slurp(dir / "timeline.csv");
+  return static_cast<long>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+}
+
+TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
+  const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
+  const fs::path out = dir_ / "trial";
+  fs::create_directories(out / "eye");
+  std::ofstream(out / "notes.txt") << "mine";
+  std::ofstream(out / "eye" / "notes.txt") << "mine too";
+  RunResult r = Eyecatch("catch " + scene + " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const long first_frames = EyeFrames(out);
+  ASSERT_EQ(first_frames, TimelineRows(out));
+  ASSERT_TRUE(fs::exists(out / "view.mp4"));
+  ASSERT_TRUE(fs::exists(out / "hand_decomposition.json"));
+
+  // Fewer frames, no video, no plots: only this run's outputs are left.
+  r = Eyecatch("catch " + scene + " --set duration_s=0.6 --set output.video=false --set output.plots=false --quiet --out " +
+               out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(EyeFrames(out), first_frames);
+  EXPECT_EQ(EyeFrames(out), TimelineRows(out));
+  for (const char* gone : {"view.mp4", "hand_decomposition.json", "hand_decomposition.csv", "trial.png"}) {
+    EXPECT_FALSE(fs::exists(out / gone)) << gone;
+  }
+
+  // No eye frames at all: none of the earlier ones stay.
+  r = Eyecatch("catch " + scene + " --set output.eye_frames=false --set output.video=false --set output.plots=false"
+               " --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(EyeFrames(out), 0);
+  EXPECT_EQ(Slurp(out / "notes.txt"), "mine");
+  EXPECT_EQ(Slurp(out / "eye" / "notes.txt"), "mine too");
+  EXPECT_TRUE(fs::exists(out / "trial.json"));
 }
 
 TEST_F(Cli, NonFiniteStateEndsTheTrialAsANumericalFailure) {

@@ -1,8 +1,11 @@
 // eyecatch catch [SCENE] [--set k=v]... [--out DIR]: one closed-loop trial.
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
+#include "sim/trial_files.h"
 #include "sim/trial_runner.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/decomposition_output.h"
@@ -11,6 +14,19 @@
 #include "tools/eyecatch/scene_args.h"
 
 namespace eyecatch::tools {
+namespace {
+
+// A previous catch's outputs in DIR, so that none of them outlives the run that replaces it (a second
+// run with fewer frames, or without video or plots): the trial's files, the hand decomposition and
+// the trial plot. A user's other files stay.
+void RemovePreviousCatch(const std::string& dir) {
+  sim::RemoveTrialOutputs(dir);
+  constexpr std::array<std::string_view, 3> kCatchFiles = {"hand_decomposition.json", "hand_decomposition.csv",
+                                                           "trial.png"};
+  sim::RemoveOutputFiles(dir, kCatchFiles);
+}
+
+}  // namespace
 
 void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
   struct Args {
@@ -27,7 +43,8 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--inject-fault", args->inject_fault, "testing: STAGE@T turns a stage NaN (hand_target | gaze)")
       ->group("Testing");
   cmd->callback([args, &exit_code] {
-    const scenes::Scene scene = args->scene.Load();
+    const scenes::Scene scene = args->scene.Load();  // bad input leaves the previous outputs as they were
+    RemovePreviousCatch(args->out);
     Progress progress("catch " + scene.name);
     sim::RunOptions options;
     options.out_dir = args->out;
