@@ -3,7 +3,7 @@ eyecatch_module(sim
           regression.cc stage_options.cc sweep.cc trial_outcome.cc trial_runner.cc trial_writer.cc
   PUBLIC_DEPS eyecatch::core eyecatch::scenes eyecatch::render eyecatch::perception eyecatch::estimator
               eyecatch::motor
-  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto)
 # The build is recorded in batch manifests.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _eyecatch_bt)
 set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS

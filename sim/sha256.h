@@ -1,7 +1,8 @@
 #pragma once
-// SHA-256 (FIPS 180-4) of bytes or a file, as lowercase hex: the manifest's content hashes.
+// SHA-256 (FIPS 180-4) of bytes or a file, as lowercase hex: the manifest's content hashes. Computed
+// by OpenSSL's libcrypto (EVP), which stays private to this module.
 
-#include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -10,15 +11,16 @@ namespace eyecatch::sim {
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+
   void Update(std::string_view bytes);
   std::string HexDigest();  // finishes; the object is spent afterwards
 
  private:
-  void Block(const std::uint8_t* p);
-  std::uint32_t h_[8];
-  std::uint8_t buffer_[64];
-  std::size_t buffered_ = 0;
-  std::uint64_t length_ = 0;
+  struct Context;  // OpenSSL's digest context
+  std::unique_ptr<Context> context_;
 };
 
 std::string Sha256Hex(std::string_view bytes);
