@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
+#include "core/parse_number.h"
 #include "core/pinhole_camera.h"
 
 namespace eyecatch {
@@ -40,12 +42,11 @@ CameraDescription CameraDescription::Parse(const std::string& text) {
       throw InputError("camera description", item, "expected name=value");
     }
     const std::string value = item.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(x)) {
+    const std::optional<double> x = ParseDouble(value);
+    if (!x || !std::isfinite(*x)) {
       throw InputError("camera description", item.substr(0, eq), "not a finite number: '" + value + "'");
     }
-    d.params.emplace_back(item.substr(0, eq), x);
+    d.params.emplace_back(item.substr(0, eq), *x);
   }
   return d;
 }

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/parse_number.h"
 
 namespace eyecatch {
 namespace {
@@ -20,10 +22,9 @@ const std::string* Find(const Attributes& a, const std::string& name) {
   return nullptr;
 }
 double ParseNumber(const std::string& text, const std::string& where, const std::string& key) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(x)) throw InputError(where, key, "not a finite number: '" + text + "'");
-  return x;
+  const std::optional<double> x = ParseDouble(text);
+  if (!x || !std::isfinite(*x)) throw InputError(where, key, "not a finite number: '" + text + "'");
+  return *x;
 }
 }  // namespace
 

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/parse_number.h"
 
 namespace eyecatch::scenes::internal {
 namespace {
@@ -36,13 +38,10 @@ double ParseNumber(const YAML::Node& node, Src src, const std::string& key) {
   for (const char* special : {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"}) {
     if (s == special) throw InputError(where, key, "must be finite, got " + Describe(node));
   }
-  char* end = nullptr;
-  const double x = std::strtod(s.c_str(), &end);
-  if (s.empty() || end == s.c_str() || *end != '\0') {
-    throw InputError(where, key, "expected a number, got " + Describe(node));
-  }
-  if (!std::isfinite(x)) throw InputError(where, key, "must be finite, got " + Describe(node));
-  return x;
+  const std::optional<double> x = ParseDouble(s);
+  if (!x) throw InputError(where, key, "expected a number, got " + Describe(node));
+  if (!std::isfinite(*x)) throw InputError(where, key, "must be finite, got " + Describe(node));
+  return *x;
 }
 
 struct Range {

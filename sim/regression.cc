@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/eye_coordinates.h"
 #include "core/foveated_camera.h"
+#include "core/parse_number.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
 #include "core/units.h"
@@ -170,7 +171,8 @@ std::string CompareTimelines(const std::string& now, const std::string& ref, con
         continue;
       }
       const double tol = kColumns[k].kind == 'm' ? o.trial_m : o.trial_deg;
-      if (std::abs(std::stod(x) - std::stod(y)) > tol) {
+      // A cell that is not a number is a difference too (NaN fails the comparison).
+      if (!(std::abs(ParseDouble(x).value_or(NAN) - ParseDouble(y).value_or(NAN)) <= tol)) {
         std::snprintf(buf, sizeof buf, "t = %s s: %s is %s, was %s (tolerance %g)", a[r][0].c_str(), kColumns[k].name,
                       x.c_str(), y.c_str(), tol);
         return buf;

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string_view>
 
 #include "core/error.h"
+#include "core/parse_number.h"
 #include "render/image_io.h"
 #include "render/video_writer.h"
 #include "scenes/scene_loader.h"
@@ -25,12 +28,10 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   loop.set_eye_aovs(options.dataset);
   if (!options.inject_fault.empty()) {
     const auto at = options.inject_fault.find('@');
-    char* end = nullptr;
-    const double t = at == std::string::npos ? 0.0 : std::strtod(options.inject_fault.c_str() + at + 1, &end);
-    if (at == std::string::npos || end == nullptr || *end != '\0') {
-      throw InputError("argument --inject-fault", "", "expected STAGE@T, e.g. gaze@0.5");
-    }
-    loop.InjectFault(options.inject_fault.substr(0, at), t);
+    const std::optional<double> t =
+        at == std::string::npos ? std::nullopt : ParseDouble(std::string_view(options.inject_fault).substr(at + 1));
+    if (!t || !std::isfinite(*t)) throw InputError("argument --inject-fault", "", "expected STAGE@T, e.g. gaze@0.5");
+    loop.InjectFault(options.inject_fault.substr(0, at), *t);
   }
   if (write) {
     EnsureDirectory(dir);

@@ -1,6 +1,9 @@
 #include <filesystem>
 #include <fstream>
+#include <locale>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -168,6 +171,36 @@ TEST(SceneLoader, FuzzRegressionsLoadOrFailCleanly) {
     ++n;
   }
   EXPECT_GE(n, 5);
+}
+
+// Scene numbers read the same under a locale with a decimal comma (where one is installed): strtod
+// would stop at the '.' of 0.04 and report "expected a number".
+TEST(SceneLoader, NumbersDoNotDependOnTheLocale) {
+  std::string comma;
+  for (const char* name : {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"}) {
+    try {
+      std::locale l(name);
+      comma = name;
+      break;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  if (comma.empty()) GTEST_SKIP() << "no locale with a decimal comma is installed (e.g. de_DE.UTF-8)";
+  const std::locale before = std::locale::global(std::locale(comma));
+  double radius = 0.0, time = 0.0;
+  std::string error;
+  try {
+    const Override set{"duration_s", "1.25"};
+    const Scene s = LoadSceneText("ball:\n  radius_m: 0.04\n", "locale.yaml", std::span<const Override>(&set, 1));
+    radius = s.ball.radius_m;
+    time = s.duration_s;
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  std::locale::global(before);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(radius, 0.04);
+  EXPECT_EQ(time, 1.25);
 }
 
 }  // namespace

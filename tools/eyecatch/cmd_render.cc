@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/frame_metadata.h"
+#include "core/parse_number.h"
 #include "core/rotation.h"
 #include "core/units.h"
 #include "motor/head_controller.h"
@@ -38,12 +39,12 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& fla
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) {
+    const std::size_t a = item.find_first_not_of(" \t"), b = item.find_last_not_of(" \t");
+    const std::optional<double> x = a == std::string::npos ? std::nullopt : ParseDouble(item.substr(a, b - a + 1));
+    if (!x || !std::isfinite(*x)) {
       throw InputError("argument " + flag, "", "expected comma-separated numbers, got '" + text + "'");
     }
-    v.push_back(x);
+    v.push_back(*x);
   }
   return v;
 }
