@@ -53,6 +53,9 @@ eyecatch_test(motor_test SOURCES
   motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
+# The command line's own pieces that need no program run.
+eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
+  ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render
               nlohmann_json::nlohmann_json)

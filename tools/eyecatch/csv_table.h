@@ -1,8 +1,10 @@
 #pragma once
 // Numeric columns of a CSV file with a header row, by name: the simulator's timeline.csv or any other
-// table with a time column (motion capture exports, say). Cells may be quoted; an empty cell is a
-// missing value (the simulator writes one for NaN), and rows missing any requested column are
-// skipped. Anything else that is not a number is bad input.
+// table with a time column (motion capture exports, say). The syntax is RFC 4180's
+// (tools/eyecatch/csv_records.h: quoted cells, with commas, doubled quotes and line breaks inside);
+// an empty cell is a missing value (the simulator writes one for NaN), and rows missing any requested
+// column are skipped. Anything else that is not a number is bad input; numbers are read whatever the
+// locale (core/parse_number.h).
 
 #include <string>
 #include <vector>
@@ -12,7 +14,7 @@ namespace eyecatch::tools {
 struct CsvColumns {
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;  // values[c][row], rows with every requested cell present
-  std::vector<int> lines;                   // the file line of each kept row (1-based)
+  std::vector<int> lines;                   // the file line where each kept row starts (1-based)
   std::vector<std::vector<int>> positions;  // positions[c][row]: the cell's 1-based character column
 };
 
