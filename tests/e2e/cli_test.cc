@@ -118,6 +118,27 @@ TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
   EXPECT_TRUE(fs::exists(out / "trial.json"));
 }
 
+// Single-quoted for the shell that RunEyecatch goes through.
+std::string ShellQuoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+TEST_F(Cli, PlotsAreDrawnIntoADirectoryWhateverItsName) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 to draw plots";
+  const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
+  // A name a shell would split, unquote or expand: the plot script must get it as it is.
+  const fs::path out = dir_ / "it's \"$(touch pwned)\" `touch pwned` here";
+  const RunResult r = Eyecatch("catch " + scene + " --set output.video=false --set output.eye_frames=false --quiet --out " +
+                               ShellQuoted(out.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "trial.png"));
+  EXPECT_FALSE(fs::exists("pwned"));
+  EXPECT_FALSE(fs::exists(dir_ / "pwned"));
+}
+
 TEST_F(Cli, NonFiniteStateEndsTheTrialAsANumericalFailure) {
   for (const char* fault : {"gaze@0.4", "hand_target@0.3"}) {
     const fs::path out = dir_ / (std::string("nan_") + fault);

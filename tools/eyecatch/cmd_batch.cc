@@ -77,7 +77,7 @@ void AddBatchCommands(CLI::App& app, ExitCode& exit_code) {
     if (!b->quiet) o.progress = [&](int done, int total) { progress.Update(done, total, "trials"); };
     const sim::BatchResult r = sim::RunBatch(base, o);
     progress.Finish();
-    if (!b->no_plots) RunPlotScript("plot_batch.py", "'" + b->out + "'");
+    if (!b->no_plots) RunPlotScript("plot_batch.py", {b->out});
     std::printf("batch %s: %d trials run, %d already done -> %s (report.md, summary.csv, manifest.json)\n",
                 o.shard.ToString().c_str(), r.ran, r.skipped, b->out.c_str());
     exit_code = 0;

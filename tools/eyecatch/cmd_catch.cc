@@ -54,7 +54,7 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
     progress.Finish();
     if (scene.output.plots) {
       WriteHandDecomposition(r, args->out);
-      RunPlotScript("plot_trial.py", "'" + args->out + "'");
+      RunPlotScript("plot_trial.py", {args->out});
     }
     if (r.outcome == "numerical_failure") {
       std::printf("numerical failure: %s -> %s\n", r.outcome_reason.c_str(), args->out.c_str());

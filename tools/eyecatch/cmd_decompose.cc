@@ -90,7 +90,7 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
 
     const motor::Decomposition d = Decompose(profile, options);
     WriteDecomposition(profile, options, d, args->out, "decomposition");
-    if (!args->no_plot) RunPlotScript("plot_decomposition.py", "'" + args->out + "' decomposition");
+    if (!args->no_plot) RunPlotScript("plot_decomposition.py", {args->out, "decomposition"});
 
     std::printf("%zu submovements fitted to %s (%s, %zu samples, %.3f-%.3f s), best of %d starts:\n", d.submovements.size(),
                 args->input.c_str(), kind.c_str(), profile.t.size(), profile.t.front(), profile.t.back(), d.starts);

@@ -45,7 +45,7 @@ void AddSweepCommand(CLI::App& app, ExitCode& exit_code) {
     if (!a->quiet) o.progress = [&](int done, int total) { progress.Update(done, total, "trials"); };
     sim::RunSweep([&](const std::vector<scenes::Override>& setting) { return fixed.Load(setting); }, o);
     progress.Finish();
-    if (!a->no_plots) RunPlotScript("plot_sweep.py", "'" + a->out + "'");
+    if (!a->no_plots) RunPlotScript("plot_sweep.py", {a->out});
     std::printf("sweep: %zu keys swept, %d trials per setting -> %s (report.md, sweep.csv)\n", o.axes.size(), o.trials,
                 a->out.c_str());
     exit_code = 0;
