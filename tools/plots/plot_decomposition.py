@@ -6,6 +6,7 @@ import csv
 import json
 import os
 import sys
+import textwrap
 
 import matplotlib
 matplotlib.use("Agg")
@@ -40,9 +41,12 @@ def main(directory, stem):
     fig, ax = plt.subplots(2 if vector else 1, 1, figsize=(8, 6 if vector else 3.5), sharex=True, squeeze=False)
     ax = ax[:, 0]
     draw_speed(ax[0], meta, cols)
-    ax[0].set_title("%s: %d submovements fitted to %s of %s, RMS residual %.3g, %.2g%% unexplained"
-                    % (os.path.basename(meta["source"]), len(meta["submovements"]), meta["kind"],
-                       ",".join(meta["signal"]), meta["residual"]["rms"], 100 * meta["residual"]["relative"]),
+    # Two lines, wrapped at the signal list: on one line a long source name or several signals ran past
+    # the figure's edges, which tight_layout does not make room for.
+    signals = textwrap.fill(",".join(meta["signal"]), 90)
+    ax[0].set_title("%s: %d submovements fitted to %s of %s\nRMS residual %.3g, %.2g%% unexplained"
+                    % (os.path.basename(meta["source"]), len(meta["submovements"]), meta["kind"], signals,
+                       meta["residual"]["rms"], 100 * meta["residual"]["relative"]),
                     fontsize=9)
     ax[0].legend(fontsize=7, loc="upper right")
     t = cols[meta["time_column"]]

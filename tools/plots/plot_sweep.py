@@ -38,10 +38,11 @@ def main(directory):
         rate = [float(r["catch_rate"]) for r in group]
         lo = [rate[i] - float(group[i]["catch_rate_lo"]) for i in range(len(group))]
         hi = [float(group[i]["catch_rate_hi"]) - rate[i] for i in range(len(group))]
-        name = ", ".join("%s=%s" % (k, v) for k, v in zip(others, label)) or "catch rate"
-        ax[0].errorbar(x, rate, yerr=[lo, hi], marker="o", capsize=3, label=name)
+        # One line per combination of the other keys; with none, each panel's legend says what it shows.
+        name = ", ".join("%s=%s" % (k, v) for k, v in zip(others, label))
+        ax[0].errorbar(x, rate, yerr=[lo, hi], marker="o", capsize=3, label=name or "catch rate (95% interval)")
         rmse = [number(r["rmse_median_m"]) for r in group]
-        ax[1].plot(x, rmse, marker="o", label=name)
+        ax[1].plot(x, rmse, marker="o", label=name or "median position RMSE")
         if not numeric:
             for a in ax:
                 a.set_xticks(x)
@@ -52,8 +53,10 @@ def main(directory):
     ax[0].set_ylim(-0.05, 1.05)
     ax[0].set_xlabel(first)
     ax[0].set_ylabel("catch rate")
+    ax[0].set_title("catch rate", fontsize=9)
     ax[1].set_xlabel(first)
     ax[1].set_ylabel("median position RMSE (m)")
+    ax[1].set_title("median position RMSE", fontsize=9)
     for a in ax:
         a.legend(fontsize=7)
     fig.tight_layout()

@@ -2,8 +2,9 @@
 """Plots of one trial: gaze and ball direction with saccades marked; palm speed with the minimum-jerk
 submovements fitted to it (hand_decomposition.csv, when the trial wrote one), the planned submovement
 onsets, the saccade onsets and the grasp; estimator error and uncertainty with the decision variable,
-its criterion and the decision marked against the apex; the ball's eccentricity in the eye image.
-Usage: plot_trial.py TRIAL_DIR  (reads trial.json, timeline.csv [, hand_decomposition.*], writes trial.png)."""
+its criterion and the decision marked against the apex; the ball's eccentricity in the eye image; the
+scene's occlusion windows (timeline.csv's ball_visible 0) shaded. Usage: plot_trial.py TRIAL_DIR  (reads
+trial.json, timeline.csv [, hand_decomposition.*], writes trial.png)."""
 import csv
 import json
 import os
@@ -27,14 +28,36 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+def occlusions(t, visible):
+    """The windows [(from_s, to_s), ...] in which the ball was hidden (perception.occlusions): each run of
+    ticks with ball_visible 0, from its first tick to the next visible one."""
+    windows, start = [], None
+    for ti, v in zip(t, visible):
+        if v == 0 and start is None:
+            start = ti
+        elif v != 0 and start is not None:
+            windows.append((start, ti))
+            start = None
+    if start is not None:
+        windows.append((start, t[-1]))
+    return windows
+
+
+def shade_occlusions(ax, windows):
+    for i, (start, end) in enumerate(windows):
+        ax.axvspan(start, end, color="grey", alpha=0.25, hatch="//", label="occluded" if i == 0 else None)
+
+
 def main(directory):
     with open(os.path.join(directory, "trial.json")) as f:
         trial = json.load(f)
     rows = read_csv(os.path.join(directory, "timeline.csv"))
     t = column(rows, "t_s")
+    hidden = occlusions(t, column(rows, "ball_visible"))
     fig, ax = plt.subplots(4, 1, figsize=(8, 11), sharex=True)
 
-    # Gaze and ball direction, saccades shaded.
+    # Gaze and ball direction, saccades and occlusions shaded.
+    shade_occlusions(ax[0], hidden)
     ax[0].plot(t, column(rows, "gaze_el_deg"), label="gaze elevation")
     ax[0].plot(t, column(rows, "ball_el_deg"), "--", label="ball elevation")
     ax[0].plot(t, column(rows, "gaze_az_deg"), label="gaze azimuth")
@@ -94,6 +117,8 @@ def main(directory):
     ax[2].set_ylabel("m")
     ax[2].legend(fontsize=7)
 
+    for a in ax[1:]:
+        shade_occlusions(a, hidden)
     ax[3].plot(t, column(rows, "ball_ecc_deg"), label="ball eccentricity")
     ax[3].set_ylabel("deg")
     ax[3].set_xlabel("t (s)")
