@@ -1,9 +1,10 @@
 eyecatch_module(sim
-  SOURCES atomic_file.cc read_file.cc batch.cc batch_report.cc build_info.cc closed_loop.cc dataset.cc frame_label.cc sha256.cc
-          perception_grid.cc regression.cc stage_options.cc sweep.cc trial_outcome.cc trial_runner.cc trial_writer.cc
+  SOURCES atomic_file.cc read_file.cc batch.cc batch_report.cc batch_verify.cc build_info.cc closed_loop.cc dataset.cc
+          frame_label.cc perception_grid.cc regression.cc sha256.cc stage_options.cc sweep.cc trial_files.cc
+          trial_outcome.cc trial_runner.cc trial_writer.cc
   PUBLIC_DEPS eyecatch::core eyecatch::scenes eyecatch::render eyecatch::perception eyecatch::estimator
               eyecatch::motor
-  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto)
 # The build is recorded in batch manifests.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _eyecatch_bt)
 set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS

@@ -28,7 +28,7 @@ endfunction()
 # The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye).
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 eyecatch_test(core_test SOURCES
-  core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
+  core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc core/parse_number_test.cc
   DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
@@ -54,6 +54,9 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(perception_grid_test COST 20 SOURCES sim/perception_grid_test.cc DEPS eyecatch::sim TBB::tbb)
+# The command line's own pieces that need no program run.
+eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
+  ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render
               nlohmann_json::nlohmann_json)
