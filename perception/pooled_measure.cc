@@ -28,6 +28,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/units.h"
 #include "perception/cap_fit.h"
 #include "perception/internal/detector_impl.h"
@@ -190,6 +192,7 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
   axis.normalize();
   double rho = std::acos(std::clamp(1.0 - omega / (2.0 * kPi), -1.0, 1.0));
   const double pixel = camera_.PixelAngularSize(blob.centroid);
+  const internal::PooledStreak streak = frame.exposure_s > 0 ? BlobStreak(comps, blob, axis, k) : internal::PooledStreak{};
   CapFitOptions fit_options = o_.fit;
   fit_options.tolerance_rad = 0.005 * pixel;
   // The pixels follow the cap: a fragment of a large ball's pooled blob grows to the whole ball.
@@ -214,11 +217,50 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
     axis = fit->axis, rho = fit->rho;
     if (moved < 0.3 * pixel) break;
   }
-  PooledVerdict(pass, *fit, pred_var, frame, k, det);
+  PooledVerdict(pass, *fit, pred_var, frame, k, streak, det);
+}
+
+internal::PooledStreak BallDetector::Impl::BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis,
+                                                      int k) const {
+  // The blob's second moments in the tangent plane at its mean ray, less the box filter's own spread
+  // (its (2k + 1)^2 pixels' footprint there): what is left beyond a disc's isotropic rho^2 / 4 is the
+  // sweep, L^2 / 12 along it.
+  Eigen::Vector3d t_az, t_el;
+  AzElTangents(axis, &t_az, &t_el);
+  const Window& lw = comps.labelled;
+  double w = 0.0;
+  Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
+  for (int y = blob.y0; y < blob.y1; ++y) {
+    const int* row = comps.labels.ptr<int>(y - lw.y);
+    for (int x = blob.x0; x < blob.x1; ++x) {
+      if (row[x - lw.x] != blob.label) continue;
+      const PixelGeometry& g = At(x, y);
+      const Eigen::Vector3d r = g.ray.cast<double>();
+      const Eigen::Vector2d q(t_az.dot(r) / axis.dot(r), t_el.dot(r) / axis.dot(r));
+      w += g.solid_angle, m1 += g.solid_angle * q, m2 += g.solid_angle * q * q.transpose();
+    }
+  }
+  internal::PooledStreak s;
+  if (!(w > 0)) return s;
+  m1 /= w;
+  Eigen::Matrix2d M = m2 / w - m1 * m1.transpose();
+  const auto uv = camera_.RayToPixel(axis);
+  if (uv && camera_.IsValidPixel(*uv)) {
+    const PixelGeometry& g = At(static_cast<int>(std::lround(uv->x())), static_cast<int>(std::lround(uv->y())));
+    const Eigen::Vector2d du(t_az.dot(g.d_du.cast<double>()), t_el.dot(g.d_du.cast<double>()));
+    const Eigen::Vector2d dv(t_az.dot(g.d_dv.cast<double>()), t_el.dot(g.d_dv.cast<double>()));
+    M -= (std::pow(2 * k + 1, 2) / 12.0) * (du * du.transpose() + dv * dv.transpose());
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
+  s.length = std::sqrt(12.0 * std::max(0.0, eig.eigenvalues()[1] - std::max(0.0, eig.eigenvalues()[0])));
+  s.major = eig.eigenvectors().col(1);
+  return s;
 }
 
 void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
-                                       const FrameInfo& frame, int k, Detection* det) const {
+                                       const FrameInfo& frame, int k, const internal::PooledStreak& streak,
+                                       Detection* det) const {
   // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
   // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
   double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
@@ -286,11 +328,15 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
   cov *= o_.covariance_scale * o_.covariance_scale;
-  // The eye's sweep over the exposure smears the disc along it (the efference copy tells how far).
-  const double sweep = EyeSweep(frame, fit.axis);
+  // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
+  // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
+  // and grows with it: a quarter of the streak along it, a tenth across, 0.3 of it on rho.
+  const double sweep = std::max(EyeSweep(frame, fit.axis), streak.length);
   det->smear = sweep / (2.0 * fit.rho);
   cov(2, 2) += std::pow(0.3 * sweep, 2);
-  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.25 * sweep, 2);
+  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.1 * sweep, 2);
+  cov.topLeftCorner<2, 2>() += std::pow(0.25 * sweep, 2) * streak.major * streak.major.transpose();
+  if (streak.length == 0.0) cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.25 * sweep, 2);
   double inflate = 1.0;
   if (det->inside_fraction < 0.995) {
     // The pooling and the ring reach past the border, where the model of neither holds.

@@ -51,6 +51,13 @@ struct PooledPass {
   int ring = 0;
 };
 
+// The streak a pooled blob shows (pooled_measure.cc): its length (rad) and long axis in the
+// azimuth-elevation tangent plane at its mean ray; 0 for a disc.
+struct PooledStreak {
+  double length = 0.0;
+  Eigen::Vector2d major = Eigen::Vector2d::UnitX();
+};
+
 }  // namespace internal
 
 class BallDetector::Impl {
@@ -94,7 +101,9 @@ class BallDetector::Impl {
                     internal::PooledPass* out) const;
   // The fitted cap's signal to noise, colour, covariance and reason, and its measurement.
   void PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var, const FrameInfo& frame,
-                     int k, Detection* det) const;
+                     int k, const internal::PooledStreak& streak, Detection* det) const;
+  // With an exposure: the pooled blob's elongation beyond the box filter's own spread.
+  internal::PooledStreak BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis, int k) const;
   // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).
   double EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const;
   // The measurement from the cone (axis, rho) with the covariance of (t_az, t_el, rho): stamped at
