@@ -47,6 +47,7 @@ eyecatch_test(perception_trial_test WHOLE COST 5 SOURCES perception/distractor_t
 eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc
+  estimator/spherical_vs_converted_test.cc
   DEPS eyecatch::estimator)
 eyecatch_test(motor_test SOURCES
   motor/min_jerk_test.cc motor/submovement_test.cc motor/gaze_controller_test.cc motor/head_controller_test.cc
