@@ -1,28 +1,32 @@
 // The detector with a noisy sensor: evidence pooled over the ball's scale (see ball_detector.h).
 //
-// Finding the ball: the window's linear image box-filtered over (2k + 1)^2 pixels, the clamping of the
-// 8-bit image undone (SensorModel::Unclamp: a dim channel's noise, clamped at 0, reads brighter and
-// would shift the ball's chromaticity), where one pixel's
-// chromaticity noise sigma_1 (perception/sensor_model.h) falls to sigma_1 / (2k + 1) <= tolerance /
-// pool_sigmas, then classified and labelled as a clean image is (the tolerance widened by two of those
-// sigmas). k is capped by the gate's predicted ball radius, so pooling never mixes the ball away.
+// Finding the ball (LabelPooled): the window's linear image averaged over boxes of (2k + 1)^2 valid
+// pixels, the clamping of the 8-bit image undone (SensorModel::Unclamp: a dim channel's read noise,
+// clamped at 0, reads brighter and would shift the ball's chromaticity), then classified and labelled
+// as a clean image is, the tolerance widened by two of the sigmas left, sigma_1 / (2k + 1) (sigma_1:
+// one pixel's chromaticity noise, SensorModel::ChromaSigma). k starts where that is at most
+// tolerance / pool_sigmas, is capped by the gate's predicted ball radius, and the search goes down to
+// half of it (Detect): a box wider than the ball mixes the background's colour into it.
 //
-// Measuring it: over the pooled blob grown by k + 3 pixels, every raw pixel p_i is unmixed into the
-// ball's colour direction c (any brightness: shading varies over the ball) and the background's mean
-// colour G (a ring k + 2 to k + 4 pixels out),
-//   p_i = a_i c + beta_i G (least squares),  alpha_i = 1 - beta_i = 1 - m . p_i,
-//   Var[alpha_i] = m^T Sigma_i m,
-// Sigma_i the sensor's variance at the pixel's modelled colour alpha_hat_i B + (1 - alpha_hat_i) G (B
-// the blob's mean colour). All these pixels are measured (CoverageSample::edge), so the fit pools their
-// evidence; its pooled residual noise is the covariance's, counted once where it is the sensor's
-// (white) and over edge_correlation_px pixels where it exceeds it (texture, which runs along the edge).
+// Measuring it (MeasurePooled, PooledPixels): the pixels within k + 3 of the current cap's edge are the
+// fit's and those k + 2 to k + 5 beyond it the background ring (in each pixel's own steps); each raw
+// pixel, its clamping bias taken off (p' = p - (m - U(m)), m its box's mean), is unmixed into the
+// ball's colour direction c (any brightness: shading varies over the ball) and the ring's mean colour G,
+// weighted by its channels' noise W = Sigma^-1 (the sensor's variance at U(m)):
+//   p' = a c + beta G,  alpha = 1 - beta,  Var[alpha] = [(A^T W A)^-1]_11,  A = [c G].
+// All of them count as measured (CoverageSample::edge), so the cap fit pools their evidence; the pixels
+// and the ring follow the fit until it settles (a fragment of a large ball's pooled blob grows to it).
 //
-// Signal to noise: the matched filter of the fitted cap against the background,
-//   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ;
-// below min_snr the ball cannot be told from noise: low_snr, no measurement.
+// The verdict (PooledVerdict): the matched filter's signal to noise of the fitted cap,
+//   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
+// below min_snr: low_snr; the cap's colour (its least-squares amplitude B = G + sum alpha_hat (p' - G)
+// / sum alpha_hat^2) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
+// and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
+// the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
+// pixels beyond, with floors in local pixels and in a share of rho, and a sweep's (the eye's, or the
+// ball's own: the pooled blob's elongation, BlobStreak) inflation as the clean path's.
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <vector>
 
@@ -35,10 +39,6 @@
 #include "perception/internal/detector_impl.h"
 
 namespace eyecatch::perception {
-namespace {
-
-
-}  // namespace
 
 void BallDetector::Impl::PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw,
                                     cv::Mat* pooled) const {
