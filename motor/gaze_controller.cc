@@ -12,6 +12,7 @@ GazeOptions GazeOptions::FromScene(const scenes::MotorOptions& m) {
   o.saccades = m.saccades;
   o.pursuit = m.pursuit;
   o.sigma_threshold_m = m.saccade_sigma_threshold_m;
+  o.max_wait_s = m.saccade_max_wait_s;
   o.cycle_s = m.visuomotor_cycle_s;
   o.min_amplitude_rad = DegToRad(m.saccade_min_amplitude_deg);
   o.max_amplitude_rad = DegToRad(m.saccade_max_amplitude_deg);
@@ -74,8 +75,12 @@ std::optional<MotorProgram> GazeController::Step(GazeState& s, double t, const s
     s.pursuit_velocity = v;
   }
 
-  // Motor programs on the visuomotor cycle. The first waits until the position is certain enough.
-  if (!s.started && e.PositionSigma() >= options_.sigma_threshold_m) return std::nullopt;
+  // Motor programs on the visuomotor cycle. The first waits until the position is certain enough, but
+  // no longer than a saccade's latency: an estimate that stays uncertain (dim light, a far ball) must
+  // still be looked at, or the ball leaves the fovea for good.
+  if (!std::isfinite(s.first_estimate_s)) s.first_estimate_s = t;
+  const bool waited = t - s.first_estimate_s >= options_.max_wait_s - 1e-9;
+  if (!s.started && e.PositionSigma() >= options_.sigma_threshold_m && !waited) return std::nullopt;
   if (s.started && (t < s.next_program_s - 1e-9 || s.saccades.Moving(t))) return std::nullopt;
 
   MotorProgram program;

@@ -4,7 +4,8 @@
 // - The visuomotor cycle: motor programs fire every `cycle_s` (~200 ms, the typical interval between
 //   consecutive saccades); the first one waits until the estimate's position uncertainty est_sigma_m
 //   falls below `sigma_threshold_m` (the brain suppresses the initial saccade until the target's
-//   position is significant). Head and hand plans are issued with the same programs (shared program).
+//   position is significant), or at the latest `max_wait_s` after the first estimate (a saccade's
+//   latency, 100-300 ms: an estimate that stays uncertain must still be looked at). Head and hand plans are issued with the same programs (shared program).
 // - Saccades: at a motor program, if the gaze error to the predicted target exceeds `min_amplitude`,
 //   (and below `max_amplitude`), a minimum-jerk submovement (Eq. 2, 3) of amplitude A toward where the target will be at the
 //   saccade's end, lasting the main sequence D = slope A + intercept (~2.2 ms/deg + 21 ms).
@@ -33,6 +34,7 @@ struct GazeOptions {
   bool saccades = true;
   bool pursuit = true;
   double sigma_threshold_m = 0.25;
+  double max_wait_s = 0.3;  // the first program fires at the latest this long after the first estimate
   double cycle_s = 0.2;
   double min_amplitude_rad = 0.0175;
   double max_amplitude_rad = 1.047;
@@ -65,6 +67,7 @@ struct GazeState {
   Eigen::Vector2d pursuit_velocity{0, 0};  // rad/s since pursuit_since_s
   double pursuit_since_s = 0.0;
   bool started = false;                    // the first motor program has fired
+  double first_estimate_s = std::numeric_limits<double>::infinity();  // when an estimate first came
   bool pursuing = false;
   double next_program_s = std::numeric_limits<double>::infinity();
   std::vector<SaccadeRecord> saccade_log;

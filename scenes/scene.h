@@ -89,6 +89,7 @@ struct MotorOptions {
   bool pursuit = true;
   bool head = true;
   double saccade_sigma_threshold_m = 0.1;   // the first saccade waits until est_sigma_m is below this
+  double saccade_max_wait_s = 0.3;          // ... or this long after the first estimate (latency: 100-300 ms)
   double visuomotor_cycle_s = 0.2;          // saccades, head and hand plans are issued on this cycle
   double saccade_min_amplitude_deg = 1.0;   // smaller gaze errors are left to pursuit
   double saccade_max_amplitude_deg = 60.0;  // targets further away are not chased

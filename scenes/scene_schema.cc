@@ -436,6 +436,10 @@ std::vector<KeyEntry> BuildKeys() {
   m.push_back(Bool("motor.head", "false: head fixed on the torso", [](Scene& s) -> bool& { return s.motor.head; }));
   m.push_back(Number("motor.saccade_sigma_threshold_m", Positive(10.0), "first saccade waits for est_sigma_m below",
                      [](Scene& s) -> double& { return s.motor.saccade_sigma_threshold_m; }));
+  m.push_back(Number("motor.saccade_max_wait_s", Closed(0.0, 10.0),
+                     "... or fires this long after the first estimate (saccade latency 100-300 ms: Carpenter, "
+                     "Movements of the Eyes)",
+                     [](Scene& s) -> double& { return s.motor.saccade_max_wait_s; }));
   m.push_back(Number("motor.visuomotor_cycle_s", Closed(0.05, 1.0), "period of saccade and hand plans",
                      [](Scene& s) -> double& { return s.motor.visuomotor_cycle_s; }));
   m.push_back(Number("motor.saccade_min_amplitude_deg", Closed(0.0, 30.0), "smaller gaze errors: no saccade",

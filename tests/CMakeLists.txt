@@ -43,7 +43,8 @@ eyecatch_test(perception_test SOURCES
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
   perception/pooled_measure_test.cc perception/hard_cases_test.cc
   DEPS eyecatch::perception eyecatch::render)
-eyecatch_test(perception_trial_test WHOLE COST 5 SOURCES perception/distractor_trial_test.cc DEPS eyecatch::sim)
+eyecatch_test(perception_trial_test WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
+  DEPS eyecatch::sim)
 eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc

@@ -24,6 +24,27 @@ TEST(GazeController, NoSaccadeUntilTheEstimateIsCertain) {
   EXPECT_FALSE(c.Step(s, 0.0, std::nullopt, Eigen::Vector3d::Zero(), BallisticParams{}));
 }
 
+TEST(GazeController, AnUncertainEstimateIsLookedAtAfterASaccadesLatency) {
+  GazeOptions o;
+  o.max_wait_s = 0.25;
+  const GazeController c{o};
+  GazeState s = c.Initial({0, 0});
+  BallEstimate e = Certain({3, 1, 0}, {0, 0, 0}, 0.0);
+  e.P = Matrix6d::Identity();  // sigma = sqrt(3) m, far above the threshold throughout
+  // Nothing before the estimate, nor until max_wait_s after the first one (here at 0.05 s) ...
+  EXPECT_FALSE(c.Step(s, 0.0, std::nullopt, Eigen::Vector3d::Zero(), BallisticParams{}));
+  for (double t = 0.05; t < 0.299; t += 0.01) {
+    e.t_s = t;
+    EXPECT_FALSE(c.Step(s, t, e, Eigen::Vector3d::Zero(), BallisticParams{})) << t;
+  }
+  // ... then the saccade to where the estimate says.
+  e.t_s = 0.3;
+  const auto program = c.Step(s, 0.3, e, Eigen::Vector3d::Zero(), BallisticParams{});
+  ASSERT_TRUE(program && program->saccade);
+  EXPECT_NEAR(program->saccade->onset_s, 0.3, 1e-12);
+  EXPECT_NEAR(RadToDeg(program->saccade->amplitude_rad), RadToDeg(std::atan2(1.0, 3.0)), 0.5);
+}
+
 TEST(GazeController, SaccadeFollowsTheMainSequenceAndLandsOnTheTarget) {
   GazeOptions o;
   o.pursuit = false;
