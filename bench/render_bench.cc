@@ -11,8 +11,9 @@
 //   uniform_rays    primary rays of a uniform-acuity image (equidistant, every pixel MAR0) over the
 //                   same field of view, at the same spp; uniform_ratio = uniform_rays / rays
 //   pinhole_rays    the same for a pinhole whose centre pixel is MAR0 (its pixels shrink off-axis)
-// Arguments: 0 = the pinned default ISA (avx512), 1 = avx2, for the ISA policy's comparison.
-// BM_IsaPaired renders the frame with an avx512 and an avx2 renderer alternately: avx2_over_avx512 is
+// Arguments: 0 = the ISA chosen without EYECATCH_EMBREE_ISA (the best the CPU runs: avx512 here),
+// 1 = avx2, for the ISA policy's comparison.
+// BM_IsaPaired renders the frame with the best-ISA (avx512) and an avx2 renderer alternately: avx2_over_avx512 is
 // the median ratio of their frame times. BM_UniformEquivalent renders the uniform image above, for the
 // time it would cost.
 

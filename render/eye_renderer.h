@@ -17,10 +17,11 @@
 //               level plus read noise, seeded by (seed, frame, pixel)), then sRGB 8 bit.
 // A saccade or a fast ball therefore smears the image by itself: blur is sampled, not a filter.
 //
-// Determinism: Embree is pinned to one ISA ("avx512" by default: this machine and the CI machine run
-// native 16-wide packets; EYECATCH_EMBREE_ISA overrides, and a CPU without the pinned ISA is an error
-// rather than a silent change of results); our own batch loops use no libm (core/float_math.h) and no
-// FMA contraction, so the same seed gives the same bytes with any thread count.
+// Determinism: each renderer runs one Embree ISA, the best the CPU supports or the one
+// EYECATCH_EMBREE_ISA pins (render/internal/embree_isa.h), and every output records it; ISAs differ
+// in the last bits, so references are compared with tolerances. Our own batch loops use no libm
+// (core/float_math.h) and no FMA contraction, so the same seed and ISA give the same bytes with any
+// thread count.
 
 #include <array>
 #include <cstdint>
@@ -106,7 +107,7 @@ class RecordedRays {
 
 class Renderer {
  public:
-  // Throws InputError when EYECATCH_EMBREE_ISA names an unknown ISA or the CPU lacks the pinned one.
+  // Throws InputError when EYECATCH_EMBREE_ISA names an unknown ISA or one this CPU cannot run.
   Renderer(const scenes::Scene& scene, const scenes::Humanoid& body);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -115,7 +116,7 @@ class Renderer {
   // Not thread-safe across calls (it sets instance transforms); parallel inside.
   Frame Render(const CameraModel& camera, const Exposure& exposure, const FrameRequest& request);
 
-  // The Embree instruction set the device is pinned to (recorded in image metadata).
+  // The Embree instruction set the device runs (recorded in image metadata and trial.json).
   const std::string& isa() const;
   // Triangles in the scene (static world, ball and body), for reports.
   int num_triangles() const;

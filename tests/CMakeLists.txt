@@ -59,12 +59,12 @@ eyecatch_test(perception_grid_test COST 20 SOURCES sim/perception_grid_test.cc D
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc DEPS eyecatch::core eyecatch::render
-              nlohmann_json::nlohmann_json)
+eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc
+              DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json)
 eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)
-eyecatch_test(regress_test COST 20 SOURCES e2e/regress_test.cc DEPS eyecatch::core)
+eyecatch_test(regress_test COST 30 SOURCES e2e/regress_test.cc DEPS eyecatch::core eyecatch::render)
 foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test)
   add_dependencies(${t} eyecatch)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")

@@ -1,5 +1,6 @@
 #include "render/internal/embree_isa.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -23,18 +24,25 @@ bool CpuSupportsIsa(const std::string& isa) {
   return false;
 }
 
-std::string PinnedIsa() {
+std::string BestSupportedIsa() {
+  for (const char* isa : kIsasBestFirst) {
+    if (CpuSupportsIsa(isa)) return isa;
+  }
+  return "sse2";  // x86-64's baseline; Embree itself refuses a CPU without it
+}
+
+std::string ChosenIsa() {
   const char* env = std::getenv("EYECATCH_EMBREE_ISA");
-  const std::string isa = env != nullptr && *env != '\0' ? env : kDefaultIsa;
+  if (env == nullptr || *env == '\0') return BestSupportedIsa();
+  const std::string isa = env;
   const char* where = "environment EYECATCH_EMBREE_ISA";
-  if (isa != "sse2" && isa != "sse4.2" && isa != "avx" && isa != "avx2" && isa != "avx512") {
+  if (std::find(kIsasBestFirst.begin(), kIsasBestFirst.end(), isa) == kIsasBestFirst.end()) {
     throw InputError(where, "", "unknown Embree ISA '" + isa + "' (sse2 | sse4.2 | avx | avx2 | avx512)");
   }
   if (!CpuSupportsIsa(isa)) {
     throw InputError(where, "",
-                     "this CPU cannot run the pinned Embree ISA '" + isa +
-                         "'; set EYECATCH_EMBREE_ISA to one it supports (e.g. avx2): images then differ in the "
-                         "last bits from '" + isa + "' ones, and record the ISA that made them");
+                     "this CPU cannot run the pinned Embree ISA '" + isa + "' (the best it runs is '" +
+                         BestSupportedIsa() + "'); unset EYECATCH_EMBREE_ISA to use that one");
   }
   return isa;
 }

@@ -1,23 +1,31 @@
 #pragma once
 // The Embree ISA policy. Embree's results differ in the last bits between its SSE, AVX2 and AVX-512
-// code paths, so the device is pinned to one ISA and every image records it. The default is "avx512":
-// this machine and the CI machine have AVX-512, where Embree runs native 16-wide packets
-// (rtcIntersect16 at full width; under "avx2" a 16-wide packet is split in two). EYECATCH_EMBREE_ISA
-// overrides it (sse2 | sse4.2 | avx | avx2 | avx512). A CPU without the pinned ISA is an error, not a
-// silent fallback: results that quietly changed with the machine would break reproducibility; the
-// message says how to opt into another ISA.
+// code paths (measured: a few 8-bit pixel steps on edges), so the ISA is chosen once, when a renderer is
+// created, passed to Embree as its `isa=` device config, and recorded in every output (image metadata
+// eyecatch:embree_isa, trial.json and manifest.json embree_isa).
+//
+// In: the environment variable EYECATCH_EMBREE_ISA (sse2 | sse4.2 | avx | avx2 | avx512) and the CPU.
+// Out: EYECATCH_EMBREE_ISA when set (pinned), otherwise the best ISA of kIsasBestFirst this CPU runs:
+// avx512 on a Skylake-X class CPU (native 16-wide packets), avx2 on most laptops.
+// A pinned name that is unknown, or that this CPU cannot run, is bad input (exit 2), never a silent
+// fallback. References (tests/golden) are compared with `regress`'s tolerances, so any ISA passes.
 
+#include <array>
 #include <string>
 
 namespace eyecatch::render::internal {
 
-inline constexpr const char* kDefaultIsa = "avx512";
+// Embree's x86 code paths, best first: the order the start-up choice tries them in.
+inline constexpr std::array<const char*, 5> kIsasBestFirst = {"avx512", "avx2", "avx", "sse4.2", "sse2"};
 
-// The ISA to pin: EYECATCH_EMBREE_ISA or the default. Throws InputError naming the variable when the
-// name is unknown, and when this CPU cannot run it.
-std::string PinnedIsa();
+// The best ISA of kIsasBestFirst this CPU runs ("sse2" on any x86-64).
+std::string BestSupportedIsa();
 
-// Whether this CPU can run Embree's code path for `isa` (one of the names above).
+// The ISA to use: EYECATCH_EMBREE_ISA when set and non-empty, else BestSupportedIsa(). Throws
+// InputError naming the variable when the pinned name is unknown, and when this CPU cannot run it.
+std::string ChosenIsa();
+
+// Whether this CPU can run Embree's code path for `isa` (one of kIsasBestFirst; false for other names).
 bool CpuSupportsIsa(const std::string& isa);
 
 }  // namespace eyecatch::render::internal

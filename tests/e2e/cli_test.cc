@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/frame_metadata.h"
 #include "render/image_io.h"
+#include "render/internal/embree_isa.h"
 
 #include "tests/e2e/run_eyecatch.h"
 
@@ -54,6 +56,8 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
                           "\"contact_distance_m\"", "\"outcome_reason\"", "\"b_m\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  const std::string isa = eyecatch::render::internal::ChosenIsa();
+  EXPECT_EQ(nlohmann::json::parse(json).value("embree_isa", ""), isa);  // the ISA that rendered the trial
   const std::string csv = Slurp(out / "timeline.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
   for (const char* col : {"t_s", "ball_x", "ball_y", "ball_z", "est_x", "est_y", "est_z", "est_sigma_m", "meas",
@@ -275,7 +279,7 @@ TEST_F(Cli, RenderWritesAFrameAndItsAovsWithMetadata) {
   const eyecatch::ImageRgb8 image = eyecatch::render::ReadRgb8(png.string(), &attributes);
   const eyecatch::FrameMetadata md = eyecatch::FrameMetadata::FromAttributes(attributes, png.string());
   EXPECT_EQ(md.camera.model, "foveated");
-  EXPECT_EQ(md.embree_isa, "avx512");
+  EXPECT_EQ(md.embree_isa, eyecatch::render::internal::ChosenIsa());  // the best this CPU runs, or the pinned one
   EXPECT_DOUBLE_EQ(md.t_s, 0.4);
   // The fovea sees the orange ball.
   const std::uint8_t* c = &image.at(image.width() / 2, image.height() / 2, 0);

@@ -2,11 +2,13 @@
 // with the diff page, and --update then passes; a user's image set is checked against its stored
 // detector results.
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "render/internal/embree_isa.h"
 #include "tests/e2e/run_eyecatch.h"
 
 namespace {
@@ -35,6 +37,28 @@ TEST_F(Regress, TheStoredReferencesPass) {
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("ok: 7 frames, 2 trials, 0 failures"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "report")) << "a report for a pass";
+}
+
+// The references were made under one ISA; regress compares with tolerances, not the ISA string, so
+// they pass under every ISA this CPU runs (pinned by EYECATCH_EMBREE_ISA; the best one is the test above).
+TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
+  const char* saved = std::getenv("EYECATCH_EMBREE_ISA");
+  const std::string restore = saved != nullptr ? saved : "";
+  int runs = 0;
+  for (const char* isa : eyecatch::render::internal::kIsasBestFirst) {
+    if (!eyecatch::render::internal::CpuSupportsIsa(isa)) continue;
+    setenv("EYECATCH_EMBREE_ISA", isa, 1);
+    const RunResult r = RunEyecatch("regress --golden " + kGolden.string() + " --report " + (dir_ / isa).string());
+    EXPECT_EQ(r.code, 0) << isa << ": " << r.out << r.err;
+    EXPECT_NE(r.out.find("ok: 7 frames, 2 trials, 0 failures"), std::string::npos) << isa << ": " << r.out;
+    ++runs;
+  }
+  if (saved != nullptr) {
+    setenv("EYECATCH_EMBREE_ISA", restore.c_str(), 1);
+  } else {
+    unsetenv("EYECATCH_EMBREE_ISA");
+  }
+  EXPECT_GE(runs, 2);  // sse2 and at least one more on any x86-64 worth running
 }
 
 TEST_F(Regress, AChangedShadingConstantFailsWithTheDiffPageAndUpdateThenPasses) {

@@ -1,6 +1,10 @@
 #include "render/internal/embree_isa.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -28,17 +32,57 @@ class IsaEnvironment : public ::testing::Test {
   std::string saved_;
 };
 
-TEST_F(IsaEnvironment, DefaultsToAvx512AndHonoursTheOverride) {
+// The CPU's feature flags as the kernel reports them (/proc/cpuinfo), an independent witness for the
+// compiler's __builtin_cpu_supports.
+std::set<std::string> KernelCpuFlags() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("flags", 0) != 0) continue;
+    std::istringstream words(line.substr(line.find(':') + 1));
+    std::set<std::string> flags;
+    for (std::string w; words >> w;) flags.insert(w);
+    return flags;
+  }
+  return {};
+}
+
+TEST(EmbreeIsa, CpuSupportAgreesWithTheKernelsFlags) {
+  const std::set<std::string> flags = KernelCpuFlags();
+  if (flags.empty()) GTEST_SKIP() << "no /proc/cpuinfo flags";
+  auto has = [&](std::initializer_list<const char*> names) {
+    return std::all_of(names.begin(), names.end(), [&](const char* n) { return flags.count(n) > 0; });
+  };
+  EXPECT_EQ(CpuSupportsIsa("sse2"), has({"sse2"}));
+  EXPECT_EQ(CpuSupportsIsa("sse4.2"), has({"sse4_2"}));
+  EXPECT_EQ(CpuSupportsIsa("avx"), has({"avx"}));
+  EXPECT_EQ(CpuSupportsIsa("avx2"), has({"avx2", "fma", "bmi2"}));
+  EXPECT_EQ(CpuSupportsIsa("avx512"), has({"avx512f", "avx512dq", "avx512cd", "avx512bw", "avx512vl"}));
+  EXPECT_FALSE(CpuSupportsIsa("avx512skx"));  // Embree's own alias is not one of ours
+}
+
+TEST(EmbreeIsa, TheBestSupportedIsaIsTheFirstThisCpuRuns) {
+  const std::string best = BestSupportedIsa();
+  ASSERT_TRUE(CpuSupportsIsa(best)) << best;
+  for (const char* isa : kIsasBestFirst) {
+    if (best == isa) break;
+    EXPECT_FALSE(CpuSupportsIsa(isa)) << isa << " is better than " << best << " and supported";
+  }
+}
+
+TEST_F(IsaEnvironment, WithoutTheVariableTheBestIsChosenAndTheVariablePinsAnother) {
   unsetenv("EYECATCH_EMBREE_ISA");
-  EXPECT_EQ(PinnedIsa(), "avx512");
-  setenv("EYECATCH_EMBREE_ISA", "avx2", 1);
-  EXPECT_EQ(PinnedIsa(), "avx2");
+  EXPECT_EQ(ChosenIsa(), BestSupportedIsa());
+  setenv("EYECATCH_EMBREE_ISA", "", 1);  // empty: as if unset
+  EXPECT_EQ(ChosenIsa(), BestSupportedIsa());
+  setenv("EYECATCH_EMBREE_ISA", "sse2", 1);
+  EXPECT_EQ(ChosenIsa(), "sse2");
 }
 
 TEST_F(IsaEnvironment, AnUnknownIsaIsAnInputError) {
   setenv("EYECATCH_EMBREE_ISA", "avx512skx", 1);  // Embree would silently fall back to SSE2
   try {
-    PinnedIsa();
+    ChosenIsa();
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "environment EYECATCH_EMBREE_ISA");
@@ -46,7 +90,19 @@ TEST_F(IsaEnvironment, AnUnknownIsaIsAnInputError) {
   }
 }
 
-TEST(EmbreeIsa, ThisCpuRunsTheBaseline) { EXPECT_TRUE(CpuSupportsIsa("sse2")); }
+TEST_F(IsaEnvironment, AnIsaThisCpuLacksIsAnInputError) {
+  const auto lacking = std::find_if(kIsasBestFirst.begin(), kIsasBestFirst.end(),
+                                    [](const char* isa) { return !CpuSupportsIsa(isa); });
+  if (lacking == kIsasBestFirst.end()) GTEST_SKIP() << "this CPU runs every ISA (the emulated-CPU e2e test covers it)";
+  setenv("EYECATCH_EMBREE_ISA", *lacking, 1);
+  try {
+    ChosenIsa();
+    FAIL() << "no error for " << *lacking;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "environment EYECATCH_EMBREE_ISA");
+    EXPECT_NE(std::string(e.what()).find("cannot run the pinned Embree ISA"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace eyecatch::render::internal

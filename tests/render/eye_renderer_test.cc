@@ -1,6 +1,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 #include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 #include "core/units.h"
+#include "render/image_compare.h"
+#include "render/internal/embree_isa.h"
 #include "render/internal/srgb.h"
 #include "tests/render/render_fixture.h"
 
@@ -524,10 +527,36 @@ TEST(Renderer, RecordedRaysAreTheRenderedOnes) {
   EXPECT_EQ(fx.renderer.TraceBare(rays), fx.renderer.TraceBare(rays));
 }
 
-TEST(Renderer, PinsTheDefaultIsa) {
-  RenderFixture fx;
-  EXPECT_EQ(fx.renderer.isa(), "avx512");
-  EXPECT_GT(fx.renderer.num_triangles(), 5000);
+// Without EYECATCH_EMBREE_ISA the renderer runs the best ISA this CPU has; each other ISA it runs (pinned
+// by the variable) gives the same frame within the regression's image tolerances (CompareOptions'
+// defaults, which `regress` uses), so references made under one ISA pass under any.
+TEST(Renderer, RunsTheBestIsaAndEveryOtherMatchesItWithinTheRegressionTolerances) {
+  const char* saved = std::getenv("EYECATCH_EMBREE_ISA");
+  const std::string restore = saved != nullptr ? saved : "";
+  unsetenv("EYECATCH_EMBREE_ISA");
+  RenderFixture best;
+  EXPECT_EQ(best.renderer.isa(), internal::BestSupportedIsa());
+  EXPECT_GT(best.renderer.num_triangles(), 5000);
+  const auto camera = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
+  const Eigen::Vector3d ball(3.0, 0.1, 1.8);
+  const Frame reference = best.Render(camera, best.EyeLookingAt(ball), ball);
+  int others = 0;
+  for (const char* isa : internal::kIsasBestFirst) {
+    if (isa == best.renderer.isa() || !internal::CpuSupportsIsa(isa)) continue;
+    setenv("EYECATCH_EMBREE_ISA", isa, 1);
+    RenderFixture fx;
+    EXPECT_EQ(fx.renderer.isa(), isa);
+    const Frame frame = fx.Render(camera, fx.EyeLookingAt(ball), ball);
+    const CompareResult c = CompareImages(frame.rgb, reference.rgb, CompareOptions{});
+    EXPECT_TRUE(c.ok) << isa << " against " << best.renderer.isa() << ": " << c.why;
+    ++others;
+  }
+  if (saved != nullptr) {
+    setenv("EYECATCH_EMBREE_ISA", restore.c_str(), 1);
+  } else {
+    unsetenv("EYECATCH_EMBREE_ISA");
+  }
+  EXPECT_GE(others, 1) << "no second ISA on this CPU (any x86-64 runs sse2)";
 }
 
 }  // namespace
