@@ -1,8 +1,9 @@
 #pragma once
-// The Embree ISA policy. Embree's results differ in the last bits between its SSE, AVX2 and AVX-512
-// code paths (measured: a few 8-bit pixel steps on edges), so the ISA is chosen once, when a renderer is
-// created, passed to Embree as its `isa=` device config, and recorded in every output (image metadata
-// eyecatch:embree_isa, trial.json and manifest.json embree_isa).
+// The Embree ISA policy. Embree does not promise the same bits from its SSE, AVX2 and AVX-512 code
+// paths (checked here: the default scene's frame at 0.4 s, 256x256 and 64x64, came out pixel-identical
+// under all five), so the ISA is chosen once, when a renderer is created, passed to Embree as its `isa=`
+// device config, and recorded in every output (image metadata eyecatch:embree_isa, trial.json and
+// manifest.json embree_isa).
 //
 // In: the environment variable EYECATCH_EMBREE_ISA (sse2 | sse4.2 | avx | avx2 | avx512) and the CPU.
 // Out: EYECATCH_EMBREE_ISA when set (pinned), otherwise the best ISA of kIsasBestFirst this CPU runs:
