@@ -2,7 +2,9 @@
 // Haswell (AVX2, no AVX-512) with no EYECATCH_EMBREE_ISA. `render` chooses avx2 and records it, its
 // frame matches the native one within the regression's tolerances (image and detection, as `regress`
 // compares them), `detect` succeeds on it, and pinning avx512 there is bad input (exit 2).
-// Skips only when qemu-x86_64 is not installed (Debian: qemu-user, in tools/debian-packages.txt).
+// Skips when qemu-x86_64 is not installed (Debian: qemu-user, in tools/debian-packages.txt), and in the
+// sanitizer build: an AddressSanitizer program maps terabytes of shadow memory, which qemu-user cannot
+// give it (the emulated process is killed); the release suite runs it.
 
 #include <algorithm>
 #include <cstdlib>
@@ -39,9 +41,21 @@ std::string FindQemu() {
   return "";
 }
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define EYECATCH_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define EYECATCH_UNDER_ASAN 1
+#endif
+
 class IsaOnAnEmulatedHaswell : public ::testing::Test {
  protected:
   void SetUp() override {
+#ifdef EYECATCH_UNDER_ASAN
+    GTEST_SKIP() << "an AddressSanitizer program does not run under qemu-user; the release suite runs this";
+#endif
     qemu_ = FindQemu();
     if (qemu_.empty()) GTEST_SKIP() << "qemu-x86_64 not installed (apt-get install qemu-user)";
     const char* v = std::getenv("EYECATCH_EMBREE_ISA");
