@@ -128,7 +128,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   }
   if (!(smear_above >= 0 && smear_above <= max_smear)) return fail("need 0 <= smear_above <= max_smear");
   if (noise_model == NoiseModel::kNeural && !neural.IsValid(why)) return false;
-  if (!(color_jitter >= 0 && color_jitter < 1)) return fail("color_jitter must be in [0, 1)");
+  if (!(color_jitter >= 0 && color_jitter <= 1)) return fail("color_jitter must be in [0, 1]");
   if (!(radius_min_m >= 0 && radius_max_m >= radius_min_m)) return fail("need 0 <= radius_min_m <= radius_max_m");
   if (!sensor.IsValid(why)) return false;
   if (!(pool_sigmas > 0)) return fail("pool_sigmas must be > 0");

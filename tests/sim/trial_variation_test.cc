@@ -109,6 +109,10 @@ TEST(TrialVariation, TheObserverKnowsTheNominalBallAndTheRangesNotTheDraw) {
   EXPECT_EQ(scenes::VaryScene(trial, 5).known_ball().radius_m, 0.035);
   // Without vary, the scene's ball is what the observer knows.
   EXPECT_EQ(DetectorOptionsFor(base).ball_radius_m, base.ball.radius_m);
+  // Every range the scene accepts is one the detector accepts (the widest jitter too).
+  const scenes::Scene widest = scenes::LoadSceneText("vary:\n  ball_color_jitter: 1.0\n  ball_radius_m: [0.005, 0.5]\n", "w.yaml");
+  std::string why;
+  EXPECT_TRUE(DetectorOptionsFor(scenes::VaryScene(widest, 0)).IsValid(&why)) << why;
 }
 
 }  // namespace
