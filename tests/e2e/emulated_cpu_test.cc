@@ -20,6 +20,7 @@
 #include "sim/regression.h"
 
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/sanitizer.h"
 
 namespace {
 
@@ -40,15 +41,6 @@ std::string FindQemu() {
   }
   return "";
 }
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define EYECATCH_UNDER_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define EYECATCH_UNDER_ASAN 1
-#endif
 
 class IsaOnAnEmulatedHaswell : public ::testing::Test {
  protected:

@@ -12,6 +12,7 @@
 #include <tbb/global_control.h>
 
 #include "scenes/scene_loader.h"
+#include "tests/sanitizer.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -66,15 +67,6 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
     }
   }
 }
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define EYECATCH_UNDER_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define EYECATCH_UNDER_ASAN 1
-#endif
 
 TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
 #ifdef EYECATCH_UNDER_ASAN
