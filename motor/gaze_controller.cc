@@ -85,24 +85,27 @@ std::optional<MotorProgram> GazeController::Step(GazeState& s, double t, const s
 
   MotorProgram program;
   program.t_s = t;
-  program.gaze_destination = GazeWithoutNewSaccade(s, t);
+  // Without a saccade the gaze is where pursuit carries it by the next program.
+  program.gaze_destination = GazeWithoutNewSaccade(s, t + options_.cycle_s);
   if (options_.saccades) {
     // Duration and target depend on each other through the main sequence: a few fixed-point rounds.
     double duration = options_.intercept_s;
     Eigen::Vector2d error{0, 0};
+    const double el = GazeWithoutNewSaccade(s, t).y();
     for (int it = 0; it < 4; ++it) {
       error = AngleDiff(TargetAt(e, t + duration, p_WEye, model), GazeWithoutNewSaccade(s, t + duration));
-      duration = options_.intercept_s + options_.s_per_rad * AngularNorm(error, program.gaze_destination.y());
+      duration = options_.intercept_s + options_.s_per_rad * AngularNorm(error, el);
     }
-    const double amplitude = AngularNorm(error, program.gaze_destination.y());
-    // With saccades, a program is a saccade: a small error waits (pursuit may keep up), a huge one
-    // (the target far out of reach of the eyes) is not chased.
-    if (amplitude < options_.min_amplitude_rad || amplitude > options_.max_amplitude_rad) return std::nullopt;
-    s.saccades.MoveTo(t, duration, s.saccades.destination() + error);
-    SaccadeRecord rec{t, t + duration, amplitude};
-    s.saccade_log.push_back(rec);
-    program.saccade = rec;
-    program.gaze_destination = GazeWithoutNewSaccade(s, t + duration);
+    const double amplitude = AngularNorm(error, el);
+    // A small error is left to pursuit, a huge one (the target out of reach of the eyes) is not chased;
+    // the program fires all the same, so head and hand are re-planned at every visuomotor update.
+    if (amplitude >= options_.min_amplitude_rad && amplitude <= options_.max_amplitude_rad) {
+      s.saccades.MoveTo(t, duration, s.saccades.destination() + error);
+      SaccadeRecord rec{t, t + duration, amplitude};
+      s.saccade_log.push_back(rec);
+      program.saccade = rec;
+      program.gaze_destination = GazeWithoutNewSaccade(s, t + duration);
+    }
   }
   s.started = true;
   s.next_program_s = t + options_.cycle_s;

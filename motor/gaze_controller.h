@@ -5,10 +5,14 @@
 //   consecutive saccades); the first one waits until the estimate's position uncertainty est_sigma_m
 //   falls below `sigma_threshold_m` (the brain suppresses the initial saccade until the target's
 //   position is significant), or at the latest `max_wait_s` after the first estimate (a saccade's
-//   latency, 100-300 ms: an estimate that stays uncertain must still be looked at). Head and hand plans are issued with the same programs (shared program).
-// - Saccades: at a motor program, if the gaze error to the predicted target exceeds `min_amplitude`,
-//   (and below `max_amplitude`), a minimum-jerk submovement (Eq. 2, 3) of amplitude A toward where the target will be at the
-//   saccade's end, lasting the main sequence D = slope A + intercept (~2.2 ms/deg + 21 ms).
+//   latency, 100-300 ms: an estimate that stays uncertain must still be looked at). Head and hand
+//   plans are issued with the same programs (shared program).
+// - Programs fire on the cycle whether or not they hold a saccade, so head and hand are re-planned at
+//   every visuomotor update. A program's saccade: if the gaze error to the predicted target exceeds
+//   `min_amplitude` (and is below `max_amplitude`), a minimum-jerk submovement (Eq. 2, 3) of amplitude
+//   A toward where the target will be at the saccade's end, lasting the main sequence
+//   D = slope A + intercept (~2.2 ms/deg + 21 ms). Without one, the program's gaze destination is where
+//   pursuit carries the gaze by the next program.
 // - Pursuit: once the first saccade has landed, every `pursuit_update_s` (Delta t = 20 ms) the gaze
 //   velocity is set toward the internal model's prediction p^ of the target at the next update,
 //     v = k_v (p^(t + Dt) - p^(t)) / Dt + k_p (p^(t) - g(t)) / Dt,
@@ -34,7 +38,7 @@ struct GazeOptions {
   bool saccades = true;
   bool pursuit = true;
   double sigma_threshold_m = 0.25;
-  double max_wait_s = 0.3;  // the first program fires at the latest this long after the first estimate
+  double max_wait_s = 0.2;  // the first program fires at the latest this long after the first estimate
   double cycle_s = 0.2;
   double min_amplitude_rad = 0.0175;
   double max_amplitude_rad = 1.047;

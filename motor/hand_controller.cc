@@ -19,6 +19,8 @@ HandOptions HandOptions::FromScene(const scenes::MotorOptions& m, bool right_han
   o.ready_palm_elevation_rad = DegToRad(m.ready_palm_elevation_deg);
   o.catch_distance_m = m.catch_distance_m;
   o.decision_sigma_m = m.decision_sigma_m;
+  o.correction_s = m.visuomotor_cycle_s;
+  o.falling_sigmas = m.falling_sigmas;
   o.min_final_duration_s = m.min_final_duration_s;
   o.grasp_duration_s = m.grasp_duration_s;
   return o;
@@ -66,13 +68,40 @@ void HandController::Final(HandState& s, double t, const Interception& hit) cons
   s.grasp_closed_s = t + duration;
 }
 
+std::optional<Interception> HandController::Intercept(const HandState& s, const HandContext& c) const {
+  const BallEstimate& e = **c.estimate;
+  if (auto hit = FindReachableInterception(e, c.shoulder_W, options_.catch_distance_m, options_.reach_m,
+                                           options_.horizon_s, c.model)) {
+    return hit;
+  }
+  // Once the ball is inside the preferred sphere, a correction keeps the planned arrival time.
+  if (!s.intercept_t_s || *s.intercept_t_s <= c.t_s) return std::nullopt;
+  const BallEstimate p = PredictEstimate(e, *s.intercept_t_s, c.model);
+  return Interception{*s.intercept_t_s, p.p_W(), p.v_W(), p.PositionSigma()};
+}
+
+double HandController::TimeNeeded(const HandState& s, const HandContext& c, const Interception& hit) const {
+  const double distance = (hit.p_W - s.target.Position(c.t_s)).norm();
+  // Minimum-jerk peak speed is 1.875 D / T: the shortest movement within the speed limit.
+  return std::max(options_.min_final_duration_s, 1.875 * distance / options_.max_speed_mps);
+}
+
 void HandController::Step(HandState& s, const HandContext& c) const {
   if (s.phase != HandPhase::kReactive || !c.estimate || !*c.estimate) return;
-  const auto hit = FindInterception(**c.estimate, c.head_centre_W, options_.catch_distance_m, options_.horizon_s, c.model);
+  const auto hit = Intercept(s, c);
   if (!hit) return;
   s.decision_variable_m = hit->sigma_m;
-  if (hit->sigma_m >= options_.decision_sigma_m) return;
-  // Decision: the final submovement, arriving when the ball does.
+  // The decision: the interception point is certain enough, or waiting longer would leave no time for
+  // the final movement and one correction after it (a later decision could not be acted on).
+  const double time_left = hit->t_s - c.t_s;
+  const BallEstimate& e = **c.estimate;
+  const bool certain = hit->sigma_m < options_.decision_sigma_m;
+  // The ball is seen falling: its vertical velocity significantly below zero (people start the final
+  // movement just after the apex, Amazeen et al. 2001; Yeo et al. 2012).
+  const bool falling = e.v_W().z() < -options_.falling_sigmas * std::sqrt(e.P(5, 5));
+  // Before the estimated apex the arrival time is too loosely known to hurry for.
+  const bool deadline = e.v_W().z() <= 0.0 && time_left <= TimeNeeded(s, c, *hit) + options_.correction_s;
+  if (!certain && !falling && !deadline) return;
   s.phase = HandPhase::kProactive;
   s.decision_s = c.t_s;
   Final(s, c.t_s, *hit);
@@ -93,30 +122,33 @@ void HandController::ApproachPath(HandState& s, const HandContext& c) const {
 }
 
 void HandController::OnProgram(HandState& s, const HandContext& c) const {
+  const bool have_estimate = c.estimate && *c.estimate;
   if (s.phase == HandPhase::kProactive) {
-    if (!c.estimate || !*c.estimate) return;
-    const auto hit = FindInterception(**c.estimate, c.head_centre_W, options_.catch_distance_m, options_.horizon_s, c.model);
-    if (!hit) return;  // the ball is already inside the sphere: the last plan stands
+    if (!have_estimate) return;
+    const auto hit = Intercept(s, c);
+    if (!hit) return;  // the ball is past: the last plan stands
     s.decision_variable_m = hit->sigma_m;
     Final(s, c.t_s, *hit);
     return;
   }
   s.phase = HandPhase::kReactive;
-  if (c.estimate && *c.estimate && (**c.estimate).v_W().z() <= 0.0 &&
-      !FindInterception(**c.estimate, c.head_centre_W, options_.catch_distance_m, options_.horizon_s, c.model)) {
-    // Past the apex and the path misses the sphere: no decision can come; go for the path's closest
-    // reachable point instead of the ready pose.
+  if (have_estimate && (**c.estimate).v_W().z() <= 0.0 && !Intercept(s, c)) {
+    // Past the apex and the path never comes within reach: no decision can come; go for the path's
+    // closest reachable point instead of the ready pose.
     ApproachPath(s, c);
     return;
   }
   // Eq. (6): the ready pose in the eye frame, carried to the world; the palm toward where the eye looks.
+  // The eye frame is the one the gaze is heading for (the program's saccade destination), as the head's.
+  const Eigen::Matrix3d R_WE = MinimalRotation(c.X_WE.linear().col(0), c.gaze_destination_W) * c.X_WE.linear();
+  Eigen::Isometry3d X_WE = c.X_WE;
+  X_WE.linear() = R_WE;
   const double d = options_.ready_distance_m, a = options_.ready_depression_rad;
   const Eigen::Vector3d p_ready_E(d * std::cos(a), options_.ready_lateral_m, -d * std::sin(a));
-  MoveToward(s, c.t_s, options_.duration_s, c.X_WE * p_ready_E, false);
+  MoveToward(s, c.t_s, options_.duration_s, X_WE * p_ready_E, false);
   s.grasp_closed_s = std::numeric_limits<double>::infinity();  // ready means open
   const double e = options_.ready_palm_elevation_rad;
-  TurnPalmTo(s, c.t_s, options_.duration_s, c.X_WE.linear() * Eigen::Vector3d(std::cos(e), 0.0, std::sin(e)),
-             Profile::kLatePeak);
+  TurnPalmTo(s, c.t_s, options_.duration_s, R_WE * Eigen::Vector3d(std::cos(e), 0.0, std::sin(e)), Profile::kLatePeak);
 }
 
 }  // namespace eyecatch::motor

@@ -4,20 +4,24 @@
 // phases.
 // - Reactive: with each motor program (shared with the saccades) a submovement toward the ready pose,
 //   a point `ready_distance` from the eye, `ready_depression` below the gaze and a little toward the
-//   catching hand's side (Eq. 6: b = R_E p_ready + p_E - p~_m). The hand turns with the same program
-//   toward its ready orientation, the palm facing the way the eye looks, tilted `ready_palm_elevation`
-//   up from the visual axis (a ball is caught from above and in front), by the smallest rotation from
-//   the previous destination, with the late-peaked bell of motor/submovement.h (slow in the first half,
-//   faster in the second, as the report has it).
-// - Proactive: every tick the predicted trajectory is intersected with the sphere of preferred catch
-//   distance around the head; the decision variable is the uncertainty (root trace of the predicted
-//   position covariance) of that interception point. When it falls below the criterion, a final
-//   submovement to the interception point, arriving at the predicted time; later programs correct it
-//   (new destination minus previous destination) keeping the arrival on the predicted time. With each
-//   of them the palm turns by the smallest rotation onto -v, v the ball's predicted velocity there (a
-//   90 degree angle of attack), and the grasp closes over the last `grasp_duration` of the last
-//   submovement (a minimum-jerk closure ending at the predicted arrival).
-// - When the path does not pierce the sphere (past the apex), the hand moves toward the path's closest
+//   catching hand's side (Eq. 6: b = R_E p_ready + p_E - p~_m), in the eye frame the program's saccade
+//   lands in (where the gaze is heading, as the head uses). The hand turns with the same program toward
+//   its ready orientation, the palm facing the way the eye looks, tilted `ready_palm_elevation` up from
+//   the visual axis (a ball is caught from above and in front), by the smallest rotation from the
+//   previous destination, with the late-peaked bell of motor/submovement.h.
+// - Proactive: every tick the predicted trajectory is met with the arm's workspace
+//   (motor/interception.h: the preferred sphere of `catch_distance` around the shoulder, or the
+//   path's closest point within `reach`); the decision variable is the uncertainty (root trace of the
+//   predicted position covariance) of that interception point. The decision comes when it falls below
+//   the criterion, or at the latest start: when the time left to the interception is what the final
+//   movement needs (minimum jerk at `max_speed`, at least `min_final_duration`) plus one visuomotor
+//   cycle for a correction, so an observer whose estimate stays uncertain (a person's depth noise)
+//   still moves in time. Then a final submovement to the interception point, arriving at the
+//   predicted time; every later program corrects it (new destination minus previous destination),
+//   keeping the arrival on the predicted time. With each the palm turns by the smallest rotation onto
+//   -v, v the ball's predicted velocity there (a 90 degree angle of attack), and the grasp closes over
+//   the last `grasp_duration` of the last submovement (a minimum-jerk closure ending at the arrival).
+// - When the path never comes within reach (past the apex), the hand moves toward the path's closest
 //   point within reach at no more than 2 m/s (minimum-jerk peak speed 1.875 D / T).
 
 #include <limits>
@@ -43,8 +47,10 @@ struct HandOptions {
   double ready_distance_m = 0.45;
   double ready_lateral_m = -0.12;        // along the eye's y (left): negative for the right hand
   double ready_palm_elevation_rad = 0.785;  // the ready palm normal, above the visual axis
-  double catch_distance_m = 0.6;
+  double catch_distance_m = 0.6;         // preferred interception sphere, around the shoulder
   double decision_sigma_m = 0.06;
+  double falling_sigmas = 1.0;           // decide once the estimated v_z is this many sigmas below 0
+  double correction_s = 0.2;             // one visuomotor cycle: the final movement leaves time for it
   double min_final_duration_s = 0.15;
   double max_speed_mps = 2.0;
   double reach_m = 0.72;                 // from the shoulder, torso lean included
@@ -80,7 +86,7 @@ struct HandContext {
   double t_s = 0.0;
   const std::optional<BallEstimate>* estimate = nullptr;
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  // eye pose now
-  Eigen::Vector3d head_centre_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gaze_destination_W = Eigen::Vector3d::UnitX();  // where the program sends the gaze (unit)
   Eigen::Vector3d shoulder_W = Eigen::Vector3d::Zero();
   BallisticParams model;
 };
@@ -108,6 +114,8 @@ class HandController {
   void TurnPalmTo(HandState& state, double t, double duration, const Eigen::Vector3d& normal_W, Profile profile) const;
   void Final(HandState& state, double t, const Interception& hit) const;
   void ApproachPath(HandState& state, const HandContext& c) const;
+  std::optional<Interception> Intercept(const HandState& state, const HandContext& c) const;
+  double TimeNeeded(const HandState& state, const HandContext& c, const Interception& hit) const;
   HandOptions options_;
 };
 

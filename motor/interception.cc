@@ -38,4 +38,18 @@ Interception ClosestApproach(const BallEstimate& e, const Eigen::Vector3d& point
   return At(e, best_t, model);
 }
 
+std::optional<Interception> FindReachableInterception(const BallEstimate& e, const Eigen::Vector3d& shoulder,
+                                                      double preferred_m, double reach_m, double horizon_s,
+                                                      const BallisticParams& model) {
+  if (auto hit = FindInterception(e, shoulder, preferred_m, horizon_s, model)) return hit;
+  // Inside the preferred sphere already, or passing outside it: the closest point, if within reach.
+  // A path predicted just out of reach but within its own uncertainty of it is taken at the edge of
+  // the reach: the throw may well be reachable, and later corrections will tell.
+  Interception near = ClosestApproach(e, shoulder, horizon_s, model);
+  const Eigen::Vector3d out = near.p_W - shoulder;
+  if (near.t_s <= e.t_s || out.norm() > reach_m + 2.0 * near.sigma_m) return std::nullopt;
+  if (out.norm() > reach_m) near.p_W = shoulder + out.normalized() * reach_m;
+  return near;
+}
+
 }  // namespace eyecatch::motor

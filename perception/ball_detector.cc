@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <utility>
 
@@ -128,6 +129,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   }
   if (!(smear_above >= 0 && smear_above <= max_smear)) return fail("need 0 <= smear_above <= max_smear");
   if (noise_model == NoiseModel::kNeural && !neural.IsValid(why)) return false;
+  if (!(image_acuity_rad >= 0)) return fail("image_acuity_rad must be >= 0");
   if (!(color_jitter >= 0 && color_jitter <= 1)) return fail("color_jitter must be in [0, 1]");
   if (!(radius_min_m >= 0 && radius_max_m >= radius_min_m)) return fail("need 0 <= radius_min_m <= radius_max_m");
   if (!sensor.IsValid(why)) return false;
@@ -148,6 +150,7 @@ const char* ReasonName(Reason reason) {
     case Reason::kOccluded: return "occluded";
     case Reason::kSmeared: return "smeared";
     case Reason::kLowSnr: return "low_snr";
+    case Reason::kSuppressed: return "suppressed";
   }
   return "?";
 }
@@ -209,7 +212,15 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
       p.reach = static_cast<float>(du.norm() + dv.norm());
     }
   }
-  if (options.noise_model == NoiseModel::kNeural) neural_.emplace(options.neural);
+  if (options.noise_model == NoiseModel::kNeural) {
+    neural_.emplace(options.neural);
+  } else if (options.image_acuity_rad > 0) {
+    NeuralNoiseOptions acuity = options.neural;
+    acuity.acuity_rad = options.image_acuity_rad;
+    acuity.e2_rad = std::numeric_limits<double>::infinity();
+    acuity.depth_weber = 0.0;
+    neural_.emplace(acuity);
+  }
   radius_rel_sigma_ = RadiusRelSigma(options);
   tolerance_ = Tolerance(options);
   // Pool when one pixel of the ball at half its albedo's brightness is too noisy to tell its colour:

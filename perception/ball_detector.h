@@ -107,13 +107,17 @@ struct DetectorOptions {
   double smear_above = 0.6;         // streak (in diameters) beyond which the blob counts as smeared
   NoiseModel noise_model = NoiseModel::kImage;
   NeuralNoiseOptions neural;
+  // image: the observer's acuity still limits direction: noise of this spread across the line of sight,
+  // the same at every eccentricity, no depth term (0 = none: the image alone).
+  double image_acuity_rad = 0.0;
 
   bool IsValid(std::string* why) const;
 };
 
 // Why there is no measurement, or (with one) why its covariance was inflated.
-enum class Reason { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared, kLowSnr };
-// "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared", "low_snr"
+// kSuppressed is the loop's: a frame taken around a saccade (saccadic suppression), never measured.
+enum class Reason { kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared, kLowSnr, kSuppressed };
+// "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared", "low_snr", "suppressed"
 const char* ReasonName(Reason reason);
 
 // What the frame is: the eye pose and time it was taken at, and its index (keys the neural noise).

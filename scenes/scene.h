@@ -63,14 +63,16 @@ struct PerceptionOptions {
   double acuity_arcmin = 1.0;       // MAR0 of the modelled observer
   std::vector<Interval> occlusions; // the ball is not visible in these windows
   int min_blob_px = 3;              // smaller blobs give no measurement
-  std::string noise_model = "image";  // image | neural (the report's noise model on top)
+  std::string noise_model = "neural"; // neural (a person: the report's Eq. 1 on top) | image
   double coverage_noise = 0.1;      // image: prior noise of one pixel's ball coverage (0..1)
   double depth_weber = 0.002;       // image: floor of the relative depth error
   double chroma_tolerance = 0.07;   // chromaticity distance that still counts as the ball's colour
   double gate_sigmas = 4.0;         // Mahalanobis radius of the gate around the prediction
   double neural_e2_deg = 2.5;       // neural: eccentricity at which the spatial spread doubles
   double neural_depth_weber = 0.05; // neural: depth noise as a fraction of the range
-  double latency_s = 0.0;           // a measurement of time t reaches the estimator at t + latency_s
+  double latency_s = 0.1;           // a measurement of time t reaches the estimator at t + latency_s
+  double suppression_before_s = 0.05;  // saccadic suppression: no measurement from frames taken from
+  double suppression_after_s = 0.05;   // this long before a saccade's onset to this long after its end
 };
 
 struct EstimatorOptions {
@@ -88,8 +90,8 @@ struct MotorOptions {
   bool saccades = true;
   bool pursuit = true;
   bool head = true;
-  double saccade_sigma_threshold_m = 0.1;   // the first saccade waits until est_sigma_m is below this
-  double saccade_max_wait_s = 0.3;          // ... or this long after the first estimate (latency: 100-300 ms)
+  double saccade_sigma_threshold_m = 0.25;  // the first saccade waits until est_sigma_m is below this
+  double saccade_max_wait_s = 0.2;          // ... or this long after the first estimate (latency: 100-300 ms)
   double visuomotor_cycle_s = 0.2;          // saccades, head and hand plans are issued on this cycle
   double saccade_min_amplitude_deg = 1.0;   // smaller gaze errors are left to pursuit
   double saccade_max_amplitude_deg = 60.0;  // targets further away are not chased
@@ -105,8 +107,9 @@ struct MotorOptions {
   double ready_depression_deg = 30.0;       // the ready pose lies this far below the gaze (Eq. 6)
   double ready_distance_m = 0.45;           // ... at this distance from the eye
   double ready_palm_elevation_deg = 45.0;   // the ready palm faces the way the eye looks, tilted up this much
-  double catch_distance_m = 0.6;            // radius of the preferred interception sphere (head centred)
+  double catch_distance_m = 0.6;            // radius of the preferred interception sphere (shoulder centred)
   double decision_sigma_m = 0.06;           // criterion on the interception point's uncertainty
+  double falling_sigmas = 1.0;              // ... or the ball seen falling: v_z this many sigmas below 0
   double min_final_duration_s = 0.15;       // the final submovement lasts at least this long
   double capture_radius_m = 0.07;           // ball centre within this of the palm centre: in the hand
   double touch_radius_m = 0.11;             // ball centre within this of the palm centre: it touches the hand
@@ -118,7 +121,7 @@ struct MotorOptions {
 };
 
 struct SimOptions {
-  double dt_before_pursuit_s = 0.01;  // the report's 10 ms steps during catch-up saccades
+  double dt_before_pursuit_s = 0.01;  // the report's 10 ms steps over the catch-up saccades (and before pursuit)
   double dt_pursuit_s = 0.02;         // and 20 ms once pursuit runs
   double after_catch_s = 0.2;         // the trial goes on this long after the catch
 };

@@ -381,14 +381,15 @@ std::vector<KeyEntry> BuildKeys() {
   k.push_back(Number("eye.read_noise_e", Closed(0.0, 1000.0), "sensor: read noise, electrons RMS (with light_level)",
                      [](Scene& s) -> double& { return s.eye.read_noise_e; }));
   // Perception.
-  k.push_back(Number("perception.acuity_arcmin", Closed(0.1, 60.0), "MAR0 of the modelled observer",
+  k.push_back(Number("perception.acuity_arcmin", Closed(0.1, 60.0), "foveal minimum angle of resolution: the direction noise of both models (20/20 = 1 arcmin)",
                      [](Scene& s) -> double& { return s.perception.acuity_arcmin; }));
   k.push_back(Intervals("perception.occlusions", "the ball is not visible in these windows",
                         [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
   k.push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
                       [](Scene& s) -> int& { return s.perception.min_blob_px; }));
-  k.push_back(Choice("perception.noise_model", {"image", "neural"},
-                     "image: the covariance of what the image shows; neural: plus the report's eye-frame noise",
+  k.push_back(Choice("perception.noise_model", {"neural", "image"},
+                     "neural: a person, the report's eye-frame noise (Eq. 1) on top of the image's; image: "
+                     "what the image shows, blurred by the acuity only",
                      [](Scene& s) -> std::string& { return s.perception.noise_model; }));
   k.push_back(Number("perception.coverage_noise", Positive(1.0), "image: prior noise of a pixel's ball coverage",
                      [](Scene& s) -> double& { return s.perception.coverage_noise; }));
@@ -398,13 +399,21 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.perception.chroma_tolerance; }));
   k.push_back(Number("perception.gate_sigmas", Closed(1.0, 100.0), "Mahalanobis radius of the gate",
                      [](Scene& s) -> double& { return s.perception.gate_sigmas; }));
-  k.push_back(Number("perception.neural_e2_deg", Closed(0.1, 90.0), "neural: eccentricity where the spread doubles",
+  k.push_back(Number("perception.neural_e2_deg", Closed(0.1, 90.0), "neural: eccentricity where the spread doubles (E2 0.75-3 deg: Strasburger et al. 2011)",
                      [](Scene& s) -> double& { return s.perception.neural_e2_deg; }));
-  k.push_back(Number("perception.neural_depth_weber", Closed(0.0, 1.0), "neural: depth noise / range",
+  k.push_back(Number("perception.neural_depth_weber", Closed(0.0, 1.0), "neural: depth noise / range (cf. speed 0.06-0.07, McKee 1981; time to contact 0.04-0.09, Regan & Gray 2000)",
                      [](Scene& s) -> double& { return s.perception.neural_depth_weber; }));
   k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
-                     "visual latency: a measurement of time t reaches the estimator at t + latency_s",
+                     "visual delay: a measurement of time t reaches the estimator at t + latency_s (people: "
+                     "about 100 ms from image to on-line correction, Brenner & Smeets 1997)",
                      [](Scene& s) -> double& { return s.perception.latency_s; }));
+  k.push_back(Number("perception.suppression_before_s", Closed(0.0, 0.5),
+                     "saccadic suppression: no measurement from frames this long before a saccade's onset ... "
+                     "(Burr, Morrone & Ross 1994: from ~50 ms before)",
+                     [](Scene& s) -> double& { return s.perception.suppression_before_s; }));
+  k.push_back(Number("perception.suppression_after_s", Closed(0.0, 0.5),
+                     "... to this long after its end (Burr, Morrone & Ross 1994: to ~50 ms after)",
+                     [](Scene& s) -> double& { return s.perception.suppression_after_s; }));
   // Estimator.
   k.push_back(Choice("estimator.filter", {"ukf", "ekf", "kf"},
                      "ukf; ekf (autodiff Jacobians); kf (Cartesian conversion, gravity only: Yeo et al.)",
@@ -472,10 +481,14 @@ std::vector<KeyEntry> BuildKeys() {
   m.push_back(Number("motor.ready_palm_elevation_deg", Closed(-90.0, 90.0),
                      "the ready palm faces the way the eye looks, tilted up this much",
                      [](Scene& s) -> double& { return s.motor.ready_palm_elevation_deg; }));
-  m.push_back(Number("motor.catch_distance_m", Closed(0.2, 1.2), "preferred interception distance from the head",
+  m.push_back(Number("motor.catch_distance_m", Closed(0.2, 1.2), "preferred interception distance from the shoulder (reach 0.72 m)",
                      [](Scene& s) -> double& { return s.motor.catch_distance_m; }));
-  m.push_back(Number("motor.decision_sigma_m", Positive(5.0), "criterion of the decision variable",
+  m.push_back(Number("motor.decision_sigma_m", Positive(5.0), "decide once the interception point is this certain (or at the latest start)",
                      [](Scene& s) -> double& { return s.motor.decision_sigma_m; }));
+  m.push_back(Number("motor.falling_sigmas", Closed(0.0, 10.0),
+                     "... or once the ball is seen falling, v_z this many sigmas below 0 (the final movement "
+                     "starts just after the apex: Amazeen et al. 2001, 89 ms in self-tosses)",
+                     [](Scene& s) -> double& { return s.motor.falling_sigmas; }));
   m.push_back(Number("motor.min_final_duration_s", Closed(0.02, 1.0), "shortest final hand submovement",
                      [](Scene& s) -> double& { return s.motor.min_final_duration_s; }));
   m.push_back(Number("motor.capture_radius_m", Closed(0.005, 0.5), "ball centre this close to the palm: in the hand",
@@ -494,7 +507,7 @@ std::vector<KeyEntry> BuildKeys() {
   m.push_back(Number("motor.ik_blend", Closed(0.0, 1.0), "share of the new IK solution against the previous posture",
                      [](Scene& s) -> double& { return s.motor.ik_blend; }));
   // Sim.
-  k.push_back(Number("sim.dt_before_pursuit_s", Closed(0.001, 0.1), "tick before pursuit begins",
+  k.push_back(Number("sim.dt_before_pursuit_s", Closed(0.001, 0.1), "tick before pursuit begins and while a saccade runs",
                      [](Scene& s) -> double& { return s.sim.dt_before_pursuit_s; }));
   k.push_back(Number("sim.dt_pursuit_s", Closed(0.001, 0.1), "tick once pursuit runs",
                      [](Scene& s) -> double& { return s.sim.dt_pursuit_s; }));

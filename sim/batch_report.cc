@@ -56,7 +56,8 @@ std::string SummaryCsv(const std::vector<ordered_json>& trials) {
   std::string out =
       "trial,seed,outcome,outcome_reason,caught,catch_time_s,apex_time_s,decision_time_s,decision_minus_apex_s,"
       "saccades,position_rmse_m,nees_mean,measurements,frames,closest_palm_ball_m,flight_time_s,launch_x,launch_y,"
-      "launch_z,ball_radius_m,sun_intensity\n";
+      "launch_z,ball_radius_m,sun_intensity,first_saccade_s,visual_delay_s,saccade_frames,saccade_frames_used,"
+      "pursuit_gain,saccades_with_hand_onset,gaze_error_after_blank_deg\n";
   for (const auto& t : trials) {
     const double decision = Get(t, {"decision_time_s"}), apex = Get(t, {"apex_time_s"});
     std::vector<std::string> c = {
@@ -83,6 +84,10 @@ std::string SummaryCsv(const std::vector<ordered_json>& trials) {
     }
     c.push_back(Fmt(Get(t, {"throw", "ball_radius_m"})));
     c.push_back(Fmt(Get(t, {"throw", "sun_intensity"})));
+    for (const char* k : {"first_saccade_s", "visual_delay_s", "saccade_frames", "saccade_frames_used", "pursuit_gain",
+                          "saccades_with_hand_onset", "gaze_error_after_blank_deg"}) {
+      c.push_back(Fmt(Get(t, {"observer", k})));
+    }
     for (std::size_t i = 0; i < c.size(); ++i) out += (i ? "," : "") + c[i];
     out += "\n";
   }
@@ -92,7 +97,8 @@ std::string SummaryCsv(const std::vector<ordered_json>& trials) {
 std::string ReportMarkdown(const ordered_json& identity, const std::vector<ordered_json>& trials) {
   int caught = 0;
   std::map<std::string, int> outcomes;
-  std::vector<double> rmse, catch_time, decision_apex, saccades;
+  std::vector<double> rmse, catch_time, decision_apex, saccades, first_saccade, delay, gain;
+  int saccade_frames = 0, saccade_frames_used = 0;
   for (const auto& t : trials) {
     caught += t.value("caught", false) ? 1 : 0;
     const std::string reason = t.value("outcome_reason", "");
@@ -101,6 +107,11 @@ std::string ReportMarkdown(const ordered_json& identity, const std::vector<order
     catch_time.push_back(Get(t, {"catch_time_s"}));
     decision_apex.push_back(Get(t, {"decision_time_s"}) - Get(t, {"apex_time_s"}));
     saccades.push_back(t.contains("saccades") ? static_cast<double>(t["saccades"].size()) : NAN);
+    first_saccade.push_back(Get(t, {"observer", "first_saccade_s"}));
+    delay.push_back(Get(t, {"observer", "visual_delay_s"}));
+    gain.push_back(Get(t, {"observer", "pursuit_gain"}));
+    const double frames = Get(t, {"observer", "saccade_frames"}), used = Get(t, {"observer", "saccade_frames_used"});
+    if (std::isfinite(frames) && std::isfinite(used)) saccade_frames += frames, saccade_frames_used += used;
   }
   const Proportion p = WilsonInterval(caught, static_cast<int>(trials.size()));
   char line[256];
@@ -118,6 +129,12 @@ std::string ReportMarkdown(const ordered_json& identity, const std::vector<order
   out += "| catch time (s) " + Quantiles(catch_time, 3) + "\n";
   out += "| decision - apex (s) " + Quantiles(decision_apex, 3) + "\n";
   out += "| saccades per trial " + Quantiles(saccades, 0) + "\n";
+  out += "| first saccade onset (s) " + Quantiles(first_saccade, 3) + "\n";
+  out += "| visual delay (s) " + Quantiles(delay, 3) + "\n";
+  out += "| pursuit gain " + Quantiles(gain, 2) + "\n";
+  std::snprintf(line, sizeof line, "\nFrames taken during saccades with the ball in view: %d, measurements used from them: %d.\n",
+                saccade_frames, saccade_frames_used);
+  out += line;
   return out;
 }
 

@@ -25,6 +25,7 @@
 #include "render/eye_camera.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
+#include "sim/observer_stats.h"
 #include "sim/trial_outcome.h"
 
 namespace eyecatch::sim {
@@ -88,6 +89,8 @@ class ClosedLoop::Impl {
   std::optional<std::pair<std::string, double>> fault_;  // InjectFault: (stage, time)
   bool failed() const { return !numerical_failure_.empty(); }
   void Fail(double t, const std::string& what);
+  // Saccadic suppression: the frame of time t (its whole exposure) falls near a saccade known by now.
+  bool Suppressed(double t) const;
   void InjectFaults(double t, motor::PalmTarget* target);
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
@@ -254,6 +257,11 @@ bool ClosedLoop::Impl::Step() {
     const BallMeasurement m = in_flight_.front().m;
     const perception::Reason degraded = in_flight_.front().reason;
     in_flight_.pop_front();
+    if (Suppressed(m.t_s)) {
+      rec.meas_t_s = m.t_s;
+      rec.meas_reason = perception::ReasonName(perception::Reason::kSuppressed);
+      continue;
+    }
     const estimator::UpdateReport report = tracker_.Update(m);
     rec.meas_t_s = m.t_s;
     rec.nis = report.nis;
@@ -274,12 +282,10 @@ bool ClosedLoop::Impl::Step() {
 
   // 5. Plan.
   const Eigen::Vector3d p_WEye = now.X_WE.translation();
-  const Eigen::Vector3d head_centre = body_.HeadCentre_W(now.pose);
   motor::HandContext ctx;
   ctx.t_s = t;
   ctx.estimate = &tracker_.estimate();
   ctx.X_WE = now.X_WE;
-  ctx.head_centre_W = head_centre;
   ctx.shoulder_W = body_.ShoulderPosition_W(now.pose, side_);
   ctx.model = model_;
   // Once the ball has met the hand (held or dropped) there is nothing left to plan; the loop only holds.
@@ -287,13 +293,17 @@ bool ClosedLoop::Impl::Step() {
     if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), p_WEye, model_)) {
       const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
       head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
+      ctx.gaze_destination_W = g_W;
       hand_ctl_.OnProgram(hand_, ctx);
     }
     hand_ctl_.Step(hand_, ctx);
   }
 
   // 6. Move.
-  const double dt = gaze_ctl_.PursuitBegun(gaze_, t) ? scene_.sim.dt_pursuit_s : scene_.sim.dt_before_pursuit_s;
+  // The report's steps: 10 ms over the catch-up saccade period (before pursuit, and while a saccade
+  // runs), 20 ms in pursuit.
+  const bool catching_up = !gaze_ctl_.PursuitBegun(gaze_, t) || gaze_ctl_.InSaccade(gaze_, t);
+  const double dt = catching_up ? scene_.sim.dt_before_pursuit_s : scene_.sim.dt_pursuit_s;
   const std::int64_t t_next_us = t_us_ + std::llround(dt * 1e6);
   const double t_next = t_next_us * 1e-6;
   JointVector q_next = q_;
@@ -410,6 +420,15 @@ bool ClosedLoop::Impl::Step() {
   return !done_;
 }
 
+bool ClosedLoop::Impl::Suppressed(double t) const {
+  const auto& p = scene_.perception;
+  const double open = t - scene_.eye.exposure_s;
+  for (const auto& sac : gaze_.saccade_log) {
+    if (open <= sac.end_s + p.suppression_after_s && t >= sac.onset_s - p.suppression_before_s) return true;
+  }
+  return false;
+}
+
 void ClosedLoop::Impl::Fail(double t, const std::string& what) {
   if (!numerical_failure_.empty()) return;
   char when[48];
@@ -488,6 +507,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.measurements = measurements_;
   r.frames = static_cast<int>(timeline_.size());
   r.sim_time_s = t_;
+  r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements);
   r.timing = timing_;
   r.camera = camera_->Describe().ToString();
   r.embree_isa = renderer_.isa();

@@ -122,8 +122,13 @@ Rig MakeRig(const scenes::Scene& base, const PerceptionGridOptions& o) {
       rig.scenes.push_back(s);
       rig.bodies.push_back(std::make_unique<scenes::Humanoid>(s.character));
       rig.renderers.push_back(std::make_unique<render::Renderer>(rig.scenes.back(), *rig.bodies.back()));
+      // What the image shows: the image-limited observer, its acuity off (a person's noise on top is
+      // Gaussian by construction and would only blur the score).
+      perception::DetectorOptions options = DetectorOptionsFor(s);
+      options.noise_model = perception::NoiseModel::kImage;
+      options.image_acuity_rad = 0.0;
       for (const auto& camera : rig.cameras) {
-        rig.detectors.push_back(std::make_unique<perception::BallDetector>(*camera, DetectorOptionsFor(s)));
+        rig.detectors.push_back(std::make_unique<perception::BallDetector>(*camera, options));
       }
     }
   }

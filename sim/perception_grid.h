@@ -7,7 +7,8 @@
 // and the eye's rotation. Only frames whose ball is wholly visible (on min_visible_px pixel centres or
 // more) and inside the image at both ends of the exposure count (the id AOV; truth labels only).
 // Each frame is rendered through the renderer's public API and measured by the detector the scene
-// configures (sim/stage_options.h), ungated; the measurement is scored against the ball at
+// configures (sim/stage_options.h) as the image-limited observer without its acuity (what the image
+// shows), ungated; the measurement is scored against the ball at
 // mid-exposure in the measurement's own eye frame. Deterministic: every draw comes from
 // RandomStream(seed, kTest, {cell, attempt}).
 

@@ -25,6 +25,7 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   o.neural.e2_rad = DegToRad(s.perception.neural_e2_deg);
   o.neural.depth_weber = s.perception.neural_depth_weber;
   o.neural.seed = s.seed;
+  if (o.noise_model == perception::NoiseModel::kImage) o.image_acuity_rad = o.neural.acuity_rad;
   return o;
 }
 

@@ -51,6 +51,18 @@ struct Interval {
   Eigen::Vector3d b_W = Eigen::Vector3d::Constant(kNaN);  // hand: Eq. (3)'s vector (m)
 };
 
+// The observer as a person's would be measured (sim/observer_stats.h): NaN when there is nothing to
+// measure (no saccade, no pursuit, no blank).
+struct ObserverStats {
+  double first_saccade_s = kNaN;      // onset of the first saccade, from release
+  double visual_delay_s = kNaN;       // median time from a frame to the use of its measurement
+  int saccade_frames = 0;             // frames taken during a saccade with the ball in view
+  int saccade_frames_used = 0;        // ... whose measurement the estimator used
+  double pursuit_gain = kNaN;         // median gaze / ball angular speed in pursuit (ball above 5 deg/s)
+  double saccades_with_hand_onset = kNaN;  // share of saccades starting with a hand submovement (20 ms)
+  double gaze_error_after_blank_deg = kNaN;  // gaze to ball when the ball reappears after a blank
+};
+
 struct StageTiming {
   double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0, output_s = 0;
 };
@@ -95,6 +107,7 @@ struct TrialResult {
   int frames = 0;
   double sim_time_s = 0.0;
   double wall_s = 0.0;
+  ObserverStats observer;
   StageTiming timing;
   std::string camera;       // the eye camera's description (derived values included)
   std::string embree_isa;

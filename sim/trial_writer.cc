@@ -78,6 +78,14 @@ std::string TrialJson(const TrialResult& r, bool timing) {
                     {"covariance_repairs", r.covariance_repairs},
                     {"reference_position_rmse_m", Num(r.reference_position_rmse_m)},
                     {"reference_measurements", r.reference_measurements}};
+  const ObserverStats& o = r.observer;
+  j["observer"] = {{"first_saccade_s", Num(o.first_saccade_s)},
+                   {"visual_delay_s", Num(o.visual_delay_s)},
+                   {"saccade_frames", o.saccade_frames},
+                   {"saccade_frames_used", o.saccade_frames_used},
+                   {"pursuit_gain", Num(o.pursuit_gain)},
+                   {"saccades_with_hand_onset", Num(o.saccades_with_hand_onset)},
+                   {"gaze_error_after_blank_deg", Num(o.gaze_error_after_blank_deg)}};
   j["frames"] = r.frames;
   j["sim_time_s"] = Num(r.sim_time_s);
   if (timing) {

@@ -136,11 +136,12 @@ std::vector<std::map<std::string, std::string>> ReadTimeline(const fs::path& pat
 TEST(DetectWithAnExposure, StoredFramesArePerceivedAsInTheLoopAndScoredAtMidExposure) {
   // A 10 ms exposure: the ball streaks, and the frames carry the eye's pose at shutter open. Offline
   // (ungated) every frame gives the loop's blob to the timeline's printed digits, a measurement stamped
-  // at mid-exposure, scored against the ball there (between two of the timeline's rows).
+  // at mid-exposure, scored against the ball there (between two of the timeline's rows). No visual
+  // delay, so that each frame's measurement is on its own row.
   const fs::path trial = fs::temp_directory_path() / ("eyecatch_detect_exposure_" + std::to_string(::getpid()));
   fs::remove_all(trial);
   RunResult r = eyecatch::testing::RunEyecatch(
-      "catch --quiet --set duration_s=0.2 --set eye.exposure_s=0.01 --set output.video=false "
+      "catch --quiet --set duration_s=0.2 --set eye.exposure_s=0.01 --set perception.latency_s=0 --set output.video=false "
       "--set output.plots=false --out " + trial.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path json = trial / "detect.json";

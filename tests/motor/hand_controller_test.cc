@@ -17,7 +17,7 @@ BallEstimate Estimate(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double
 }
 
 struct Scenario {
-  Eigen::Vector3d head{0, 0, 1.6};
+  Eigen::Vector3d shoulder{0, -0.19, 1.41};
   Eigen::Isometry3d X_WE = Eigen::Isometry3d(Eigen::Translation3d(0.08, 0, 1.6));
   std::optional<BallEstimate> estimate;
   BallisticParams model;
@@ -27,8 +27,8 @@ struct Scenario {
     c.t_s = t;
     c.estimate = &estimate;
     c.X_WE = X_WE;
-    c.head_centre_W = head;
-    c.shoulder_W = Eigen::Vector3d(0, -0.19, 1.41);
+    c.gaze_destination_W = X_WE.linear().col(0);  // no saccade: the gaze stays where it is
+    c.shoulder_W = shoulder;
     c.model = model;
     return c;
   }
@@ -71,18 +71,20 @@ TEST(HandController, DecisionSendsTheFinalSubmovementToArriveWithTheBall) {
   HandState s = c.Initial({0.3, -0.25, 1.1}, Eigen::Matrix3d::Identity());
   Scenario sc;
   sc.model.g_W.setZero();
-  // Straight at the head at 5 m/s, certain: the path pierces the 0.6 m sphere at (0.6, 0, 1.6), 0.48 s on.
+  // Straight at the head at 5 m/s, certain: the path pierces the 0.6 m sphere around the shoulder at
+  // x = sqrt(0.6^2 - 0.19^2 - 0.19^2), (3 - x) / 5 s on.
   sc.estimate = Estimate({3, 0, 1.6}, {-5, 0, 0}, 0.0, 1e-6);
+  const double x_hit = std::sqrt(0.36 - 2 * 0.19 * 0.19), t_hit = (3 - x_hit) / 5;
   c.OnProgram(s, sc.At(0.0));
   c.Step(s, sc.At(0.0));
   ASSERT_EQ(s.phase, HandPhase::kProactive);
   EXPECT_EQ(s.decision_s, 0.0);
   EXPECT_LT(s.decision_variable_m, o.decision_sigma_m);
   ASSERT_TRUE(s.log.back().final);
-  EXPECT_NEAR(s.log.back().end_s, 0.48, 1e-3);
-  EXPECT_NEAR((s.target.destination() - Eigen::Vector3d(0.6, 0, 1.6)).norm(), 0.0, 5e-3);
+  EXPECT_NEAR(s.log.back().end_s, t_hit, 1e-3);
+  EXPECT_NEAR((s.target.destination() - Eigen::Vector3d(x_hit, 0, 1.6)).norm(), 0.0, 5e-3);
   // Palm against the ball's velocity (90 degree angle of attack), reached on arrival.
-  EXPECT_NEAR((c.PalmNormal(s, 0.48) - Eigen::Vector3d(1, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((c.PalmNormal(s, s.log.back().end_s) - Eigen::Vector3d(1, 0, 0)).norm(), 0.0, 1e-9);
   // The grasp closes in the last submovement, shut on arrival.
   EXPECT_NEAR(s.grasp_closed_s, s.log.back().end_s, 1e-12);
   EXPECT_EQ(c.Grasp(s, s.grasp_closed_s - o.grasp_duration_s), 0.0);
@@ -92,7 +94,7 @@ TEST(HandController, DecisionSendsTheFinalSubmovementToArriveWithTheBall) {
   sc.estimate = Estimate({2.0, 0.05, 1.6}, {-5, 0, 0}, 0.2, 1e-6);
   const Eigen::Vector3d before = s.target.destination();
   c.OnProgram(s, sc.At(0.2));
-  const auto hit = FindInterception(*sc.estimate, sc.head, o.catch_distance_m, o.horizon_s, sc.model);
+  const auto hit = FindInterception(*sc.estimate, sc.shoulder, o.catch_distance_m, o.horizon_s, sc.model);
   ASSERT_TRUE(hit);
   EXPECT_NEAR((s.log.back().b_W - (hit->p_W - before)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(s.log.back().end_s, hit->t_s, 1e-12);
@@ -103,11 +105,49 @@ TEST(HandController, NoDecisionWhileTheInterceptionPointIsUncertain) {
   HandState s = c.Initial({0.3, -0.25, 1.1}, Eigen::Matrix3d::Identity());
   Scenario sc;
   sc.model.g_W.setZero();
-  sc.estimate = Estimate({3, 0, 1.6}, {-5, 0, 0}, 0.0, 0.01);  // 17 cm at the start, more at the sphere
+  // 17 cm at the start, more at the sphere; over a second away: time enough to wait.
+  sc.estimate = Estimate({6, 0, 1.6}, {-5, 0, 0}, 0.0, 0.01);
   c.OnProgram(s, sc.At(0.0));
   c.Step(s, sc.At(0.0));
   EXPECT_EQ(s.phase, HandPhase::kReactive);
   EXPECT_GT(s.decision_variable_m, HandOptions{}.decision_sigma_m);
+}
+
+TEST(HandController, AnUncertainBallStillGetsTheDecisionAtTheLatestStart) {
+  const HandOptions o;
+  const HandController c{o};
+  const Eigen::Vector3d palm0(0.3, -0.25, 1.1);
+  Scenario sc;
+  sc.model.g_W.setZero();
+  const double x_hit = std::sqrt(0.36 - 2 * 0.19 * 0.19);
+  // The latest start: the final movement (minimum jerk at max_speed_mps) plus one correction cycle
+  // before the arrival. Before it the hand waits; at it, it goes.
+  const double needed = std::max(o.min_final_duration_s,
+                                 1.875 * (Eigen::Vector3d(x_hit, 0, 1.6) - palm0).norm() / o.max_speed_mps) + o.correction_s;
+  for (const double margin : {0.05, -0.05}) {
+    HandState s = c.Initial(palm0, Eigen::Matrix3d::Identity());
+    const double x0 = x_hit + 5 * (needed + margin);
+    sc.estimate = Estimate({x0, 0, 1.6}, {-5, 0, 0}, 0.0, 0.01);
+    c.OnProgram(s, sc.At(0.0));  // the first program: reactive
+    c.Step(s, sc.At(0.0));
+    EXPECT_GT(s.decision_variable_m, o.decision_sigma_m);
+    EXPECT_EQ(s.phase, margin > 0 ? HandPhase::kReactive : HandPhase::kProactive) << margin;
+  }
+}
+
+TEST(HandController, AThrowWideOfThePreferredSphereButWithinReachGetsADecision) {
+  const HandOptions o;
+  const HandController c{o};
+  HandState s = c.Initial({0.3, -0.25, 1.1}, Eigen::Matrix3d::Identity());
+  Scenario sc;
+  sc.model.g_W.setZero();
+  // Passing 0.68 m to the shoulder's right: outside the 0.6 m sphere, inside the 0.72 m reach.
+  sc.estimate = Estimate({3, -0.87, 1.41}, {-5, 0, 0}, 0.0, 1e-6);
+  c.OnProgram(s, sc.At(0.0));
+  c.Step(s, sc.At(0.0));
+  ASSERT_EQ(s.phase, HandPhase::kProactive);
+  EXPECT_NEAR((s.target.destination() - Eigen::Vector3d(0, -0.87, 1.41)).norm(), 0.0, 0.03);
+  EXPECT_NEAR(*s.intercept_t_s, 0.6, 0.006);
 }
 
 TEST(HandController, PastTheApexAMissedSphereSendsTheHandToThePathAtTwoMetresPerSecond) {

@@ -1,6 +1,6 @@
 // The default trial in dim light (40 e- at white, 3 e- read noise): the pooled detector measures the
-// ball while it is near the fovea, the first saccade fires within a saccade's latency though the
-// estimate stays uncertain (motor.saccade_max_wait_s), and the ball is caught, with the filter's mean
+// ball while it is near the fovea, the first saccade fires within a saccade's latency of the first
+// estimate though it stays uncertain (motor.saccade_max_wait_s), and the ball is caught, with the filter's mean
 // NIS over the flight under twice the 3 of a consistent filter: no overconfident measurements (0.5 when
 // written: the pooled covariances err on the safe side, which costs the estimate some accuracy).
 
@@ -29,7 +29,8 @@ TEST(DimLightTrial, TheDefaultThrowIsCaughtAt40Electrons) {
               r.measurements, r.position_rmse_m, r.nis_mean);
   EXPECT_TRUE(r.caught) << r.outcome << ": " << r.outcome_reason;
   ASSERT_FALSE(r.saccades.empty());
-  EXPECT_LE(r.saccades[0].onset_s, scene.motor.saccade_max_wait_s + 0.02);
+  // The first estimate comes with the first measurement, a visual delay after its frame.
+  EXPECT_LE(r.saccades[0].onset_s, scene.perception.latency_s + scene.motor.saccade_max_wait_s + 0.02);
   EXPECT_GE(r.measurements, 30);
   EXPECT_LT(r.nis_mean, 6.0);
 }

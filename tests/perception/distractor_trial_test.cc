@@ -36,6 +36,10 @@ TEST(DistractorTrial, TheGateKeepsTheBallInEveryFrame) {
   big.radius_m = 0.15;
   scene.world.distractors.push_back(big);
   scene.output.eye_frames = scene.output.video = scene.output.plots = false;
+  // The gate in isolation: measurements used as they are made. (With the person's 100 ms delay the
+  // first estimate's gate is a prediction 100 ms ahead from an unknown velocity, wide enough to take
+  // in a distractor 10 degrees off.)
+  scene.perception.latency_s = 0.0;
 
   sim::ClosedLoop loop(scene);
   std::unique_ptr<CameraModel> camera;

@@ -18,11 +18,18 @@
 namespace eyecatch::sim {
 namespace {
 
+// The mechanisms in isolation: the image-limited observer, with no visual delay and no saccadic
+// suppression (the person's defaults are tested in human_observer_test.cc).
+const std::vector<std::string> kMachineObserver = {"perception.noise_model=image", "perception.latency_s=0",
+                                                   "perception.suppression_before_s=0",
+                                                   "perception.suppression_after_s=0"};
+
 const TrialResult& Trial(const std::vector<std::string>& sets) {
   static std::map<std::vector<std::string>, TrialResult> cache;
   auto it = cache.find(sets);
   if (it == cache.end()) {
     std::vector<scenes::Override> overrides;
+    for (const auto& s : kMachineObserver) overrides.push_back(scenes::ParseOverride(s));
     for (const auto& s : sets) overrides.push_back(scenes::ParseOverride(s));
     it = cache.emplace(sets, RunTrial(scenes::DefaultScene(overrides), RunOptions{})).first;
   }
@@ -143,15 +150,19 @@ TEST(ClosedLoop, ReactiveHandSubmovementsStartWithSaccadesAndTheDecisionFallsNea
   ASSERT_TRUE(std::isfinite(r.decision_time_s));
   ASSERT_TRUE(std::isfinite(r.apex_time_s));
   EXPECT_LE(std::abs(r.decision_time_s - r.apex_time_s), 0.150) << "decision " << r.decision_time_s << " apex " << r.apex_time_s;
-  int reactive = 0;
-  for (const auto& h : r.hand_submovements) {
-    if (h.final || h.onset_s >= r.decision_time_s) continue;  // the proactive phase
+  // Every saccade before the decision starts with a hand submovement (the shared motor program); the
+  // programs without a saccade re-plan the hand too.
+  int with_saccade = 0;
+  for (const auto& sac : r.saccades) {
+    if (sac.onset_s >= r.decision_time_s) continue;
     double nearest = INFINITY;
-    for (const auto& s : r.saccades) nearest = std::min(nearest, std::abs(h.onset_s - s.onset_s));
-    EXPECT_LE(nearest, 0.030) << "hand submovement at " << h.onset_s;
-    ++reactive;
+    for (const auto& h : r.hand_submovements) nearest = std::min(nearest, std::abs(h.onset_s - sac.onset_s));
+    EXPECT_LE(nearest, 0.030) << "saccade at " << sac.onset_s;
+    ++with_saccade;
   }
-  EXPECT_GE(reactive, 2);
+  EXPECT_GE(with_saccade, 1);
+  EXPECT_GE(std::count_if(r.hand_submovements.begin(), r.hand_submovements.end(),
+                          [&](const Interval& h) { return h.onset_s < r.decision_time_s; }), 2);
   // Every submovement is recorded with its onset and end, and the final ones arrive with the ball.
   for (const auto* list : {&r.saccades, &r.head_submovements, &r.hand_submovements}) {
     for (const auto& i : *list) EXPECT_LT(i.onset_s, i.end_s);
@@ -164,7 +175,8 @@ TEST(ClosedLoop, ReactiveHandSubmovementsStartWithSaccadesAndTheDecisionFallsNea
 }
 
 // The same claim as the paper makes it, from the recorded movement alone: minimum-jerk submovements
-// fitted (Ceres) to the palm's trajectory over the reactive phase begin with the saccades.
+// fitted (Ceres) to the palm's trajectory over the reactive phase begin with the motor programs, and
+// every saccade there with one of them.
 TEST(ClosedLoop, DecomposedReactivePalmSubmovementsBeginWithSaccades) {
   const TrialResult& r = Default();
   ASSERT_TRUE(std::isfinite(r.decision_time_s));
@@ -186,8 +198,14 @@ TEST(ClosedLoop, DecomposedReactivePalmSubmovementsBeginWithSaccades) {
   EXPECT_LT(d.rms_residual, 0.5e-3);  // the palm follows its plan to a fraction of a millimetre
   for (const auto& s : d.submovements) {
     double nearest = INFINITY;
-    for (const auto& sac : r.saccades) nearest = std::min(nearest, std::abs(s.onset_s - sac.onset_s));
+    for (const auto& h : r.hand_submovements) nearest = std::min(nearest, std::abs(s.onset_s - h.onset_s));
     EXPECT_LE(nearest, 0.030) << "fitted submovement at " << s.onset_s;
+  }
+  for (const auto& sac : r.saccades) {
+    if (sac.onset_s >= r.decision_time_s) continue;
+    double nearest = INFINITY;
+    for (const auto& s : d.submovements) nearest = std::min(nearest, std::abs(s.onset_s - sac.onset_s));
+    EXPECT_LE(nearest, 0.030) << "saccade at " << sac.onset_s;
   }
 }
 
@@ -223,6 +241,7 @@ std::uint64_t Fnv(const ImageRgb8& img) {
 TEST(ClosedLoop, SameOutputWithAnyThreadCount) {
   auto run = [](int threads, std::vector<std::uint64_t>* hashes) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    // The person's defaults: the neural noise is drawn per frame, which must not depend on threads.
     ClosedLoop loop(scenes::DefaultScene(std::vector<scenes::Override>{scenes::ParseOverride("duration_s=0.35")}));
     while (loop.Step()) hashes->push_back(Fnv(loop.eye_frame().rgb));
     hashes->push_back(Fnv(loop.eye_frame().rgb));
