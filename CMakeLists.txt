@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
+include(GNUInstallDirs)
 include(cmake/EyecatchFlags.cmake)
 
 # Modules, in dependency order (DESIGN.md): each is a library target eyecatch::<name>.
@@ -35,6 +36,8 @@ add_subdirectory(estimator)
 add_subdirectory(motor)
 add_subdirectory(sim)
 add_subdirectory(tools)
+# cmake --install: the program, its data, the libraries, headers and the CMake package.
+include(cmake/EyecatchInstall.cmake)
 
 if(EYECATCH_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -2,12 +2,18 @@
 # across thread counts needs no fused multiply-add contraction and no fast-math.
 add_library(eyecatch_flags INTERFACE)
 add_library(eyecatch::flags ALIAS eyecatch_flags)
+set_target_properties(eyecatch_flags PROPERTIES EXPORT_NAME flags)
+# The warnings are the project's own; the floating-point rules go to consumers too (an inline function
+# from a public header may be the copy the library's code ends up calling).
 target_compile_options(eyecatch_flags INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter>
   # GCC 12 reports std::string concatenation as overlapping memcpy (GCC bug 105329): a false positive.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  $<BUILD_INTERFACE:$<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>
   -ffp-contract=off -fno-fast-math)
-target_include_directories(eyecatch_flags INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_features(eyecatch_flags INTERFACE cxx_std_20)
+# Headers are included as "core/camera_model.h": the source tree, or include/eyecatch when installed.
+target_include_directories(eyecatch_flags INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/eyecatch>)
 
 # Sanitizers: for the whole project (third-party libraries stay uninstrumented). Any report aborts, so
 # a test that triggers one fails.
@@ -19,7 +25,20 @@ endif()
 if(EYECATCH_FUZZ AND NOT (EYECATCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
   message(FATAL_ERROR "EYECATCH_FUZZ needs clang and EYECATCH_SANITIZE (the asan preset)")
 endif()
-target_compile_definitions(eyecatch_flags INTERFACE EIGEN_MPL2_ONLY)
+# The project keeps to MPL2 Eigen; its consumers choose for themselves.
+target_compile_definitions(eyecatch_flags INTERFACE $<BUILD_INTERFACE:EIGEN_MPL2_ONLY>)
+
+# Eigen's alignment is part of the ABI: it sets the layout of every struct with fixed-size members
+# (BallMeasurement is 240 bytes at 16-byte alignment, 320 at AVX-512's 64) and how Eigen allocates
+# and frees dynamic ones. Pinned to the x86-64 baseline's values (what the default flags give, and
+# what Debian's Ceres is built with), for the library and, exported, for every consumer, whatever
+# -march either uses. core/abi_check.h checks it at run time.
+if(NOT EYECATCH_SANITIZE)  # ASan's malloc: Eigen decides for itself, as before
+  target_compile_definitions(eyecatch_flags INTERFACE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16
+                                                      EIGEN_MALLOC_ALREADY_ALIGNED=1)
+else()
+  target_compile_definitions(eyecatch_flags INTERFACE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+endif()
 
 # eyecatch_module(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
 # Declares the library eyecatch_<name> with its alias eyecatch::<name>.
@@ -27,5 +46,7 @@ function(eyecatch_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(eyecatch_${name} STATIC ${M_SOURCES})
   add_library(eyecatch::${name} ALIAS eyecatch_${name})
+  # Position-independent: the Python module (a shared object) links them, as may a user's library.
+  set_target_properties(eyecatch_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(eyecatch_${name} PUBLIC eyecatch::flags ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()

@@ -3,8 +3,8 @@ eyecatch_module(sim
           frame_label.cc perception_grid.cc regression.cc sha256.cc stage_options.cc sweep.cc trial_files.cc
           trial_outcome.cc trial_runner.cc trial_writer.cc
   PUBLIC_DEPS eyecatch::core eyecatch::scenes eyecatch::render eyecatch::perception eyecatch::estimator
-              eyecatch::motor
-  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto)
+              eyecatch::motor nlohmann_json::nlohmann_json  # sim/regression.h, sim/read_file.h
+  PRIVATE_DEPS TBB::tbb OpenSSL::Crypto)
 # The build is recorded in batch manifests.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _eyecatch_bt)
 set_source_files_properties(build_info.cc PROPERTIES COMPILE_DEFINITIONS

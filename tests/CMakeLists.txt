@@ -28,7 +28,8 @@ endfunction()
 # The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye).
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 eyecatch_test(core_test SOURCES
-  core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc core/parse_number_test.cc
+  core/abi_check_test.cc core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
+  core/parse_number_test.cc
   DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
@@ -76,3 +77,12 @@ eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim
 # A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root).
 add_test(NAME slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:eyecatch> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# cmake --install to a temporary prefix, the installed program, and examples/consumer built against it
+# with the default flags and -march=native. Release only (a consumer builds against the optimised
+# libraries, as a user's would).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 COST 60 ENVIRONMENT CMAKE=${CMAKE_COMMAND})
+endif()

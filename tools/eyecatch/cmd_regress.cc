@@ -15,6 +15,7 @@
 #include "sim/read_file.h"
 #include "sim/regression.h"
 #include "tools/eyecatch/commands.h"
+#include "tools/eyecatch/data_dir.h"
 #include "tools/eyecatch/scene_args.h"
 #include "tools/eyecatch/stored_frames.h"
 
@@ -108,7 +109,7 @@ int RunReferences(const Args& a) {
 
 void AddRegressCommand(CLI::App& app, ExitCode& exit_code) {
   auto a = std::make_shared<Args>();
-  a->options.golden_dir = "tests/golden";
+  a->options.golden_dir = DefaultGoldenDir().string();
   a->options.report_dir = "out/regress";
   CLI::App* cmd = app.add_subcommand(
       "regress", "render reference frames and run reference trials, or detect on a user's image set; compare with stored references");

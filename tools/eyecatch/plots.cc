@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "tools/eyecatch/data_dir.h"
+
 extern char** environ;
 
 namespace eyecatch::tools {
@@ -38,11 +40,10 @@ int Spawn(const std::string& exe, const std::vector<std::string>& args) {
 }  // namespace
 
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments) {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path path = exe.parent_path().parent_path() / "share" / "eyecatch" / script;
+  const fs::path data = DataDir();
+  const fs::path path = data / script;
   const std::string python = "/usr/bin/python3";
-  if (ec || !fs::exists(path) || !fs::exists(python)) {
+  if (data.empty() || !fs::exists(path) || !fs::exists(python)) {
     std::fprintf(stderr, "eyecatch: warning: no plots (%s or %s missing)\n", python.c_str(), path.string().c_str());
     return false;
   }
