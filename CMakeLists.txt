@@ -11,6 +11,7 @@ option(EYECATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(EYECATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(EYECATCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EYECATCH_FUZZ "Also build the libFuzzer harnesses (clang, with EYECATCH_SANITIZE)" OFF)
+option(EYECATCH_PYTHON "Build the Python package eyecatch (pybind11; not with EYECATCH_SANITIZE)" ON)
 
 # Third-party libraries, all Debian 12 packages (tools/debian-packages.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -38,6 +39,10 @@ add_subdirectory(sim)
 add_subdirectory(tools)
 # cmake --install: the program, its data, the libraries, headers and the CMake package.
 include(cmake/EyecatchInstall.cmake)
+# An instrumented module would need the sanitizer runtime preloaded into python: none with EYECATCH_SANITIZE.
+if(EYECATCH_PYTHON AND NOT EYECATCH_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(EYECATCH_BUILD_TESTS)
   find_package(GTest REQUIRED)

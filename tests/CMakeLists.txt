@@ -83,6 +83,14 @@ set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_
 # libraries, as a user's would).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME install_consumer
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   $<IF:$<TARGET_EXISTS:eyecatch_python>,python,no-python>)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 COST 60 ENVIRONMENT CMAKE=${CMAKE_COMMAND})
+endif()
+
+# The Python package (python/) in the build tree, against the program.
+if(TARGET eyecatch_python)
+  add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/python/test_eyecatch.py -v)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300 COST 15
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_EXE=$<TARGET_FILE:eyecatch>")
 endif()

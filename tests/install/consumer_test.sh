@@ -5,10 +5,12 @@
 # with the default flags and with -march=native (AVX-512 here: another Eigen alignment than the
 # library's unless the exported definitions pin it), and each build must report exactly the reference
 # outcome and numbers.
-# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR
+# With `python`, the installed Python package must import from the prefix with only PYTHONPATH set.
+# Usage: consumer_test.sh BUILD_DIR SOURCE_DIR [python|no-python]
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
+python=${3:-no-python}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
@@ -48,4 +50,13 @@ bad += [f"{k}: not in trial.json" for k in got if k not in ref]
 if bad: sys.exit(f"consumer_test: the consumer built with flags '{sys.argv[3]}' differs from trial.json:\n  " + "\n  ".join(bad))
 PY
 done
+if [ "$python" = python ]; then
+  PYTHONPATH=$prefix/lib/python3/dist-packages /usr/bin/python3 -B - "$prefix" <<'PY' || fail "the installed Python package does not work"
+import sys, eyecatch
+assert eyecatch.__file__.startswith(sys.argv[1]), eyecatch.__file__
+loop = eyecatch.ClosedLoop(eyecatch.load_scene(set={"duration_s": 0.1}))
+assert loop.step() and loop.eye_frame().shape == (256, 256, 3)
+PY
+  echo "the installed Python package imports from $prefix"
+fi
 echo "consumer_test: both builds report the library's outcome"

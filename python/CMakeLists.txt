@@ -1,0 +1,16 @@
+# The Python package eyecatch: build/<preset>/python/eyecatch (add build/<preset>/python to PYTHONPATH),
+# installed to P/lib/python3/dist-packages/eyecatch. Debian's /usr/bin/python3 with pybind11-dev.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the interpreter the module is built for")
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 REQUIRED CONFIG)
+
+set(_py_dir ${CMAKE_BINARY_DIR}/python/eyecatch)
+# NO_EXTRAS: no LTO or strip step (the libraries are not LTO objects; a 2-core machine builds it).
+pybind11_add_module(eyecatch_python MODULE NO_EXTRAS eyecatch_module.cc)
+target_link_libraries(eyecatch_python PRIVATE eyecatch::sim eyecatch::flags)
+set_target_properties(eyecatch_python PROPERTIES OUTPUT_NAME _eyecatch LIBRARY_OUTPUT_DIRECTORY ${_py_dir})
+configure_file(eyecatch/__init__.py ${_py_dir}/__init__.py COPYONLY)
+
+set(EYECATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH "where the Python package goes under the prefix")
+install(TARGETS eyecatch_python LIBRARY DESTINATION ${EYECATCH_PYTHON_INSTALL_DIR}/eyecatch)
+install(FILES eyecatch/__init__.py DESTINATION ${EYECATCH_PYTHON_INSTALL_DIR}/eyecatch)

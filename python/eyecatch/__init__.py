@@ -1,0 +1,39 @@
+"""eyecatch: a person catching a thrown ball, with ray-traced vision in the loop.
+
+    import eyecatch
+    scene = eyecatch.load_scene()              # the built-in default; or a path, and set={"key": value}
+    loop = eyecatch.ClosedLoop(scene)
+    while loop.step():
+        img = loop.eye_frame()                 # numpy uint8 (H, W, 3): the pixels of the CLI's PNG
+    result = loop.result()                     # .caught, .outcome, ...; .to_dict() as trial.json
+
+Bad input (a scene file, key or value) raises ValueError with the command line's message, naming the
+file, line, column and key. The C++ runs without the GIL, so other Python threads go on meanwhile.
+"""
+
+import json as _json
+
+from ._eyecatch import ClosedLoop, Scene, TrialResult, _load_scene
+
+__all__ = ["ClosedLoop", "Scene", "TrialResult", "load_scene"]
+
+
+def _yaml_value(value):
+    # A string is YAML text as it is (like `--set k=v`); anything else in JSON, which YAML's flow
+    # syntax reads the same (True -> true, [1, 2] -> [1, 2]).
+    return value if isinstance(value, str) else _json.dumps(value)
+
+
+def load_scene(path=None, set=None):
+    """The scene file at `path` (default: the built-in default scene) with `set` applied on top: a
+    dict of dotted keys to values, e.g. {"eye.camera": "pinhole", "perception.occlusions": [[0.3, 0.6]]}."""
+    overrides = [(str(k), _yaml_value(v)) for k, v in (set or {}).items()]
+    return _load_scene(None if path is None else str(path), overrides)
+
+
+def _to_dict(self):
+    """The summary as trial.json holds it."""
+    return _json.loads(self._json())
+
+
+TrialResult.to_dict = _to_dict

@@ -1,0 +1,118 @@
+"""The Python package against the command line: the same scene gives the same first eye frame, byte
+for byte, and the same trial.json; bad input raises ValueError with the CLI's message; the C++ runs
+without the GIL. Run by ctest with PYTHONPATH set to the package and EYECATCH_EXE to the program."""
+
+import json
+import os
+import re
+import subprocess
+import tempfile
+import threading
+import time
+import unittest
+
+import numpy as np
+from PIL import Image
+
+import eyecatch
+
+SHORT = {"duration_s": 0.3}  # the loop is causal: its first 0.3 s are the full trial's
+
+
+class ClosedLoopTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "cli")
+        subprocess.run([os.environ["EYECATCH_EXE"], "catch", "--out", cls.out, "--set", "duration_s=0.3",
+                        "--set", "output.video=false", "--set", "output.plots=false"],
+                       check=True, stdout=subprocess.DEVNULL)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_first_eye_frame_is_the_cli_png(self):
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene(set=SHORT))
+        self.assertTrue(loop.step())
+        frame = loop.eye_frame()
+        self.assertEqual(frame.dtype, np.uint8)
+        png = np.asarray(Image.open(os.path.join(self.out, "eye", "000000.png")).convert("RGB"))
+        self.assertEqual(frame.shape, png.shape)
+        self.assertEqual(frame.tobytes(), png.tobytes())
+
+    def test_result_is_the_cli_trial_json(self):
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene(set=SHORT))
+        steps = 0
+        while loop.step():
+            steps += 1
+        self.assertTrue(loop.done)
+        result = loop.result()
+        got = result.to_dict()
+        with open(os.path.join(self.out, "trial.json")) as f:
+            want = json.load(f)
+        for d in (got, want):
+            for k in ("wall_s", "timing"):
+                d.pop(k, None)
+        self.assertEqual(got, want)
+        self.assertEqual(result.frames, want["frames"])
+        self.assertEqual(result.outcome, want["outcome"])
+        self.assertGreater(steps, 10)
+
+    def test_the_default_throw_is_caught(self):
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene())
+        while loop.step():
+            pass
+        result = loop.result()
+        self.assertTrue(result.caught)
+        self.assertEqual(result.outcome, "caught")
+        self.assertTrue(result.to_dict()["caught"])
+
+    def test_the_gil_is_released_while_a_step_runs(self):
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene(set=SHORT))
+        spans = []
+
+        def run():
+            for _ in range(8):
+                t0 = time.perf_counter()
+                loop.step()
+                spans.append((t0, time.perf_counter()))
+
+        worker = threading.Thread(target=run)
+        ticks = []
+        worker.start()
+        while worker.is_alive():
+            ticks.append(time.perf_counter())
+        worker.join()
+        # With the GIL held through the C++ this thread could not run inside a step at all.
+        inside = sum(1 for t in ticks for a, b in spans if a + 1e-3 < t < b - 1e-3)
+        self.assertGreater(inside, 100, f"{inside} main-thread iterations inside {len(spans)} steps")
+
+
+class BadInputTest(unittest.TestCase):
+    def test_unknown_key(self):
+        with self.assertRaisesRegex(ValueError, re.escape("--set eye.no_such_key=1: key 'eye.no_such_key': unknown key")):
+            eyecatch.load_scene(set={"eye.no_such_key": 1})
+
+    def test_value_out_of_range(self):
+        with self.assertRaisesRegex(ValueError, "key 'duration_s'"):
+            eyecatch.load_scene(set={"duration_s": -1})
+
+    def test_bad_scene_file_names_file_line_and_key(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+            f.write("name: x\neye:\n  camera: banana\n")
+            f.flush()
+            with self.assertRaisesRegex(ValueError, f"{f.name}:3:[0-9]+: key 'eye.camera'"):
+                eyecatch.load_scene(f.name)
+
+    def test_missing_file(self):
+        with self.assertRaises(ValueError):
+            eyecatch.load_scene("/nonexistent/scene.yaml")
+
+    def test_no_frame_before_the_first_step(self):
+        with self.assertRaisesRegex(RuntimeError, "step"):
+            eyecatch.ClosedLoop(eyecatch.load_scene()).eye_frame()
+
+
+if __name__ == "__main__":
+    unittest.main()
