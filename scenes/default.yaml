@@ -20,7 +20,9 @@ eye:
   fov_deg: 90
   samples_per_pixel: 4
 perception:
-  acuity_arcmin: 1.0            # MAR0 of the modelled observer (20/20 = 1 arcmin)
+  noise_model: neural           # a person's eyes (the report's Eq. 1); image: what the image shows
+  acuity_arcmin: 1.0            # foveal resolution of either (20/20 = 1 arcmin)
+  latency_s: 0.1                # visual delay from a frame to its use (people: about 100 ms)
   occlusions: []                # list of [from_s, to_s]: the ball is not visible then
 motor:
   saccades: true                # false: no saccades

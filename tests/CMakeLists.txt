@@ -57,6 +57,7 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(perception_grid_test COST 20 SOURCES sim/perception_grid_test.cc DEPS eyecatch::sim TBB::tbb)
+eyecatch_test(human_comparison_test COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
 # The command line's own pieces that need no program run.
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)

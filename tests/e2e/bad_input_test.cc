@@ -73,6 +73,13 @@ const std::vector<Case>& Cases() {
       {"huge_image", "eye:\n  image_size: [100000, 256]\n", "catch {scene} --out {out}", {"{scene}:2:16", "'eye.image_size'"}},
       {"fractional_spp", "eye:\n  samples_per_pixel: 2.5\n", "catch {scene} --out {out}", {"{scene}:2:22", "'eye.samples_per_pixel'", "integer"}},
       {"absurd_duration", "duration_s: 1e9\n", "catch {scene} --out {out}", {"{scene}:1:13", "'duration_s'"}},
+      // The person's keys: ranges and types like every key.
+      {"suppression_too_long", "perception:\n  suppression_after_s: 2\n", "catch {scene} --out {out}",
+       {"{scene}:2:24", "'perception.suppression_after_s'", "must be in"}},
+      {"falling_sigmas_text", "motor:\n  falling_sigmas: many\n", "catch {scene} --out {out}",
+       {"{scene}:2:19", "'motor.falling_sigmas'", "expected a number"}},
+      {"observer_choice", "perception:\n  noise_model: human\n", "catch {scene} --out {out}",
+       {"{scene}:2:16", "'perception.noise_model'", "neural | image"}},
       {"mar0_needs_huge_image", "eye:\n  mar0_arcmin: 0.05\n  fov_deg: 160\n", "catch {scene} --out {out}", {"{scene}", "'eye.mar0_arcmin'"}},
       {"two_of_three", "eye:\n  mar0_arcmin: 2\n  image_size: [128, 128]\n  fov_deg: 60\n", "catch {scene} --out {out}",
        {"{scene}", "'eye.mar0_arcmin'", "two of"}},

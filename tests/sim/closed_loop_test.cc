@@ -305,5 +305,38 @@ TEST(ClosedLoop, VisualLatencyDeliversMeasurementsLateStampedWithTheirOwnTime) {
   EXPECT_LT(r.position_rmse_m, 0.15);
 }
 
+// The person's defaults: every measurement is used a visual delay after its frame, none from a frame
+// taken around a saccade, and the first saccade comes within a saccade's latency of the release.
+TEST(ClosedLoop, ThePersonSeesLateAndNotAroundSaccades) {
+  const scenes::Scene scene = scenes::DefaultScene();
+  const TrialResult r = RunTrial(scene, RunOptions{});
+  EXPECT_TRUE(r.caught) << r.outcome_reason;
+  const auto& p = scene.perception;
+  ASSERT_GT(p.latency_s, 0.0);
+  int used = 0, suppressed = 0;
+  for (const auto& rec : r.timeline) {
+    suppressed += rec.meas_reason == "suppressed";
+    if (!rec.meas) continue;
+    ++used;
+    EXPECT_GE(rec.t_s - rec.meas_t_s, p.latency_s - 1e-9) << rec.t_s;
+    for (const auto& sac : r.saccades) {
+      const bool near = rec.meas_t_s >= sac.onset_s - p.suppression_before_s && rec.meas_t_s <= sac.end_s + p.suppression_after_s;
+      EXPECT_FALSE(near) << "frame at " << rec.meas_t_s << " used, saccade " << sac.onset_s << "-" << sac.end_s;
+    }
+  }
+  EXPECT_GT(used, 10);
+  EXPECT_GT(suppressed, 0);
+  EXPECT_NEAR(r.observer.visual_delay_s, p.latency_s, 0.011);
+  EXPECT_EQ(r.observer.saccade_frames_used, 0);
+  EXPECT_GE(r.observer.first_saccade_s, 0.1);
+  EXPECT_LE(r.observer.first_saccade_s, 0.3);
+}
+
+// perception.acuity_arcmin acts on the image-limited observer too: a coarser eye estimates worse.
+TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
+  const TrialResult& coarse = Trial({"perception.acuity_arcmin=30"});
+  EXPECT_GT(coarse.position_rmse_m, 1.5 * Default().position_rmse_m);
+}
+
 }  // namespace
 }  // namespace eyecatch::sim

@@ -21,5 +21,6 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code);
 void AddRenderCommand(CLI::App& app, ExitCode& exit_code);
 void AddDetectCommand(CLI::App& app, ExitCode& exit_code);
 void AddPerceptionGridCommand(CLI::App& app, ExitCode& exit_code);
+void AddCompareHumanCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools
