@@ -443,32 +443,32 @@ std::vector<KeyEntry> BuildKeys() {
   m.push_back(Bool("motor.saccades", "false: no saccades", [](Scene& s) -> bool& { return s.motor.saccades; }));
   m.push_back(Bool("motor.pursuit", "false: no smooth pursuit", [](Scene& s) -> bool& { return s.motor.pursuit; }));
   m.push_back(Bool("motor.head", "false: head fixed on the torso", [](Scene& s) -> bool& { return s.motor.head; }));
-  m.push_back(Number("motor.saccade_sigma_threshold_m", Positive(10.0), "first saccade waits for est_sigma_m below",
+  m.push_back(Number("motor.saccade_sigma_threshold_m", Positive(10.0), "first saccade waits for est_sigma_m below (the initial saccade waits for a significant position: the report)",
                      [](Scene& s) -> double& { return s.motor.saccade_sigma_threshold_m; }));
   m.push_back(Number("motor.saccade_max_wait_s", Closed(0.0, 10.0),
                      "... or fires this long after the first estimate (saccade latency 100-300 ms: Carpenter, "
                      "Movements of the Eyes)",
                      [](Scene& s) -> double& { return s.motor.saccade_max_wait_s; }));
-  m.push_back(Number("motor.visuomotor_cycle_s", Closed(0.05, 1.0), "period of saccade and hand plans",
+  m.push_back(Number("motor.visuomotor_cycle_s", Closed(0.05, 1.0), "period of saccade, head and hand plans (~200 ms between saccades: Carpenter)",
                      [](Scene& s) -> double& { return s.motor.visuomotor_cycle_s; }));
   m.push_back(Number("motor.saccade_min_amplitude_deg", Closed(0.0, 30.0), "smaller gaze errors: no saccade",
                      [](Scene& s) -> double& { return s.motor.saccade_min_amplitude_deg; }));
   m.push_back(Number("motor.saccade_max_amplitude_deg", Closed(1.0, 180.0), "larger gaze errors: no saccade",
                      [](Scene& s) -> double& { return s.motor.saccade_max_amplitude_deg; }));
-  m.push_back(Number("motor.saccade_ms_per_deg", Closed(0.5, 10.0), "main sequence slope",
+  m.push_back(Number("motor.saccade_ms_per_deg", Closed(0.5, 10.0), "main sequence slope (2.2-2.7 ms/deg: Bahill, Clark & Stark 1975)",
                      [](Scene& s) -> double& { return s.motor.saccade_ms_per_deg; }));
-  m.push_back(Number("motor.saccade_intercept_ms", Closed(5.0, 100.0), "main sequence intercept",
+  m.push_back(Number("motor.saccade_intercept_ms", Closed(5.0, 100.0), "main sequence intercept (20-30 ms: Bahill, Clark & Stark 1975)",
                      [](Scene& s) -> double& { return s.motor.saccade_intercept_ms; }));
-  m.push_back(Number("motor.pursuit_gain", Closed(0.0, 1.5), "pursuit velocity / predicted target velocity",
+  m.push_back(Number("motor.pursuit_gain", Closed(0.0, 1.5), "pursuit velocity / predicted target velocity (0.8-0.95: Lisberger 1987; de Brouwer et al. 2002)",
                      [](Scene& s) -> double& { return s.motor.pursuit_gain; }));
   m.push_back(Number("motor.pursuit_position_gain", Closed(0.0, 1.0),
                      "share of the gaze error pursuit removes per update (report: 1)",
                      [](Scene& s) -> double& { return s.motor.pursuit_position_gain; }));
   m.push_back(Number("motor.pursuit_max_speed_deg_s", Closed(1.0, 1000.0), "pursuit speed limit",
                      [](Scene& s) -> double& { return s.motor.pursuit_max_speed_deg_s; }));
-  m.push_back(Number("motor.oculomotor_range_deg", Closed(5.0, 90.0), "eye-in-head limit",
+  m.push_back(Number("motor.oculomotor_range_deg", Closed(5.0, 90.0), "eye-in-head limit (saturates near 35-45 deg: Freedman & Sparks 1997)",
                      [](Scene& s) -> double& { return s.motor.oculomotor_range_deg; }));
-  m.push_back(Number("motor.head_dead_zone_deg", Closed(0.0, 90.0), "Eq. (4): the head takes the gaze shift beyond",
+  m.push_back(Number("motor.head_dead_zone_deg", Closed(0.0, 90.0), "Eq. (4): the head takes the gaze shift beyond (little head movement below ~20 deg: Freedman & Sparks 1997)",
                      [](Scene& s) -> double& { return s.motor.head_dead_zone_deg; }));
   m.push_back(Number("motor.head_duration_s", Closed(0.05, 2.0), "head submovement duration",
                      [](Scene& s) -> double& { return s.motor.head_duration_s; }));

@@ -262,7 +262,7 @@ TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
   EXPECT_EQ(r.filter, "ukf");
   EXPECT_TRUE(std::isfinite(r.nees_mean));
   EXPECT_TRUE(std::isfinite(r.nis_mean));
-  EXPECT_GE(r.rejected_measurements, 0);
+  EXPECT_LE(r.rejected_measurements, r.measurements / 10);  // the gate rejects outliers, not the track
   EXPECT_GT(r.reference_measurements, r.measurements / 2);
   EXPECT_LT(r.reference_position_rmse_m, 0.5 * r.position_rmse_m);
   int gated = 0;
@@ -337,6 +337,29 @@ TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
   const TrialResult& coarse = Trial({"perception.acuity_arcmin=30"});
   EXPECT_GT(coarse.position_rmse_m, 1.5 * Default().position_rmse_m);
 }
+
+// The person's defaults on the default throw with each eye, filter, hand and ball the scene offers: the
+// ball is caught, and the filter is not overconfident (its mean NIS over the flight under the upper 95%
+// bound of a mean of n chi-square(3) draws, its mean NEES under twice the 6 of a consistent filter).
+class EveryConfiguration : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
+  std::vector<scenes::Override> overrides;
+  for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
+  const TrialResult r = RunTrial(scenes::DefaultScene(overrides), RunOptions{});
+  EXPECT_EQ(r.outcome, "caught") << r.outcome_reason;
+  ASSERT_GT(r.measurements, 10);
+  EXPECT_LT(r.nis_mean, 3.0 + 1.96 * std::sqrt(6.0 / r.measurements));
+  EXPECT_LT(r.nees_mean, 12.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ClosedLoop, EveryConfiguration,
+    ::testing::Values(std::vector<std::string>{"character.hand=left", "ball.launch.position=[5,-0.2,1.4]",
+                                               "ball.launch.target=[0.3,0.18,1.15]"},
+                      std::vector<std::string>{"eye.camera=pinhole"}, std::vector<std::string>{"eye.camera=fisheye"},
+                      std::vector<std::string>{"estimator.filter=kf"}, std::vector<std::string>{"estimator.filter=ekf"},
+                      std::vector<std::string>{"ball.drag_coefficient=0.5"}, std::vector<std::string>{"eye.exposure_s=0.01"}));
 
 }  // namespace
 }  // namespace eyecatch::sim
