@@ -44,6 +44,21 @@ class ClosedLoop::Impl {
  public:
   explicit Impl(const scenes::Scene& scene);
   bool Step();
+  // The tick's stages (sim/closed_loop.h's 1-8), in order.
+  struct Next {
+    double dt = 0.0, t = 0.0;
+    std::int64_t t_us = 0;
+    JointVector q;
+  };
+  struct BodyAt;
+  void RenderFrame(const BodyAt& now);
+  perception::Detection DetectBall(const BodyAt& now) const;
+  void Estimate(const perception::Detection& det, TickRecord* rec);
+  void Plan(const BodyAt& now);
+  Next Move();
+  void Contact(const BodyAt& now, const Next& next);
+  void Log(const BodyAt& now, const perception::Detection& det, TickRecord* rec);
+  void Advance(const Next& next);
 
   // Posture, eye pose and scene state at any time within the last tick (q is interpolated).
   struct BodyAt {
@@ -191,13 +206,32 @@ render::SceneState ClosedLoop::Impl::SceneStateAt(double t) const {
 
 bool ClosedLoop::Impl::Step() {
   if (done_) return false;
-  const double t = t_;
   TickRecord rec;
-  rec.t_s = t;
-
-  // 1-2. World and render.
+  rec.t_s = t_;
+  const BodyAt now = BodyAtTime(t_);
   auto t0 = Clock::now();
-  const BodyAt now = BodyAtTime(t);
+  RenderFrame(now);
+  auto t1 = Clock::now();
+  const perception::Detection det = DetectBall(now);
+  auto t2 = Clock::now();
+  Estimate(det, &rec);
+  auto t3 = Clock::now();
+  Plan(now);
+  const Next next = Move();
+  auto t4 = Clock::now();
+  timing_.render_s += Seconds(t0, t1);
+  timing_.perception_s += Seconds(t1, t2);
+  timing_.estimator_s += Seconds(t2, t3);
+  timing_.motor_s += Seconds(t3, t4);
+  Contact(now, next);
+  Log(now, det, &rec);
+  Advance(next);
+  return !done_;
+}
+
+// 1-2. World and render: the eye frame over the exposure, the eye's poses through it.
+void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
+  const double t = t_;
   const double t_open = t - scene_.eye.exposure_s;
   render::Exposure exposure;
   exposure.X_WC_close = now.X_WE;
@@ -225,141 +259,152 @@ bool ClosedLoop::Impl::Step() {
   frame_X_WE_ = now.X_WE;
   frame_X_WE_open_.reset();
   if (scene_.eye.exposure_s > 0) frame_X_WE_open_ = exposure.X_WC_open;
-  auto t1 = Clock::now();
-  timing_.render_s += Seconds(t0, t1);
+}
 
-  // 3. Detect, gated by the prediction.
+// 3. Detect, gated by the prediction; with an exposure the eye's pose at shutter open goes too (the
+// efference copy of a saccade's smear).
+perception::Detection ClosedLoop::Impl::DetectBall(const BodyAt& now) const {
+  const double t = t_;
   std::optional<perception::Gate> gate;
   if (tracker_.estimate()) {
     gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_,
                                    detector_.options().ball_radius_m);
   }
-  // With an exposure, the eye's pose at shutter open goes too (the efference copy of a saccade's smear).
   const perception::FrameInfo info = frame_X_WE_open_
       ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, *frame_X_WE_open_)
       : perception::FrameInfo(now.X_WE, t, frame_index_);
-  const perception::Detection det = detector_.Detect(frame_.rgb.view(), info, gate);
-  auto t2 = Clock::now();
-  timing_.perception_s += Seconds(t1, t2);
+  return detector_.Detect(frame_.rgb.view(), info, gate);
+}
 
-  // 4. Estimate: predict to t; the frame's measurement joins the visual delay line
-  // (perception.latency_s) and those due by t reach the tracker stamped with their own time, which
-  // applies them there (or gates them out) and predicts to t again.
+// 4. Estimate: predict to t; the frame's measurement joins the visual delay line (perception.latency_s)
+// and those due by t reach the tracker stamped with their own time, unless saccadic suppression took
+// them; the tracker applies each there (or gates it out) and predicts to t again.
+void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* rec) {
+  const double t = t_;
   tracker_.PredictTo(t);
   if (det.measurement) {
     in_flight_.push_back({*det.measurement, det.reason});
     measured_.push_back(*det.measurement);
-    rec.meas_reason = "latency";  // until it arrives
+    rec->meas_reason = "latency";  // until it arrives
   } else {
-    rec.meas_reason = perception::ReasonName(det.reason);
+    rec->meas_reason = perception::ReasonName(det.reason);
   }
   while (!in_flight_.empty() && in_flight_.front().m.t_s + scene_.perception.latency_s <= t + 1e-9) {
     const BallMeasurement m = in_flight_.front().m;
     const perception::Reason degraded = in_flight_.front().reason;
     in_flight_.pop_front();
     if (Suppressed(m.t_s)) {
-      rec.meas_t_s = m.t_s;
-      rec.meas_reason = perception::ReasonName(perception::Reason::kSuppressed);
+      rec->meas_t_s = m.t_s;
+      rec->meas_reason = perception::ReasonName(perception::Reason::kSuppressed);
       continue;
     }
     const estimator::UpdateReport report = tracker_.Update(m);
-    rec.meas_t_s = m.t_s;
-    rec.nis = report.nis;
+    rec->meas_t_s = m.t_s;
+    rec->nis = report.nis;
     if (report.used()) {
-      rec.meas = true;
+      rec->meas = true;
       ++measurements_;
     }
     // A measurement used but degraded by perception (cut, hidden, smeared: covariance inflated) says why.
-    rec.meas_reason = rec.meas ? perception::ReasonName(degraded) : estimator::OutcomeName(report.outcome);
+    rec->meas_reason = rec->meas ? perception::ReasonName(degraded) : estimator::OutcomeName(report.outcome);
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kRejected) ++flight_rejected_;
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kApplied) flight_nis_sum_ += report.nis, ++flight_nis_n_;
   }
-  auto t3 = Clock::now();
-  timing_.estimator_s += Seconds(t2, t3);
   if (const auto& e = tracker_.estimate(); e && !(e->x.allFinite() && e->P.allFinite())) {
     Fail(t, "the estimate is not finite");
   }
+}
 
-  // 5. Plan.
-  const Eigen::Vector3d p_WEye = now.X_WE.translation();
+// 5. Plan: gaze every tick, and at a motor program head and hand; the hand's decision every tick. Once
+// the ball has met the hand (held or dropped) there is nothing left to plan; the loop only holds.
+void ClosedLoop::Impl::Plan(const BodyAt& now) {
+  if (judge_.decided() || failed()) return;
+  const double t = t_;
   motor::HandContext ctx;
   ctx.t_s = t;
   ctx.estimate = &tracker_.estimate();
   ctx.X_WE = now.X_WE;
   ctx.shoulder_W = body_.ShoulderPosition_W(now.pose, side_);
   ctx.model = model_;
-  // Once the ball has met the hand (held or dropped) there is nothing left to plan; the loop only holds.
-  if (!judge_.decided() && !failed()) {
-    if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), p_WEye, model_)) {
-      const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
-      head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
-      ctx.gaze_destination_W = g_W;
-      hand_ctl_.OnProgram(hand_, ctx);
-    }
-    hand_ctl_.Step(hand_, ctx);
+  if (const auto program = gaze_ctl_.Step(gaze_, t, tracker_.estimate(), now.X_WE.translation(), model_)) {
+    const Eigen::Vector3d g_W = DirectionFromAzEl(program->gaze_destination.x(), program->gaze_destination.y());
+    head_ctl_.OnProgram(head_, t, now.pose.X_WL[scenes::kTorso].linear().transpose() * g_W);
+    ctx.gaze_destination_W = g_W;
+    hand_ctl_.OnProgram(hand_, ctx);
   }
+  hand_ctl_.Step(hand_, ctx);
+}
 
-  // 6. Move.
-  // The report's steps: 10 ms over the catch-up saccade period (before pursuit, and while a saccade
-  // runs), 20 ms in pursuit.
+// 6. Move: the report's steps, 10 ms over the catch-up saccade period (before pursuit, and while a
+// saccade runs), 20 ms in pursuit; the palm target at t + dt solved by IK from the current posture,
+// the head on its submovements. Nothing non-finite moves the body: the trial ends instead.
+ClosedLoop::Impl::Next ClosedLoop::Impl::Move() {
+  const double t = t_;
   const bool catching_up = !gaze_ctl_.PursuitBegun(gaze_, t) || gaze_ctl_.InSaccade(gaze_, t);
-  const double dt = catching_up ? scene_.sim.dt_before_pursuit_s : scene_.sim.dt_pursuit_s;
-  const std::int64_t t_next_us = t_us_ + std::llround(dt * 1e6);
-  const double t_next = t_next_us * 1e-6;
-  JointVector q_next = q_;
-  const Eigen::Vector2d q_head = head_ctl_.Angles(head_, t_next);
-  q_next[scenes::kNeckYaw] = q_head.x();
-  q_next[scenes::kNeckPitch] = q_head.y();
+  Next n;
+  n.dt = catching_up ? scene_.sim.dt_before_pursuit_s : scene_.sim.dt_pursuit_s;
+  n.t_us = t_us_ + std::llround(n.dt * 1e6);
+  n.t = n.t_us * 1e-6;
+  n.q = q_;
+  const Eigen::Vector2d q_head = head_ctl_.Angles(head_, n.t);
+  n.q[scenes::kNeckYaw] = q_head.x();
+  n.q[scenes::kNeckPitch] = q_head.y();
   motor::PalmTarget palm_target;
-  palm_target.p_W = hand_ctl_.Target(hand_, t_next);
-  palm_target.normal_W = hand_ctl_.PalmNormal(hand_, t_next);
+  palm_target.p_W = hand_ctl_.Target(hand_, n.t);
+  palm_target.normal_W = hand_ctl_.PalmNormal(hand_, n.t);
   InjectFaults(t, &palm_target);
-  // Numerical guards: nothing non-finite moves the body; the trial ends instead.
   if (!palm_target.p_W.allFinite() || (palm_target.normal_W && !palm_target.normal_W->allFinite())) {
     Fail(t, "the hand target is not finite");
   }
-  if (!gaze_ctl_.Gaze(gaze_, t_next).allFinite() || !q_head.allFinite()) Fail(t, "the gaze or head is not finite");
+  if (!gaze_ctl_.Gaze(gaze_, n.t).allFinite() || !q_head.allFinite()) Fail(t, "the gaze or head is not finite");
   if (!failed()) {
-    q_next = motor::SolveBodyIk(body_, q_next, side_, palm_target, ik_).q;
-    if (!q_next.allFinite()) Fail(t, "the posture (IK) is not finite");
+    n.q = motor::SolveBodyIk(body_, n.q, side_, palm_target, ik_).q;
+    if (!n.q.allFinite()) Fail(t, "the posture (IK) is not finite");
   }
-  if (failed()) q_next = q_;
-  auto t4 = Clock::now();
-  timing_.motor_s += Seconds(t3, t4);
+  if (failed()) n.q = q_;
+  return n;
+}
 
-  // 7. Contact over [t, t_next]: the palm moves linearly between the two postures; the judge scores it
-  // against the true ball.
+// 7. Contact over [t, t + dt]: the palm moves linearly between the two postures; the judge scores it
+// against the true ball.
+void ClosedLoop::Impl::Contact(const BodyAt& now, const Next& next) {
+  if (judge_.decided() || failed()) return;
+  const double t = t_, dt = next.dt;
+  const scenes::HumanoidPose pose_next = body_.ForwardKinematics(next.q);
   const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
-  if (!judge_.decided() && !failed()) {
-    const scenes::HumanoidPose pose_next = body_.ForwardKinematics(q_next);
-    const Eigen::Vector3d palm_next = body_.PalmPosition_W(pose_next, side_);
-    const Eigen::Vector3d n_now = body_.PalmNormal_W(now.pose, side_), n_next = body_.PalmNormal_W(pose_next, side_);
-    const Eigen::Vector3d shoulder_now = body_.ShoulderPosition_W(now.pose, side_);
-    const Eigen::Vector3d shoulder_next = body_.ShoulderPosition_W(pose_next, side_);
-    constexpr int kSub = 20;
-    for (int k = 0; k <= kSub; ++k) {
-      const double a = static_cast<double>(k) / kSub, tk = t + a * dt;
-      ContactSample c;
-      c.t_s = tk;
-      c.palm_W = (1 - a) * palm_now + a * palm_next;
-      c.palm_normal_W = ((1 - a) * n_now + a * n_next).normalized();
-      c.palm_v_W = (palm_next - palm_now) / dt;
-      c.ball_W = flight_.PositionAt(tk);
-      c.ball_v_W = flight_.VelocityAt(tk);
-      c.shoulder_W = (1 - a) * shoulder_now + a * shoulder_next;
-      c.grasp_closed_s = hand_.grasp_closed_s;
-      if (judge_.Observe(c)) {
-        if (judge_.outcome() == Outcome::kCaught) {
-          caught_ = true;
-          catch_t_ = tk;
-          held_offset_ = judge_.held_offset_W();
-        }
-        break;
+  const Eigen::Vector3d palm_next = body_.PalmPosition_W(pose_next, side_);
+  const Eigen::Vector3d n_now = body_.PalmNormal_W(now.pose, side_), n_next = body_.PalmNormal_W(pose_next, side_);
+  const Eigen::Vector3d shoulder_now = body_.ShoulderPosition_W(now.pose, side_);
+  const Eigen::Vector3d shoulder_next = body_.ShoulderPosition_W(pose_next, side_);
+  constexpr int kSub = 20;
+  for (int k = 0; k <= kSub; ++k) {
+    const double a = static_cast<double>(k) / kSub, tk = t + a * dt;
+    ContactSample c;
+    c.t_s = tk;
+    c.palm_W = (1 - a) * palm_now + a * palm_next;
+    c.palm_normal_W = ((1 - a) * n_now + a * n_next).normalized();
+    c.palm_v_W = (palm_next - palm_now) / dt;
+    c.ball_W = flight_.PositionAt(tk);
+    c.ball_v_W = flight_.VelocityAt(tk);
+    c.shoulder_W = (1 - a) * shoulder_now + a * shoulder_next;
+    c.grasp_closed_s = hand_.grasp_closed_s;
+    if (judge_.Observe(c)) {
+      if (judge_.outcome() == Outcome::kCaught) {
+        caught_ = true;
+        catch_t_ = tk;
+        held_offset_ = judge_.held_offset_W();
       }
+      return;
     }
   }
+}
 
-  // 8. Log (truth is read here, for scoring only).
+// 8. Log (truth is read here, for scoring only).
+void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, TickRecord* r) {
+  TickRecord& rec = *r;
+  const double t = t_;
+  const Eigen::Vector3d p_WEye = now.X_WE.translation();
+  const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
   const auto& est = tracker_.estimate();
   rec.phase = gaze_ctl_.InSaccade(gaze_, t) ? "saccade" : gaze_ctl_.PursuitBegun(gaze_, t) ? "pursuit" : "fixation";
   rec.hand_phase = caught_ && t >= catch_t_ ? "holding" : motor::HandPhaseName(hand_.phase);
@@ -400,15 +445,16 @@ bool ClosedLoop::Impl::Step() {
   rec.palm_normal_W = body_.PalmNormal_W(now.pose, side_);
   timeline_.push_back(rec);
   ++frame_index_;
+}
 
-  // Advance and decide whether the trial is over.
+// Advance, and decide whether the trial is over: after_catch_s after the ball met the hand, when a free
+// ball reaches the ground, or at duration_s; an untouched ball is then scored as missed, with its reason.
+void ClosedLoop::Impl::Advance(const Next& next) {
   q_prev_ = q_;
-  q_ = q_next;
-  t_prev_ = t;
-  t_ = t_next;
-  t_us_ = t_next_us;
-  // The trial ends after_catch_s after the ball met the hand, when a free ball reaches the ground, or at
-  // duration_s; an untouched ball is then scored as missed, with its reason.
+  q_ = next.q;
+  t_prev_ = t_;
+  t_ = next.t;
+  t_us_ = next.t_us;
   if (judge_.decided() && t_ > judge_.contact_time_s() + scene_.sim.after_catch_s) done_ = true;
   if (!caught_ && flight_.PositionAt(t_).z() <= scene_.ball.radius_m) done_ = true;
   if (t_ > scene_.duration_s + 1e-9) done_ = true;
@@ -417,7 +463,6 @@ bool ClosedLoop::Impl::Step() {
     judge_.Finish();
     FitReference();
   }
-  return !done_;
 }
 
 bool ClosedLoop::Impl::Suppressed(double t) const {
