@@ -9,13 +9,18 @@
 //                from the estimate -> a measurement, or a reason for none (the loop goes on);
 //   4. estimate: predict to t; the frame's measurement joins the visual delay line
 //                (perception.latency_s) and those due reach the tracker, which applies each at its
-//                own time unless its NIS fails the gate (predict only when none arrives);
+//                own time unless its NIS fails the gate (predict only when none arrives); a frame taken
+//                from suppression_before_s before a saccade's onset to suppression_after_s after its
+//                end never reaches it (saccadic suppression, decided on delivery, when every saccade
+//                that can suppress it is known as long as the delay is at least suppression_before_s);
 //   5. plan:     gaze (pursuit, and motor programs on the visuomotor cycle once the estimate is
-//                certain enough), head and hand respond to each program; the hand's decision
-//                variable is evaluated every tick (nothing to plan before the first estimate);
-//   6. move:     the next step is 10 ms before pursuit begins and 20 ms after; the palm target
-//                (position and normal) at t + dt is solved by IK from the current posture, the head
-//                follows its submovements, the eye turns in the head to hold the gaze;
+//                certain enough), head and hand re-planned at every program, saccade or not; the
+//                hand's decision variable is evaluated every tick (nothing to plan before the first
+//                estimate);
+//   6. move:     the next step is 10 ms before pursuit begins and while a saccade runs, 20 ms
+//                otherwise; the palm target (position and normal) at t + dt is solved by IK from the
+//                current posture, the head follows its submovements, the eye turns in the head to
+//                hold the gaze;
 //   7. contact:  the true ball and the palm over [t, t + dt] (sim/trial_outcome.h): caught when the
 //                ball comes into the palm facing it while the grasp closes, else touched but dropped
 //                or, at the end, missed, each with its reason;
