@@ -122,7 +122,7 @@ class ClosedLoop::Impl {
     perception::Reason reason;
   };
   std::deque<InFlight> in_flight_;
-  std::vector<BallMeasurement> measured_;
+  std::vector<BallMeasurement> measured_, delivered_;
   std::optional<estimator::TrajectoryFit> reference_;
   int flight_rejected_ = 0, flight_nis_n_ = 0;  // over the flight (until the catch)
   double flight_nis_sum_ = 0.0;
@@ -298,6 +298,7 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
       rec->meas_reason = perception::ReasonName(perception::Reason::kSuppressed);
       continue;
     }
+    delivered_.push_back(m);
     const estimator::UpdateReport report = tracker_.Update(m);
     rec->meas_t_s = m.t_s;
     rec->nis = report.nis;
@@ -557,6 +558,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.camera = camera_->Describe().ToString();
   r.embree_isa = renderer_.isa();
   r.timeline = timeline_;
+  r.delivered = delivered_;
   return r;
 }
 

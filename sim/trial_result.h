@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "core/measurement.h"
+
 namespace eyecatch::sim {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -112,6 +114,9 @@ struct TrialResult {
   std::string camera;       // the eye camera's description (derived values included)
   std::string embree_isa;
   std::vector<TickRecord> timeline;
+  // Every measurement handed to the estimator (after the delay and suppression), in that order: the
+  // data to replay through another filter.
+  std::vector<BallMeasurement> delivered;
 };
 
 }  // namespace eyecatch::sim
