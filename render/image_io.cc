@@ -2,10 +2,12 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
 
+#include "core/check.h"
 #include "core/error.h"
 
 namespace eyecatch::render {
@@ -21,8 +23,9 @@ std::string TempPath(const std::string& path) {
 }
 
 void Write(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* pixels,
-           const Attributes& attributes, bool exr) {
+           const Attributes& attributes, bool exr, const char* channel = nullptr) {
   OIIO::ImageSpec spec(width, height, channels, type);
+  if (channel) spec.channelnames = {channel};
   for (const auto& [key, value] : attributes) spec.attribute(key, value);
   if (exr) {
     spec.attribute("compression", "zip");
@@ -47,18 +50,67 @@ void Write(const std::string& path, int width, int height, int channels, OIIO::T
   }
 }
 
+void ReadAttributes(const OIIO::ImageSpec& spec, Attributes* attributes) {
+  if (!attributes) return;
+  attributes->clear();
+  for (const auto& p : spec.extra_attribs) {
+    if (p.type() == OIIO::TypeDesc::STRING) attributes->emplace_back(p.name().string(), p.get_string());
+  }
+}
+
+// One named channel of an EXR as float (OIIO converts a uint channel exactly up to 2^24).
+ImageF ReadChannel(const std::string& path, const std::string& name, Attributes* attributes) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384) {
+    throw InputError(path, "", "unsupported image size");
+  }
+  const int c = spec.channelindex(name);
+  if (c < 0) throw InputError(path, name, "no channel " + name + " in the EXR");
+  ImageF image(spec.width, spec.height, 1);
+  if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, image.data())) {
+    throw InputError(path, name, "cannot decode the image: " + in->geterror());
+  }
+  ReadAttributes(spec, attributes);
+  in->close();
+  return image;
+}
+
 }  // namespace
 
 void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes) {
   Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT8, image.data(), attributes, false);
 }
 
-void WriteExr(const std::string& path, const ImageF& image, const Attributes& attributes) {
-  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::FLOAT, image.data(), attributes, true);
+void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes) {
+  EYECATCH_CHECK(depth.channels() == 1, "depth AOV has one channel");
+  Write(path, depth.width(), depth.height(), 1, OIIO::TypeDesc::FLOAT, depth.data(), attributes, true, "Z");
 }
 
-void WriteExr(const std::string& path, const Image<std::uint32_t>& image, const Attributes& attributes) {
-  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT32, image.data(), attributes, true);
+void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes) {
+  EYECATCH_CHECK(ids.channels() == 1, "id AOV has one channel");
+  ImageF f(ids.width(), ids.height(), 1);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    EYECATCH_CHECK(ids.data()[i] < (1u << 24), "ids are exact in float");
+    f.data()[i] = static_cast<float>(ids.data()[i]);
+  }
+  Write(path, ids.width(), ids.height(), 1, OIIO::TypeDesc::FLOAT, f.data(), attributes, true, "Y");
+}
+
+ImageF ReadDepthExr(const std::string& path, Attributes* attributes) { return ReadChannel(path, "Z", attributes); }
+
+Image<std::uint32_t> ReadIdExr(const std::string& path, Attributes* attributes) {
+  const ImageF f = ReadChannel(path, "Y", attributes);
+  Image<std::uint32_t> ids(f.width(), f.height(), 1);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const float v = f.data()[i];
+    if (!(v >= 0 && v < float(1u << 24) && v == std::floor(v))) {
+      throw InputError(path, "Y", "an object id that is not a whole number: " + std::to_string(v));
+    }
+    ids.data()[i] = static_cast<std::uint32_t>(v);
+  }
+  return ids;
 }
 
 ImageRgb8 ReadRgb8(const std::string& path, Attributes* attributes) {
@@ -76,12 +128,7 @@ ImageRgb8 ReadRgb8(const std::string& path, Attributes* attributes) {
   for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * spec.height; i < n; ++i) {
     for (int c = 0; c < 3; ++c) image.data()[3 * i + c] = raw[i * spec.nchannels + (spec.nchannels >= 3 ? c : 0)];
   }
-  if (attributes) {
-    attributes->clear();
-    for (const auto& p : spec.extra_attribs) {
-      if (p.type() == OIIO::TypeDesc::STRING) attributes->emplace_back(p.name().string(), p.get_string());
-    }
-  }
+  ReadAttributes(spec, attributes);
   in->close();
   return image;
 }

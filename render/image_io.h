@@ -1,6 +1,8 @@
 #pragma once
-// Image files through OpenImageIO: sRGB PNG for colour, EXR for depth (float) and object ids (uint),
-// each with string attributes (core/frame_metadata.h). Writes are atomic: a temporary file in the same
+// Image files through OpenImageIO: sRGB PNG for colour, EXR for the depth and object-id AOVs, each
+// with string attributes (core/frame_metadata.h). Depth is one float channel named Z (OpenEXR's name
+// for depth); ids are one float channel named Y (grey, which every viewer shows; a uint channel shows
+// black), holding the small integer ids exactly. Writes are atomic: a temporary file in the same
 // directory, renamed over the target only when complete, so a crash or a full disk leaves nothing
 // half-written. All failures throw InputError naming the path.
 
@@ -13,8 +15,13 @@
 namespace eyecatch::render {
 
 void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes);
-void WriteExr(const std::string& path, const ImageF& image, const Attributes& attributes);
-void WriteExr(const std::string& path, const Image<std::uint32_t>& image, const Attributes& attributes);
+void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes);
+void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes);
+
+// The inverses. Throw InputError naming the path when the file is unreadable or lacks the channel (Z,
+// or Y of whole numbers); an id EXR from before the float channel (uint32 Y) is read too.
+ImageF ReadDepthExr(const std::string& path, Attributes* attributes);
+Image<std::uint32_t> ReadIdExr(const std::string& path, Attributes* attributes);
 
 // Reads any 8-bit-convertible image as 3-channel sRGB (grey is expanded, alpha dropped) with its
 // string attributes.

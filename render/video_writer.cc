@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 class VideoWriter::Impl {
  public:
   std::string path, tmp;
-  int width, height;
+  int width, height;  // of the frames given; the video's are rounded up to even
   cv::VideoWriter writer;
   bool finished = false;
 };
@@ -26,8 +26,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   impl_->tmp = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string())).string();
   impl_->width = width;
   impl_->height = height;
-  if (!impl_->writer.open(impl_->tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(width, height))) {
-    throw InputError(path, "", "cannot open the video for writing");
+  const cv::Size even(width + width % 2, height + height % 2);
+  if (!impl_->writer.open(impl_->tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, even)) {
+    throw InputError(path, "", "cannot open the video for writing (H.264 through OpenCV's FFmpeg backend)");
   }
 }
 
@@ -45,6 +46,9 @@ void VideoWriter::Add(const ImageRgb8& frame) {
   const cv::Mat rgb(frame.height(), frame.width(), CV_8UC3, const_cast<std::uint8_t*>(frame.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  if (frame.width() % 2 || frame.height() % 2) {
+    cv::copyMakeBorder(bgr, bgr, 0, frame.height() % 2, 0, frame.width() % 2, cv::BORDER_REPLICATE);
+  }
   impl_->writer.write(bgr);
 }
 

@@ -1,6 +1,8 @@
 #pragma once
-// An MP4 (mp4v) video of rendered frames, through OpenCV's videoio. Written to a temporary file and
-// renamed into place by Finish(), so an interrupted run leaves no half-written video.
+// An MP4 video of rendered frames: H.264 (libx264 through OpenCV's FFmpeg backend, tag avc1), High
+// profile, yuv420p, which browsers play (MPEG-4 Part 2 they refuse). yuv420p needs even sizes, so an odd
+// width or height gets its last column or row repeated. Written to a temporary file and renamed into
+// place by Finish(), so an interrupted run leaves no half-written video.
 
 #include <memory>
 #include <string>
@@ -11,7 +13,8 @@ namespace eyecatch::render {
 
 class VideoWriter {
  public:
-  // Throws InputError(path, ...) when the file cannot be opened for writing.
+  // Throws InputError(path, ...) when the file cannot be opened for writing (or this OpenCV has no
+  // H.264 encoder: no silent fallback to a codec browsers cannot play).
   VideoWriter(const std::string& path, int width, int height, double fps);
   ~VideoWriter();  // without Finish(): the partial file is removed
   VideoWriter(const VideoWriter&) = delete;

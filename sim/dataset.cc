@@ -51,9 +51,14 @@ void WriteDatasetIndex(const std::string& dir_text, bool coco) {
       images.push_back({{"id", ++image_id},
                         {"file_name", j["image"]},
                         {"width", static_cast<int>(cam.Get("width"))},
-                        {"height", static_cast<int>(cam.Get("height"))}});
+                        {"height", static_cast<int>(cam.Get("height"))},
+                        {"license", 1}});
       const auto& ball = j["ball"];
       if (ball["visible_px"].get<int>() == 0) continue;
+      if (!ball.contains("mask_rle") || !ball.contains("centre_visibility")) {
+        throw InputError((dir / "trials" / t / "labels.jsonl").string(), "ball.mask_rle",
+                         "labels of an older eyecatch (no mask): make the dataset again into a new --out");
+      }
       const auto& box = ball["bbox_visible"];
       const double x0 = box[0], y0 = box[1], w = box[2].get<double>() - x0, h = box[3].get<double>() - y0;
       const auto& c = ball["centre_px"];
@@ -62,17 +67,20 @@ void WriteDatasetIndex(const std::string& dir_text, bool coco) {
                              {"image_id", image_id},
                              {"category_id", 1},
                              {"bbox", {x0 + 0.5, y0 + 0.5, w, h}},
+                             {"segmentation", ball["mask_rle"]},
                              {"area", ball["visible_px"]},
                              {"iscrowd", 0},
-                             {"keypoints", {c[0].get<double>() + 0.5, c[1].get<double>() + 0.5,
-                                            ball["in_image"].get<bool>() ? 2 : 0}},
-                             {"num_keypoints", 1}});
+                             {"keypoints", {c[0].get<double>() + 0.5, c[1].get<double>() + 0.5, ball["centre_visibility"]}},
+                             {"num_keypoints", ball["centre_visibility"].get<int>() > 0 ? 1 : 0}});
     }
   }
   WriteFileAtomic((dir / "labels.jsonl").string(), all);
   if (coco) {
     ordered_json c;
     c["info"] = {{"description", "eyecatch eye-view frames"}, {"version", "1"}};
+    // The frames are made by this MIT-licensed program from its own scenes: one licence for all.
+    c["licenses"] = ordered_json::array(
+        {{{"id", 1}, {"name", "MIT License"}, {"url", "https://opensource.org/license/mit"}}});
     c["images"] = images;
     c["annotations"] = annotations;
     c["categories"] = ordered_json::array({{{"id", 1}, {"name", "ball"}, {"supercategory", "object"},

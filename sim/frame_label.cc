@@ -10,8 +10,56 @@
 
 namespace eyecatch::sim {
 
+Eigen::Vector4d ConePixelBox(const CameraModel& camera, const Eigen::Vector3d& axis_E, double rho) {
+  const Eigen::Vector3d d = axis_E.normalized();
+  const double cos_rho = std::cos(rho);
+  // Search the limb's projection grown by two pixels; the whole image when part of the limb is off it.
+  int x0 = 0, y0 = 0, x1 = camera.width() - 1, y1 = camera.height() - 1;
+  const Eigen::Vector3d a = (std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(d).normalized();
+  const Eigen::Vector3d b = d.cross(a);
+  double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY;
+  bool whole = true;
+  for (int k = 0; k < 64 && whole; ++k) {
+    const double phi = 2 * kPi * k / 64;
+    const auto uv = camera.RayToPixel(cos_rho * d + std::sin(rho) * (std::cos(phi) * a + std::sin(phi) * b));
+    if (!uv) whole = false;
+    else u0 = std::min(u0, uv->x()), v0 = std::min(v0, uv->y()), u1 = std::max(u1, uv->x()), v1 = std::max(v1, uv->y());
+  }
+  if (whole && rho < kPi / 4) {
+    x0 = std::max(x0, static_cast<int>(std::floor(u0)) - 2), y0 = std::max(y0, static_cast<int>(std::floor(v0)) - 2);
+    x1 = std::min(x1, static_cast<int>(std::ceil(u1)) + 2), y1 = std::min(y1, static_cast<int>(std::ceil(v1)) + 2);
+  }
+  double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const Eigen::Vector2d uv(x, y);
+      if (!camera.IsValidPixel(uv) || camera.PixelToRay(uv).dot(d) < cos_rho) continue;
+      bx0 = std::min<double>(bx0, x), by0 = std::min<double>(by0, y), bx1 = std::max<double>(bx1, x), by1 = std::max<double>(by1, y);
+    }
+  }
+  if (!std::isfinite(bx0)) return Eigen::Vector4d::Zero();
+  return {bx0 - 0.5, by0 - 0.5, bx1 + 0.5, by1 + 0.5};
+}
+
+std::vector<std::uint32_t> MaskRle(const Image<std::uint32_t>& ids, std::uint32_t id) {
+  std::vector<std::uint32_t> counts;
+  bool inside = false;
+  std::uint32_t run = 0;
+  for (int x = 0; x < ids.width(); ++x) {
+    for (int y = 0; y < ids.height(); ++y) {
+      if ((ids.at(x, y) == id) != inside) {
+        counts.push_back(run);
+        inside = !inside, run = 0;
+      }
+      ++run;
+    }
+  }
+  counts.push_back(run);
+  return counts;
+}
+
 FrameLabel LabelFrame(const CameraModel& camera, const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_WBall,
-                      double radius_m, const Image<std::uint32_t>& ids, std::uint32_t ball_id) {
+                      double radius_m, const Image<std::uint32_t>& ids, const ImageF& depth, std::uint32_t ball_id) {
   FrameLabel l;
   const Eigen::Vector3d p_E = X_WE.inverse() * p_WBall;
   l.depth_m = p_E.norm();
@@ -60,6 +108,17 @@ FrameLabel LabelFrame(const CameraModel& camera, const Eigen::Isometry3d& X_WE, 
     if (l.visible_px > 0) l.visible_box = {vx0 - 0.5, vy0 - 0.5, vx1 + 0.5, vy1 + 0.5};
     l.visible_fraction = inside > 0 ? std::min(1.0, static_cast<double>(l.visible_px) / inside) : 0.0;
   }
+  if (!ids.empty()) l.mask_rle = MaskRle(ids, ball_id), l.mask_height = ids.height(), l.mask_width = ids.width();
+  // The centre's pixel: the ball's, or beyond the ball's near side (a ball smaller than a pixel missed
+  // by the pixel's centre ray) is visible; anything nearer hides it.
+  if (l.in_image && !ids.empty()) {
+    const int x = std::clamp(static_cast<int>(std::lround(l.centre_px.x())), 0, ids.width() - 1);
+    const int y = std::clamp(static_cast<int>(std::lround(l.centre_px.y())), 0, ids.height() - 1);
+    const bool nearer = depth.empty() || depth.at(x, y) < l.depth_m - radius_m;
+    l.centre_visibility = ids.at(x, y) == ball_id || !nearer ? 2 : 1;
+  } else if (l.in_image) {
+    l.centre_visibility = 2;  // no AOV to tell
+  }
   return l;
 }
 
@@ -84,6 +143,8 @@ std::string LabelJsonLine(const FrameLabel& l, const FrameMetadata& m, const Eig
                {"visible_fraction", l.visible_fraction},
                {"depth_m", l.depth_m},
                {"eccentricity_deg", l.eccentricity_deg},
+               {"centre_visibility", l.centre_visibility},
+               {"mask_rle", {{"counts", l.mask_rle}, {"size", {l.mask_height, l.mask_width}}}},
                {"p_W", Vec({p.x(), p.y(), p.z()})}};
   j["camera"] = m.camera.ToString();
   j["X_WE"] = PoseToString(m.X_WE);

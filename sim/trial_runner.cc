@@ -62,11 +62,11 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
     }
     if (dataset_frame) {
       const render::Frame& f = loop.eye_frame();
-      render::WriteExr(dir + "/" + stem + "_depth.exr", f.depth, md.ToAttributes());
-      render::WriteExr(dir + "/" + stem + "_ids.exr", f.ids, md.ToAttributes());
+      render::WriteDepthExr(dir + "/" + stem + "_depth.exr", f.depth, md.ToAttributes());
+      render::WriteIdExr(dir + "/" + stem + "_ids.exr", f.ids, md.ToAttributes());
       if (!camera) camera = MakeCamera(md.camera);
       const Eigen::Vector3d p_ball = loop.last_tick().ball_W;
-      const FrameLabel label = LabelFrame(*camera, md.X_WE, p_ball, scene.ball.radius_m, f.ids,
+      const FrameLabel label = LabelFrame(*camera, md.X_WE, p_ball, scene.ball.radius_m, f.ids, f.depth,
                                           static_cast<std::uint32_t>(render::ObjectId::kBall));
       labels += LabelJsonLine(label, md, p_ball, "", stem);
     }

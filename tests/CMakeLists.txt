@@ -25,8 +25,9 @@ function(eyecatch_test name)
   endif()
 endfunction()
 
-# The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye).
-find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+# The camera tests compare with OpenCV's own projections (calib3d: projectPoints, fisheye); the video
+# tests decode view.mp4 with its FFmpeg reader (videoio).
+find_package(OpenCV REQUIRED COMPONENTS core calib3d videoio)
 eyecatch_test(core_test SOURCES
   core/abi_check_test.cc core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
   core/parse_number_test.cc
@@ -36,8 +37,8 @@ eyecatch_test(scenes_test SOURCES
   DEPS eyecatch::scenes)
 eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
-  render/eye_camera_test.cc
-  DEPS eyecatch::render TBB::tbb)
+  render/eye_camera_test.cc render/video_writer_test.cc
+  DEPS eyecatch::render TBB::tbb opencv_videoio OpenImageIO::OpenImageIO)
 eyecatch_test(perception_test SOURCES
   perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
@@ -62,8 +63,8 @@ eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/t
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test WHOLE COST 30 SOURCES sim/closed_loop_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc
-              DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json)
-eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+              DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json opencv_videoio)
+eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS eyecatch::render nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)
 eyecatch_test(regress_test COST 30 SOURCES e2e/regress_test.cc DEPS eyecatch::core eyecatch::render)
@@ -72,6 +73,7 @@ foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
 endforeach()
 eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
+  sim/frame_label_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)
 
 # A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root).

@@ -5,6 +5,7 @@ add_executable(eyecatch
   eyecatch/csv_table.cc eyecatch/decomposition_output.cc eyecatch/data_dir.cc)
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
+target_sources(eyecatch PRIVATE eyecatch/coco_results.cc)  # detect --format coco
 
 # Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path.
 foreach(script plot_trial.py plot_batch.py plot_sweep.py plot_decomposition.py)

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "render/image_io.h"
 #include "tests/e2e/run_eyecatch.h"
 
 namespace {
@@ -291,6 +293,64 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
   EXPECT_GT(coco["annotations"].size(), 0u);
   EXPECT_EQ(coco["categories"][0]["name"], "ball");
   EXPECT_EQ(coco["annotations"][0]["bbox"].size(), 4u);
+  // One licence, on every image.
+  ASSERT_EQ(coco["licenses"].size(), 1u);
+  for (const auto& image : coco["images"]) EXPECT_EQ(image["license"], coco["licenses"][0]["id"]);
+  // Each mask (COCO's uncompressed RLE, column-major) is the id AOV's ball pixels, exactly.
+  std::map<long, std::string> file_of;
+  for (const auto& image : coco["images"]) file_of[image["id"].get<long>()] = image["file_name"].get<std::string>();
+  for (const auto& a : coco["annotations"]) {
+    std::string ids_path = file_of.at(a["image_id"].get<long>());
+    ids_path.replace(ids_path.size() - 4, 4, "_ids.exr");
+    const auto ids = eyecatch::render::ReadIdExr((dir / ids_path).string(), nullptr);
+    const auto& seg = a["segmentation"];
+    ASSERT_EQ(seg["size"], nlohmann::json::array({ids.height(), ids.width()}));
+    std::size_t i = 0, ones = 0;
+    bool inside = false;
+    for (const auto& run : seg["counts"]) {
+      for (std::size_t n = 0; n < run.get<std::size_t>(); ++n, ++i) {
+        const int x = static_cast<int>(i / ids.height()), y = static_cast<int>(i % ids.height());
+        ASSERT_LT(x, ids.width());
+        ASSERT_EQ(ids.at(x, y) == 1, inside) << ids_path << " at " << x << "," << y;
+        ones += inside;
+      }
+      inside = !inside;
+    }
+    EXPECT_EQ(i, ids.size()) << ids_path;
+    EXPECT_EQ(ones, a["area"].get<std::size_t>()) << ids_path;
+    EXPECT_GE(a["keypoints"][2].get<int>(), 0);
+    EXPECT_LE(a["keypoints"][2].get<int>(), 2);
+  }
+  // detect --format coco: COCO results on the dataset's image ids, whose boxes overlap the annotated ones.
+  std::string images;
+  for (const auto& image : coco["images"]) images += " " + (dir / image["file_name"].get<std::string>()).string();
+  ASSERT_EQ(Eyecatch("detect" + images + " --scene " + kScene + " --format coco --annotations " +
+                     (dir / "annotations.json").string() + " --quiet --out " + (root_ / "results.json").string()),
+            0);
+  const auto results = nlohmann::json::parse(Slurp(root_ / "results.json"));
+  ASSERT_TRUE(results.is_array());
+  std::map<long, nlohmann::json> truth;
+  for (const auto& a : coco["annotations"]) truth[a["image_id"].get<long>()] = a["bbox"];
+  int matched = 0, considered = 0;
+  for (const auto& r : results) {
+    EXPECT_EQ(r["category_id"], coco["categories"][0]["id"]);
+    EXPECT_GE(r["score"].get<double>(), 0.0);
+    EXPECT_LE(r["score"].get<double>(), 1.0);
+    ASSERT_TRUE(file_of.count(r["image_id"].get<long>()));
+    const auto t = truth.find(r["image_id"].get<long>());
+    if (t == truth.end()) continue;
+    const auto &b = r["bbox"], &g = t->second;
+    if (g[2].get<double>() < 6 || g[3].get<double>() < 6) continue;  // a pixel's shift halves a tiny box's IoU
+    ++considered;
+    const double ix = std::max(0.0, std::min(b[0].get<double>() + b[2].get<double>(), g[0].get<double>() + g[2].get<double>()) -
+                                        std::max(b[0].get<double>(), g[0].get<double>()));
+    const double iy = std::max(0.0, std::min(b[1].get<double>() + b[3].get<double>(), g[1].get<double>() + g[3].get<double>()) -
+                                        std::max(b[1].get<double>(), g[1].get<double>()));
+    const double inter = ix * iy, uni = b[2].get<double>() * b[3].get<double>() + g[2].get<double>() * g[3].get<double>() - inter;
+    matched += inter / uni > 0.5;
+  }
+  EXPECT_GT(considered, 3);
+  EXPECT_GE(matched, considered * 3 / 4) << results.dump();
   // A dataset is another batch than the plain one, and frames every 4 ticks another than every 8:
   // neither resumes into the other's directory.
   EXPECT_EQ(Eyecatch("dataset " + kScene + " --trials 1 --every 8 --out " + dir.string()), 2);

@@ -3,9 +3,11 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include "render/internal/embree_isa.h"
 
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/render/video_probe.h"
 
 namespace {
 
@@ -68,7 +71,18 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
   const auto frames = std::distance(fs::directory_iterator(out / "eye"), fs::directory_iterator{});
   EXPECT_EQ(frames, rows);
-  EXPECT_GT(fs::file_size(out / "view.mp4"), 10000u);
+  // view.mp4: H.264 that browsers play, one frame per 20 ms slot of the timeline (the first tick in it).
+  std::set<long> slots;
+  std::istringstream rows_in(csv.substr(csv.find('\n') + 1));
+  for (std::string row; std::getline(rows_in, row);) slots.insert(std::lround(std::floor(std::stod(row) / 0.02 + 1e-6)));
+  const eyecatch::testing::VideoProbe video = eyecatch::testing::ProbeVideo((out / "view.mp4").string());
+  EXPECT_EQ(video.fourcc, "avc1");
+  EXPECT_EQ(video.frames, static_cast<int>(slots.size()));
+  EXPECT_GT(video.frames, 20);
+  if (!video.ffprobe.empty()) {
+    EXPECT_NE(video.ffprobe.find("codec_name=h264\n"), std::string::npos) << video.ffprobe;
+    EXPECT_NE(video.ffprobe.find("pix_fmt=yuv420p\n"), std::string::npos) << video.ffprobe;
+  }
   EXPECT_TRUE(fs::exists(out / "scene.yaml"));
   EXPECT_TRUE(fs::exists(out / "hand_decomposition.json"));  // the palm's fitted submovements, for the plot
   for (const auto& e : fs::directory_iterator(out)) {

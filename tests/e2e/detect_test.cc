@@ -110,6 +110,51 @@ TEST_F(Detect, BadInputExitsWithTwoNamingTheFileAndKey) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST_F(Detect, CocoResultsTakeTheirImageIdsFromTheAnnotations) {
+  // A hand-made annotations.json for two of the frames (the dataset's layout: paths relative to it).
+  const fs::path ann = trial_ / "annotations.json";
+  std::ofstream(ann) << R"({"images": [{"id": 7, "file_name": "eye/000003.png"}, {"id": 9, "file_name": "eye/000004.png"}],
+                           "categories": [{"id": 4, "name": "ball"}]})";
+  const std::string two = " " + (trial_ / "eye" / "000003.png").string() + " " + (trial_ / "eye" / "000004.png").string();
+  RunResult r = Run("detect" + two + " --format coco --annotations " + ann.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto results = nlohmann::json::parse(r.out);
+  ASSERT_EQ(results.size(), 2u) << r.out;
+  EXPECT_EQ(results[0]["image_id"], 7);
+  EXPECT_EQ(results[1]["image_id"], 9);
+  // The box holds the detection's centre (COCO's pixel corner at 0: ours + 0.5); the score is a share.
+  const auto full = nlohmann::json::parse(Run("detect " + (trial_ / "eye" / "000003.png").string() + " --quiet").out);
+  const auto& c = full["detections"][0]["centre_px"];
+  const auto& b = results[0]["bbox"];
+  EXPECT_EQ(results[0]["category_id"], 4);
+  EXPECT_GT(c[0].get<double>() + 0.5, b[0].get<double>());
+  EXPECT_LT(c[0].get<double>() + 0.5, b[0].get<double>() + b[2].get<double>());
+  EXPECT_GT(c[1].get<double>() + 0.5, b[1].get<double>());
+  EXPECT_LT(c[1].get<double>() + 0.5, b[1].get<double>() + b[3].get<double>());
+  EXPECT_GT(results[0]["score"].get<double>(), 0.0);
+  EXPECT_LE(results[0]["score"].get<double>(), 1.0);
+
+  // Bad input: exit 2, naming what is wrong; nothing written.
+  const fs::path out = trial_ / "never_coco.json";
+  r = Run("detect" + two + " --format coco --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--annotations"), std::string::npos) << r.err;
+  r = Run("detect" + two + " --annotations " + ann.string() + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--format coco"), std::string::npos) << r.err;
+  r = Run("detect " + (trial_ / "eye" / "000005.png").string() + " --format coco --annotations " + ann.string() +
+          " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("eye/000005.png"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(ann.string()), std::string::npos) << r.err;
+  const fs::path no_ball = trial_ / "no_ball.json";
+  std::ofstream(no_ball) << R"({"images": [], "categories": [{"id": 1, "name": "cup"}]})";
+  r = Run("detect" + two + " --format coco --annotations " + no_ball.string() + " --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("ball"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // A trial's timeline.csv as rows of named fields.
 std::vector<std::map<std::string, std::string>> ReadTimeline(const fs::path& path) {
   std::ifstream in(path);

@@ -1,7 +1,10 @@
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -46,9 +49,41 @@ TEST_F(ImageIo, PngRoundTripsPixelsAndMetadata) {
 
 TEST_F(ImageIo, ExrIsByteIdenticalAcrossWrites) {
   ImageF depth(8, 8, 1, 2.5f);
-  WriteExr((dir_ / "d1.exr").string(), depth, {{"eyecatch:seed", "1"}});
-  WriteExr((dir_ / "d2.exr").string(), depth, {{"eyecatch:seed", "1"}});
+  WriteDepthExr((dir_ / "d1.exr").string(), depth, {{"eyecatch:seed", "1"}});
+  WriteDepthExr((dir_ / "d2.exr").string(), depth, {{"eyecatch:seed", "1"}});
   EXPECT_EQ(Bytes((dir_ / "d1.exr").string()), Bytes((dir_ / "d2.exr").string()));
+}
+
+// The channels as a viewer (or OpenImageIO's own reader) sees them: depth Z, ids a float Y.
+TEST_F(ImageIo, DepthIsChannelZAndIdsAFloatChannelY) {
+  ImageF depth(5, 3, 1);
+  Image<std::uint32_t> ids(5, 3, 1);
+  for (std::size_t i = 0; i < depth.size(); ++i) depth.data()[i] = 0.25f * i, ids.data()[i] = i % 4;
+  depth.data()[7] = INFINITY;  // nothing hit
+  const std::string dp = (dir_ / "d.exr").string(), ip = (dir_ / "i.exr").string();
+  WriteDepthExr(dp, depth, {{"eyecatch:t_s", "0.5"}});
+  WriteIdExr(ip, ids, {{"eyecatch:t_s", "0.5"}});
+  for (const auto& [path, name] : {std::pair{dp, "Z"}, std::pair{ip, "Y"}}) {
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in) << path;
+    ASSERT_EQ(in->spec().nchannels, 1);
+    EXPECT_EQ(in->spec().channelnames[0], name);
+    EXPECT_EQ(in->spec().format, OIIO::TypeDesc::FLOAT) << path;
+  }
+  Attributes attrs;
+  const ImageF d = ReadDepthExr(dp, &attrs);
+  ASSERT_EQ(d.width(), 5);
+  for (std::size_t i = 0; i < depth.size(); ++i) EXPECT_EQ(d.data()[i], depth.data()[i]) << i;
+  EXPECT_NE(std::find(attrs.begin(), attrs.end(), std::pair<std::string, std::string>("eyecatch:t_s", "0.5")), attrs.end());
+  EXPECT_TRUE(ReadIdExr(ip, nullptr) == ids);
+  // Each reader refuses the other's file by its channel's name.
+  try {
+    ReadDepthExr(ip, nullptr);
+    ADD_FAILURE() << "an id EXR read as depth";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no channel Z"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadIdExr(dp, nullptr), InputError);
 }
 
 TEST_F(ImageIo, UnwritableDirectoryIsAnInputErrorAndLeavesNothing) {

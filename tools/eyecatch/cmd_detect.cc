@@ -1,11 +1,13 @@
 // eyecatch detect IMG... [--scene FILE] [--set k=v]... [--camera DESC] [--pose X_WE] [--labels FILE]
-//                        [--out FILE.json] [--require-inside F]
+//                        [--out FILE.json] [--require-inside F] [--format json|coco --annotations FILE]
 // Perception on stored eye frames: each image's camera model and eye pose come from its metadata
 // (core/frame_metadata.h) unless given as flags; what the observer knows (the ball's colour and size,
 // perception.*) from the scene. Prints JSON (or writes it atomically with --out). With labels (a
 // trial's timeline.csv, matched by the frame's time, or a labels.jsonl with "image" and "p_W" or
 // "p_E" per line, matched by file name) each measurement is scored against the truth, and
-// --require-inside F exits 1 when fewer than F of the measured frames are inside 3 sigma.
+// --require-inside F exits 1 when fewer than F of the measured frames are inside 3 sigma. With
+// --format coco --annotations FILE (a dataset's annotations.json) the output is COCO results instead
+// (tools/eyecatch/coco_results.h).
 // The work is tools/eyecatch/stored_frames.h (shared with `eyecatch regress --images`).
 
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include "core/error.h"
 #include "core/frame_metadata.h"
 #include "sim/atomic_file.h"
+#include "tools/eyecatch/coco_results.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/scene_args.h"
 #include "tools/eyecatch/stored_frames.h"
@@ -25,7 +28,7 @@ struct Args {
   std::vector<std::string> images;
   std::string scene;
   std::vector<std::string> sets;
-  std::string camera, pose, labels, out;
+  std::string camera, pose, labels, out, format = "json", annotations;
   double require_inside = -1.0;
   bool quiet = false;
 };
@@ -34,6 +37,10 @@ int Run(const Args& a) {
   if (a.require_inside >= 0 && a.labels.empty()) {
     throw InputError("argument --require-inside", "", "needs --labels to score against");
   }
+  if (a.format == "coco" && a.annotations.empty()) {
+    throw InputError("argument --format", "", "coco needs --annotations FILE (the dataset's annotations.json: the image ids)");
+  }
+  if (a.format != "coco" && !a.annotations.empty()) throw InputError("argument --annotations", "", "only with --format coco");
   std::vector<scenes::Override> overrides;
   for (const auto& s : a.sets) overrides.push_back(scenes::ParseOverride(s));
   const scenes::Scene scene = a.scene.empty() ? scenes::DefaultScene(overrides) : scenes::LoadSceneFile(a.scene, overrides);
@@ -44,7 +51,8 @@ int Run(const Args& a) {
   o.labels = a.labels;
   o.quiet = a.quiet;
   const StoredFramesResult r = DetectStoredFrames(scene, o);
-  const std::string text = r.doc.dump(2) + "\n";
+  const std::string text =
+      (a.format == "coco" ? CocoResults(r.doc["detections"], a.annotations).dump(1) : r.doc.dump(2)) + "\n";
   if (a.out.empty()) {
     std::fputs(text.c_str(), stdout);
   } else {
@@ -75,6 +83,11 @@ void AddDetectCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--labels", args->labels, "truth to score against: a trial's timeline.csv or a labels.jsonl")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "write the JSON here (atomically) instead of printing it");
+  cmd->add_option("--format", args->format, "json (everything) or coco (COCO results: image_id, bbox, score)")
+      ->check(CLI::IsMember({"json", "coco"}))
+      ->capture_default_str();
+  cmd->add_option("--annotations", args->annotations, "with --format coco: the dataset's annotations.json (image ids)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--require-inside", args->require_inside,
                   "exit 1 unless at least this fraction of the scored frames is inside 3 sigma")
       ->check(CLI::Range(0.0, 1.0));

@@ -233,8 +233,8 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
       }
     }
     render::WritePng(args->out, frame.rgb, attributes);
-    render::WriteExr(WithSuffix(args->out, ".depth.exr"), frame.depth, attributes);
-    render::WriteExr(WithSuffix(args->out, ".ids.exr"), frame.ids, attributes);
+    render::WriteDepthExr(WithSuffix(args->out, ".depth.exr"), frame.depth, attributes);
+    render::WriteIdExr(WithSuffix(args->out, ".ids.exr"), frame.ids, attributes);
     if (third) {
       FrameMetadata tmd = md;
       tmd.camera = render::ThirdPersonCamera(scene.third_person).Describe();
