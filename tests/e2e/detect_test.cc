@@ -133,6 +133,11 @@ TEST_F(Detect, CocoResultsTakeTheirImageIdsFromTheAnnotations) {
   EXPECT_LT(c[1].get<double>() + 0.5, b[1].get<double>() + b[3].get<double>());
   EXPECT_GT(results[0]["score"].get<double>(), 0.0);
   EXPECT_LE(results[0]["score"].get<double>(), 1.0);
+  // Run inside the dataset's directory, with relative paths, as a user would.
+  const RunResult here = eyecatch::testing::RunCommand("cd " + trial_.string() + " && " + EYECATCH_EXE +
+                                                       " detect eye/000004.png --format coco --annotations annotations.json --quiet");
+  ASSERT_EQ(here.code, 0) << here.err;
+  EXPECT_EQ(nlohmann::json::parse(here.out)[0]["image_id"], 9);
 
   // Bad input: exit 2, naming what is wrong; nothing written.
   const fs::path out = trial_ / "never_coco.json";

@@ -38,11 +38,11 @@ ordered_json CocoResults(const ordered_json& detections, const std::string& path
   }
   if (category < 0) throw InputError(path, "categories", "no category named \"ball\"");
 
-  const fs::path base = fs::path(path).parent_path();
+  const fs::path base = fs::absolute(fs::path(path)).parent_path();  // "annotations.json" alone: the working directory
   ordered_json results = ordered_json::array();
   for (const auto& d : detections) {
     const std::string image = d["image"].get<std::string>();
-    const std::string relative = fs::absolute(image).lexically_relative(fs::absolute(base)).lexically_normal().generic_string();
+    const std::string relative = fs::absolute(image).lexically_normal().lexically_relative(base.lexically_normal()).generic_string();
     const auto it = ids.find(relative);
     if (it == ids.end()) throw InputError(path, "images", "no image with file_name \"" + relative + "\" (" + image + ")");
     if (!d["measured"].get<bool>()) continue;  // no ball found: nothing to score
