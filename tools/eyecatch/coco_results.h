@@ -3,8 +3,10 @@
 // score}]) that COCO's evaluation scores against a dataset's annotations.json. Image ids come from
 // that file (an image is matched by its path relative to it, as file_name holds); the category is its
 // "ball". bbox is the fitted ball's pixel box (stored_frames.h) in COCO's pixel convention (the first
-// pixel's corner at 0: ours + 0.5); score is the share of the fitted ball seen: inside the image times
-// not hidden (inside_fraction x visible_fraction, 0..1), so a whole ball ranks above a cut or covered one.
+// pixel's corner at 0: ours + 0.5); score (0..1) is how much of the fitted ball was seen and how well
+// it explains the pixels: inside_fraction (the cap's share in the image) x visible_fraction (the seen
+// coverage over the cap's), the latter inverted above 1 (more seen than the cap holds: a streak, a
+// poor fit). A whole, well-fitted ball scores about 1 and ranks above a cut, covered or smeared one.
 
 #include <string>
 

@@ -180,10 +180,11 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       f["t_measured_s"] = m.t_s;  // the ball's instant: mid-exposure with an exposure, else t_s
       f["visible_fraction"] = d.visible_fraction;
       f["inside_fraction"] = d.inside_fraction;
-      // The fitted ball's pixel box, and how much of it was seen (tools/eyecatch/coco_results.h).
+      // The fitted ball's pixel box, and how well the seen coverage matches it (coco_results.h).
       const Eigen::Vector4d box = sim::ConePixelBox(*eye.camera, d.axis_E, d.rho_rad);
       f["bbox"] = Vec(box);
-      f["score"] = std::clamp(d.inside_fraction * d.visible_fraction, 0.0, 1.0);
+      const double seen = d.visible_fraction > 1 ? 1 / d.visible_fraction : d.visible_fraction;  // > 1: a streak
+      f["score"] = std::clamp(d.inside_fraction * seen, 0.0, 1.0);
       f["smear"] = d.smear;
       f["z"] = Vec(m.z);  // [azimuth, elevation, range] in E (rad, rad, m)
       f["R"] = {Vec(m.R.row(0).transpose()), Vec(m.R.row(1).transpose()), Vec(m.R.row(2).transpose())};

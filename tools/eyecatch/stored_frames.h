@@ -36,7 +36,7 @@ struct StoredFramesResult {
   // {"frames", "measured", "reasons", "score" (with labels), "detections": [one object per image,
   //  keys "image", "t_s", "frame", "measured", "reason", "blobs", "area_px", "centre_px", and with a
   //  measurement "t_measured_s", "z", "R", "p_E", "p_W", sigmas, "bbox" (the pixel box [x0, y0, x1, y1]
-  //  of the fitted cone, sim::ConePixelBox), "score" (inside x visible fraction), and "truth" (its
+  //  of the fitted cone, sim::ConePixelBox), "score" (coco_results.h), and "truth" (its
   //  "t_s" when known) when scored]}
   nlohmann::ordered_json doc;
   int measured = 0, scored = 0;
