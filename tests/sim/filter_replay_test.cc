@@ -5,8 +5,8 @@
 // observer. Measured when written (6 natural throws each, RMSE at the measurements' times): the person
 // UKF 109.9, EKF 110.0, KF 109.4 mm; the image-limited observer 22.8 mm for all three. The gap
 // came from the loop of its time, each filter steering its own frames; replayed on one stream, the
-// spherical filters and the converted KF agree to within 1% (the converted covariance of a 5% range
-// noise is close to Gaussian at these ranges), so the person's noise does not make the choice matter.
+// spherical filters and the converted KF agree to within 1%, so the person's noise does not make the
+// choice matter.
 
 #include <cmath>
 #include <cstdio>
