@@ -91,8 +91,8 @@ void HandController::Step(HandState& s, const HandContext& c) const {
   const auto hit = Intercept(s, c);
   if (!hit) return;
   s.decision_variable_m = hit->sigma_m;
-  // The decision: the interception point is certain enough, or waiting longer would leave no time for
-  // the final movement and one correction after it (a later decision could not be acted on).
+  // The decision: the interception point is certain enough, the ball is seen falling, or waiting longer
+  // would leave no time for the final movement and one correction after it.
   const double time_left = hit->t_s - c.t_s;
   const BallEstimate& e = **c.estimate;
   const bool certain = hit->sigma_m < options_.decision_sigma_m;

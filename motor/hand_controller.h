@@ -13,10 +13,11 @@
 //   (motor/interception.h: the preferred sphere of `catch_distance` around the shoulder, or the
 //   path's closest point within `reach`); the decision variable is the uncertainty (root trace of the
 //   predicted position covariance) of that interception point. The decision comes when it falls below
-//   the criterion, or at the latest start: when the time left to the interception is what the final
-//   movement needs (minimum jerk at `max_speed`, at least `min_final_duration`) plus one visuomotor
-//   cycle for a correction, so an observer whose estimate stays uncertain (a person's depth noise)
-//   still moves in time. Then a final submovement to the interception point, arriving at the
+//   the criterion; when the ball is seen falling, its estimated vertical velocity `falling_sigmas` of
+//   its own sigma below zero (people start the final movement just after the apex, Amazeen et al.
+//   2001: a criterion that follows the observer's noise); or, past the estimated apex, at the latest
+//   start: when the time left to the interception is what the final movement needs (minimum jerk at
+//   `max_speed`, at least `min_final_duration`) plus one visuomotor cycle for a correction. Then a final submovement to the interception point, arriving at the
 //   predicted time; every later program corrects it (new destination minus previous destination),
 //   keeping the arrival on the predicted time. With each the palm turns by the smallest rotation onto
 //   -v, v the ball's predicted velocity there (a 90 degree angle of attack), and the grasp closes over

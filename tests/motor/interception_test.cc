@@ -31,6 +31,28 @@ TEST(Interception, StraightPathPiercesTheSphereWhereTheGeometrySays) {
   EXPECT_NEAR((near.p_W - Eigen::Vector3d(0, 1, 1.6)).norm(), 0.0, 0.03);
 }
 
+TEST(Interception, TheWorkspaceTakesWideThrowsAtTheirClosestPointAndUncertainOnesAtTheReachsEdge) {
+  BallisticParams still;
+  still.g_W.setZero();
+  const Eigen::Vector3d shoulder(0, 0, 1.4);
+  // Through the preferred sphere: its first entry, as FindInterception.
+  const auto in = FindReachableInterception(Certain({3, 0, 1.4}, {-5, 0, 0}, 0.0), shoulder, 0.6, 0.72, 1.5, still);
+  ASSERT_TRUE(in);
+  EXPECT_NEAR((in->p_W - Eigen::Vector3d(0.6, 0, 1.4)).norm(), 0.0, 5e-3);
+  // Passing 0.68 m off: outside the sphere, inside the reach: straight across from the shoulder.
+  const auto wide = FindReachableInterception(Certain({3, 0.68, 1.4}, {-5, 0, 0}, 0.0), shoulder, 0.6, 0.72, 1.5, still);
+  ASSERT_TRUE(wide);
+  EXPECT_NEAR((wide->p_W - Eigen::Vector3d(0, 0.68, 1.4)).norm(), 0.0, 0.03);
+  // 0.8 m off: out of reach when certain; within twice its 0.1 m sigma, taken at the reach's edge.
+  EXPECT_FALSE(FindReachableInterception(Certain({3, 0.8, 1.4}, {-5, 0, 0}, 0.0), shoulder, 0.6, 0.72, 1.5, still));
+  const auto unsure = FindReachableInterception(Certain({3, 0.8, 1.4}, {-5, 0, 0}, 0.0, 0.0025), shoulder, 0.6, 0.72,
+                                                1.5, still);
+  ASSERT_TRUE(unsure);
+  EXPECT_NEAR((unsure->p_W - shoulder).norm(), 0.72, 1e-9);
+  // Moving away: nothing ahead to take.
+  EXPECT_FALSE(FindReachableInterception(Certain({0, 0.68, 1.4}, {5, 0, 0}, 0.0), shoulder, 0.6, 0.72, 1.5, still));
+}
+
 TEST(Interception, BallisticPathUsesTheInternalModel) {
   BallisticParams g;  // gravity
   const BallEstimate e = Certain({4, 0, 1.0}, {-4, 0, 5}, 0.0);
