@@ -22,6 +22,7 @@
 #include "scenes/trial_variation.h"
 #include "sim/stage_options.h"
 #include "sim/trial_runner.h"
+#include "tests/sanitizer.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -72,6 +73,9 @@ void Compare(const std::vector<std::string>& observer, double* ukf, double* ekf,
 }
 
 TEST(FilterReplay, ThePersonsNoiseMakesTheFiltersAlike) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "twelve trials of numbers under the sanitizers; the release suite runs them";
+#endif
   double ukf, ekf, kf;
   Compare({}, &ukf, &ekf, &kf);
   std::printf("person: UKF %.1f mm, EKF %.1f mm, KF %.1f mm\n", 1e3 * ukf, 1e3 * ekf, 1e3 * kf);
