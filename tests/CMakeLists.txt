@@ -100,4 +100,8 @@ if(TARGET eyecatch_python)
   add_test(NAME python_torch_dataset COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/python/test_torch_dataset.py -v)
   set_tests_properties(python_torch_dataset PROPERTIES TIMEOUT 300 COST 15
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_EXE=$<TARGET_FILE:eyecatch>;EYECATCH_SCENE=${PROJECT_SOURCE_DIR}/scenes/default.yaml")
+  # examples/python/noise_study.py with tiny settings.
+  add_test(NAME python_noise_study COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/python/test_noise_study.py -v)
+  set_tests_properties(python_noise_study PROPERTIES TIMEOUT 300 COST 15
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_NOISE_STUDY=${PROJECT_SOURCE_DIR}/examples/python/noise_study.py")
 endif()
