@@ -6,12 +6,18 @@
     while loop.step():
         img = loop.eye_frame()                 # numpy uint8 (H, W, 3): the pixels of the CLI's PNG
     result = loop.result()                     # .caught, .outcome, ...; .to_dict() as trial.json
+    tl = result.timeline()                     # {column: numpy array}: timeline.csv, one row per tick
 
 Bad input (a scene file, key or value) raises ValueError with the command line's message, naming the
 file, line, column and key. The C++ runs without the GIL, so other Python threads go on meanwhile.
+
+eyecatch.torch (imported on its own; it needs torch) has EyeDataset, a torch Dataset over a directory
+written by `eyecatch dataset`.
 """
 
 import json as _json
+
+import numpy as _np
 
 from ._eyecatch import ClosedLoop, Scene, TrialResult, _load_scene
 
@@ -36,4 +42,16 @@ def _to_dict(self):
     return _json.loads(self._json())
 
 
+def _timeline_arrays(self):
+    """The timeline as timeline.csv holds it: a dict of its columns, in its order, to numpy arrays of
+    one value per tick. Numbers are float64 (NaN where the CSV's cell is empty), `meas` and
+    `ball_visible` bool, `phase`, `hand_phase` and `meas_reason` str ('' where the CSV's is empty)."""
+    columns = self._timeline()
+    for name, values in columns.items():
+        if isinstance(values, list):
+            columns[name] = _np.array(values, dtype=str)
+    return columns
+
+
 TrialResult.to_dict = _to_dict
+TrialResult.timeline = _timeline_arrays

@@ -56,6 +56,9 @@ import sys, eyecatch
 assert eyecatch.__file__.startswith(sys.argv[1]), eyecatch.__file__
 loop = eyecatch.ClosedLoop(eyecatch.load_scene(set={"duration_s": 0.1}))
 assert loop.step() and loop.eye_frame().shape == (256, 256, 3)
+assert len(loop.result().timeline()["t_s"]) >= 1
+import eyecatch.torch
+assert eyecatch.torch.__file__.startswith(sys.argv[1]), eyecatch.torch.__file__
 PY
   echo "the installed Python package imports from $prefix"
 fi

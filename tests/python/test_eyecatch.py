@@ -1,8 +1,10 @@
 """The Python package against the command line: the same scene gives the same first eye frame, byte
-for byte, and the same trial.json; bad input raises ValueError with the CLI's message; the C++ runs
+for byte, the same trial.json and the same timeline.csv (result.timeline()'s arrays, to the CSV's digits); bad input raises ValueError with the CLI's message; the C++ runs
 without the GIL. Run by ctest with PYTHONPATH set to the package and EYECATCH_EXE to the program."""
 
+import csv
 import json
+import math
 import os
 import re
 import subprocess
@@ -58,6 +60,45 @@ class ClosedLoopTest(unittest.TestCase):
         self.assertEqual(result.frames, want["frames"])
         self.assertEqual(result.outcome, want["outcome"])
         self.assertGreater(steps, 10)
+
+    def test_timeline_arrays_are_the_cli_timeline_csv(self):
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene(set=SHORT))
+        while loop.step():
+            pass
+        result = loop.result()
+        tl = result.timeline()
+        with open(os.path.join(self.out, "timeline.csv"), newline="") as f:
+            rows = list(csv.reader(f))
+        header, rows = rows[0], rows[1:]
+        self.assertEqual(list(tl), header)  # every column, in the CSV's order
+        self.assertEqual(len(rows), result.ticks)
+        self.assertGreater(len(rows), 10)
+        strings = {"phase", "hand_phase", "meas_reason"}
+        flags = {"meas", "ball_visible"}
+        checked_nan = 0
+        for c, name in enumerate(header):
+            a = tl[name]
+            self.assertEqual(a.shape, (len(rows),), name)
+            cells = [r[c] for r in rows]
+            if name in strings:
+                self.assertEqual(a.dtype.kind, "U", name)
+                self.assertEqual(a.tolist(), cells, name)
+            elif name in flags:
+                self.assertEqual(a.dtype, np.bool_, name)
+                self.assertEqual(["1" if v else "0" for v in a], cells, name)
+            else:
+                self.assertEqual(a.dtype, np.float64, name)
+                fmt = "%.6f" if name == "t_s" else "%.9g"
+                # The CSV prints non-finite values as an empty cell, the rest with fixed digits.
+                printed = [fmt % v if math.isfinite(v) else "" for v in a]
+                checked_nan += cells.count("")
+                self.assertEqual(printed, cells, name)
+        self.assertGreater(checked_nan, 0)  # e.g. est_x before the first estimate: NaN both ways
+        self.assertIn("saccade", set(tl["phase"]))
+        self.assertTrue(tl["meas"].any())
+        # Not a copy of one tick: time runs, the ball flies.
+        self.assertTrue(np.all(np.diff(tl["t_s"]) > 0))
+        self.assertGreater(np.ptp(tl["ball_x"]), 0.5)
 
     def test_the_default_throw_is_caught(self):
         loop = eyecatch.ClosedLoop(eyecatch.load_scene())
