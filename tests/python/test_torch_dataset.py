@@ -1,5 +1,6 @@
 """eyecatch.torch.EyeDataset over a small dataset made by the program (`eyecatch dataset`, 2 trials,
-every 15th frame): its items and DataLoader's batches (2 workers) against labels.jsonl, the PNGs and the
+every 15th frame, a large distractor sphere hiding the ball at the start, so some frames have no box):
+its items and DataLoader's batches (2 workers) against labels.jsonl, the PNGs and the
 EXRs' own numbers (the ball's pixels in the id map are the label's visible_px and bbox_visible). Run by
 ctest with PYTHONPATH set to the package, EYECATCH_EXE to the program and EYECATCH_SCENE to
 scenes/default.yaml. Trains nothing."""
@@ -26,7 +27,8 @@ class EyeDatasetTest(unittest.TestCase):
         cls.dir = os.path.join(cls.tmp.name, "ds")
         subprocess.run([os.environ["EYECATCH_EXE"], "dataset", os.environ["EYECATCH_SCENE"], "--trials", "2",
                         "--every", "15", "--jobs", "1", "--quiet", "--out", cls.dir,
-                        "--set", "vary.ball_color_jitter=0.1", "--set", "vary.sun_intensity=[0.4,1.1]"],
+                        "--set", "vary.ball_color_jitter=0.1", "--set", "vary.sun_intensity=[0.4,1.1]",
+                        "--set", "world.distractors=[{position: [2.0, 0.08, 1.5], radius_m: 0.25, color: [0.2, 0.3, 0.9]}]"],
                        check=True, stdout=subprocess.DEVNULL)
         with open(os.path.join(cls.dir, "labels.jsonl")) as f:
             cls.labels = [json.loads(line) for line in f]
@@ -91,26 +93,31 @@ class EyeDatasetTest(unittest.TestCase):
         ds = eyecatch.torch.EyeDataset(self.dir)
         self.assertEqual(len(ds), len(self.labels))
         self.assertGreater(len(ds), 8)
-        seen = 0
+        seen = hidden = 0
         for i in range(len(ds)):
             image, target = ds[i]
             self.check_item(image, target, self.labels[i], maps=False)
             self.assertEqual(int(target["image_id"]), i)
             seen += int(self.labels[i]["ball"]["visible_px"] > 0)
+            hidden += int(self.labels[i]["ball"]["centre_visibility"] == 1)
         self.assertGreater(seen, 3)
+        self.assertGreater(len(ds) - seen, 0)  # frames with no box: the distractor hides the ball
+        self.assertGreater(hidden, 0)
 
     def test_dataloader_with_two_workers_and_maps(self):
         ds = eyecatch.torch.EyeDataset(self.dir, depth=True, ids=True)
         loader = DataLoader(ds, batch_size=4, shuffle=True, num_workers=2, collate_fn=eyecatch.torch.collate,
                             generator=torch.Generator().manual_seed(1))
-        got = []
+        got, distractor_px = [], 0
         for images, targets in loader:
             self.assertEqual(images.dim(), 4)
             self.assertEqual(images.shape[0], len(targets))
             for image, target in zip(images, targets):
                 i = int(target["image_id"])
                 self.check_item(image, target, self.labels[i], maps=True)
+                distractor_px += int((target["ids"] == 3).sum())
                 got.append(i)
+        self.assertGreater(distractor_px, 0)
         self.assertEqual(sorted(got), list(range(len(ds))))  # every frame once
 
     def test_no_labels_is_an_error(self):
