@@ -14,6 +14,7 @@
 #include "sim/closed_loop.h"
 #include "sim/trial_runner.h"
 #include "sim/trial_writer.h"
+#include "tests/sanitizer.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -344,6 +345,9 @@ TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
 class EveryConfiguration : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "whole trials under the sanitizers; each part has its own tests there, the release suite runs these";
+#endif
   std::vector<scenes::Override> overrides;
   for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
   const TrialResult r = RunTrial(scenes::DefaultScene(overrides), RunOptions{});
