@@ -346,7 +346,7 @@ class EveryConfiguration : public ::testing::TestWithParam<std::vector<std::stri
 
 TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
 #ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "whole trials under the sanitizers; each part has its own tests there, the release suite runs these";
+  GTEST_SKIP() << "whole trials under the sanitizers (each part has its own tests there)";
 #endif
   std::vector<scenes::Override> overrides;
   for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
