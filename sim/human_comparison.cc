@@ -80,13 +80,13 @@ std::string Percent(double x) { return Format("%.0f%%", 100 * x); }
 std::vector<HumanExperiment> HumanExperiments() {
   return {
       {"natural", {kNear}, kNaturalVary, 40},
-      {"whole_flight", {kNear}, kNearVary, 20},
-      {"end_hidden", {kNear, "perception.occlusions=[[0.9,2.5]]"}, kNearVary, 20},
-      {"end_only", {kNear, "perception.occlusions=[[0,0.9]]"}, kNearVary, 20},
-      {"blank", {kNear, "perception.occlusions=[[0.3,0.8]]"}, kNearVary, 20},
-      {"far_1.0", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=1.0"}, kFarVary, 12},
-      {"far_0.75", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=0.75"}, kFarVary, 12},
-      {"far_0.5", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=0.5"}, kFarVary, 12},
+      {"whole_flight", {kNear}, kNearVary, 12},
+      {"end_hidden", {kNear, "perception.occlusions=[[0.9,2.5]]"}, kNearVary, 12},
+      {"end_only", {kNear, "perception.occlusions=[[0,0.9]]"}, kNearVary, 12},
+      {"blank", {kNear, "perception.occlusions=[[0.3,0.8]]"}, kNearVary, 12},
+      {"far_1.0", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=1.0"}, kFarVary, 10},
+      {"far_0.75", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=0.75"}, kFarVary, 10},
+      {"far_0.5", {"ball.launch.position=[8,0.2,1.4]", "ball.launch.flight_time_s=0.5"}, kFarVary, 10},
   };
 }
 
