@@ -408,7 +408,7 @@ std::vector<KeyEntry> BuildKeys() {
                      "about 100 ms from image to on-line correction, Brenner & Smeets 1997)",
                      [](Scene& s) -> double& { return s.perception.latency_s; }));
   k.push_back(Number("perception.suppression_before_s", Closed(0.0, 0.5),
-                     "saccadic suppression: no measurement from frames this long before a saccade's onset ... "
+                     "saccadic suppression: no measurement from frames taken during a saccade, nor this long before its onset ... "
                      "(Burr, Morrone & Ross 1994: from ~50 ms before)",
                      [](Scene& s) -> double& { return s.perception.suppression_before_s; }));
   k.push_back(Number("perception.suppression_after_s", Closed(0.0, 0.5),

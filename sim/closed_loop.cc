@@ -553,7 +553,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.measurements = measurements_;
   r.frames = static_cast<int>(timeline_.size());
   r.sim_time_s = t_;
-  r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements);
+  r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements, scene_.eye.exposure_s);
   r.timing = timing_;
   r.camera = camera_->Describe().ToString();
   r.embree_isa = renderer_.isa();

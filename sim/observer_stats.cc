@@ -39,14 +39,14 @@ double PursuitGain(const std::vector<TickRecord>& tl) {
 }  // namespace
 
 ObserverStats MeasureObserver(const std::vector<TickRecord>& tl, const std::vector<Interval>& saccades,
-                              const std::vector<Interval>& hand) {
+                              const std::vector<Interval>& hand, double exposure_s) {
   ObserverStats s;
   if (!saccades.empty()) s.first_saccade_s = saccades.front().onset_s;
   std::set<long long> used;
   std::vector<double> delays;
   for (const auto& r : tl) {
     if (!r.meas) continue;
-    used.insert(Key(r.meas_t_s));
+    used.insert(Key(r.meas_t_s + 0.5 * exposure_s));  // the frame's own time
     delays.push_back(r.t_s - r.meas_t_s);
   }
   s.visual_delay_s = Median(delays);

@@ -11,8 +11,9 @@
 
 namespace eyecatch::sim {
 
-// `timeline` in time order; `saccades` and `hand` the trial's submovement intervals.
+// `timeline` in time order; `saccades` and `hand` the trial's submovement intervals; `exposure_s` the
+// eye's shutter time (a frame's measurement is stamped at mid-exposure, half of it before the frame).
 ObserverStats MeasureObserver(const std::vector<TickRecord>& timeline, const std::vector<Interval>& saccades,
-                              const std::vector<Interval>& hand);
+                              const std::vector<Interval>& hand, double exposure_s);
 
 }  // namespace eyecatch::sim

@@ -19,8 +19,9 @@
 namespace eyecatch::sim {
 namespace {
 
-// The mechanisms in isolation: the image-limited observer, with no visual delay and no saccadic
-// suppression (the person's defaults are tested in human_observer_test.cc).
+// The mechanisms in isolation: the image-limited observer, with no visual delay and no suppression
+// margins (frames taken during a saccade itself are still not used; the person's defaults are tested
+// below and in human_comparison_test.cc).
 const std::vector<std::string> kMachineObserver = {"perception.noise_model=image", "perception.latency_s=0",
                                                    "perception.suppression_before_s=0",
                                                    "perception.suppression_after_s=0"};
@@ -331,6 +332,21 @@ TEST(ClosedLoop, ThePersonSeesLateAndNotAroundSaccades) {
   EXPECT_EQ(r.observer.saccade_frames_used, 0);
   EXPECT_GE(r.observer.first_saccade_s, 0.1);
   EXPECT_LE(r.observer.first_saccade_s, 0.3);
+}
+
+// The statistics match a frame to its measurement across an exposure (stamped at mid-exposure, half
+// the shutter before the frame); a frame taken during a saccade is never used, even with no margins.
+TEST(ClosedLoop, ObserverStatisticsCountWhatTheEstimatorUsed) {
+  const TrialResult& r = Default();
+  ASSERT_GT(r.observer.saccade_frames, 0);
+  EXPECT_EQ(r.observer.saccade_frames_used, 0);
+  EXPECT_NEAR(r.observer.visual_delay_s, 0.0, 1e-9);
+  int suppressed = 0;
+  for (const auto& rec : r.timeline) suppressed += rec.meas_reason == "suppressed";
+  EXPECT_EQ(suppressed, r.observer.saccade_frames);
+  const TrialResult& exposed = Trial({"eye.exposure_s=0.01"});
+  EXPECT_NEAR(exposed.observer.visual_delay_s, 0.005, 1e-9);
+  EXPECT_LE(exposed.observer.saccade_frames_used, exposed.observer.saccade_frames);
 }
 
 // perception.acuity_arcmin acts on the image-limited observer too: a coarser eye estimates worse.
