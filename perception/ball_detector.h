@@ -158,6 +158,7 @@ struct Detection {
   double coverage_sigma = 0.0;   // pooled coverage noise of the fit
   Eigen::Matrix3d fit_unit_cov = Eigen::Matrix3d::Zero();  // the fit's (J^T J)^-1 (t_az, t_el, rho)
   double pixel_rad = 0.0;        // local pixel size at the centre
+  double snr = 0.0;              // pooled: the fitted cap's matched-filter signal to noise (0: a clean image)
 };
 
 class BallDetector {

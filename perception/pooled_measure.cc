@@ -14,8 +14,12 @@
 // ball's colour direction c (any brightness: shading varies over the ball) and the ring's mean colour G,
 // weighted by its channels' noise W = Sigma^-1 (the sensor's variance at U(m)):
 //   p' = a c + beta G,  alpha = 1 - beta,  Var[alpha] = [(A^T W A)^-1]_11,  A = [c G].
-// All of them count as measured (CoverageSample::edge), so the cap fit pools their evidence; the pixels
-// and the ring follow the fit until it settles (a fragment of a large ball's pooled blob grows to it).
+// G is the mean of the ring's sector (one of kSectors around the cap) the pixel lies in, where that
+// sector's mean differs from the whole ring's beyond its noise (a ball against sky and wall: one mean
+// would make the darker wall look like ball). All of them count as measured (CoverageSample::edge), so
+// the cap fit pools their evidence; it starts from the angular radius that best explains them
+// (ScanRadius: the pooled blob is wider than the ball), and the pixels and the ring follow the fit
+// until it settles (a fragment of a large ball's pooled blob grows to it).
 //
 // The verdict (PooledVerdict): the matched filter's signal to noise of the fitted cap,
 //   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
@@ -23,10 +27,13 @@
 // / sum alpha_hat^2) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
 // and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
 // the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
-// pixels beyond, with floors in local pixels and in a share of rho, and a sweep's (the eye's, or the
-// ball's own: the pooled blob's elongation, BlobStreak) inflation as the clean path's.
+// pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
+// stretch of the edge), with floors in local pixels and in a share of rho, and a sweep's (the eye's,
+// or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
+// CoverageStreak) inflation as the clean path's.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -39,6 +46,13 @@
 #include "perception/internal/detector_impl.h"
 
 namespace eyecatch::perception {
+namespace {
+
+constexpr int kSectors = 8;           // the background ring's sectors around the cap
+constexpr int kSectorMinPixels = 4;    // fewer ring pixels in a sector: it takes the whole ring's mean
+constexpr double kSectorChi2 = 30.0;   // chi-square, 3 dof, p < 1e-6
+
+}  // namespace
 
 void BallDetector::Impl::PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw,
                                     cv::Mat* pooled) const {
@@ -120,8 +134,15 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   thread_local cv::Mat raw, pooled;
   PoolWindow(rgb, {x0, y0, w, h}, k, &raw, &pooled);
   const Eigen::Vector3f a = axis.cast<float>();
+  Eigen::Vector3d t1, t2;
+  AzElTangents(axis, &t1, &t2);
+  const Eigen::Vector3f t1f = t1.cast<float>(), t2f = t2.cast<float>();
   *out = internal::PooledPass{};
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kSectors> G_sector;
+  std::array<int, kSectors> n_sector{};
+  G_sector.fill(Eigen::Vector3d::Zero());
+  std::vector<int>& sector = out->sector;
   for (int y = 0; y < h; ++y) {
     const float* r = raw.ptr<float>(y);
     const float* m = pooled.ptr<float>(y);
@@ -140,8 +161,11 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
         p[c] = r[3 * x + c] - mc + u;
         var[c] = o_.sensor.Variance(u);
       }
-      if (ring) G += p, ++out->ring;
+      const double around = std::atan2(static_cast<double>(t2f.dot(g.ray)), static_cast<double>(t1f.dot(g.ray)));
+      const int sec = std::clamp(static_cast<int>((around + kPi) / (2.0 * kPi) * kSectors), 0, kSectors - 1);
+      if (ring) G += p, ++out->ring, G_sector[sec] += p, ++n_sector[sec];
       if (fit) {
+        sector.push_back(sec);
         out->samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, 0.0f, true, g.reach});
         out->colour.push_back(p);
         out->var.push_back(var);
@@ -150,15 +174,33 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   }
   if (out->ring < 8 || out->samples.size() < 8) return false;
   out->G = G / out->ring;
+  // A sector keeps its own mean only where it differs from the whole ring's beyond its noise (chi-square,
+  // 3 dof, p < 1e-6, under the sensor's variance there); else, and with too few pixels to tell, the
+  // whole ring's, whose noise is smaller.
+  for (int i = 0; i < kSectors; ++i) {
+    if (n_sector[i] < kSectorMinPixels) {
+      G_sector[i] = out->G;
+      continue;
+    }
+    const Eigen::Vector3d mean = G_sector[i] / n_sector[i];
+    double chi2 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double var = o_.sensor.Variance(mean[c]) / n_sector[i] + o_.sensor.Variance(out->G[c]) / out->ring;
+      chi2 += std::pow(mean[c] - out->G[c], 2) / std::max(1e-12, var);
+    }
+    G_sector[i] = chi2 > kSectorChi2 ? mean : out->G;
+  }
+  out->bg.resize(out->samples.size());
+  for (std::size_t i = 0; i < out->samples.size(); ++i) out->bg[i] = G_sector[static_cast<std::size_t>(sector[i])];
   // Each pixel unmixed into the ball's colour direction c (any brightness: shading varies over the
   // ball) and the background G, weighted by its channels' noise W = Sigma^-1:
   //   p' = a c + beta G,  [a, beta] = (A^T W A)^-1 A^T W p',  alpha = 1 - beta,
   //   Var[alpha] = [(A^T W A)^-1]_11 .
   Eigen::Matrix<double, 3, 2> A;
   A.col(0) = c_ball_.cast<double>();
-  A.col(1) = out->G;
   out->var_alpha.resize(out->samples.size());
   for (std::size_t i = 0; i < out->samples.size(); ++i) {
+    A.col(1) = out->bg[i];
     const Eigen::Vector3d wdiag = out->var[i].cwiseMax(1e-9).cwiseInverse();
     const Eigen::Matrix2d N = A.transpose() * wdiag.asDiagonal() * A;
     if (!(std::abs(N.determinant()) > 1e-9 * N.trace() * N.trace())) return false;  // background of the ball's colour
@@ -169,6 +211,87 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   }
   return true;
 }
+
+namespace {
+
+// The pooled blob is the ball widened by the box filter (and by noise that passes the widened
+// tolerance), and the cap's coverage has no slope a pixel away from its edge, so a fit started from
+// the blob's size cannot shrink to the ball. The angular radius that best explains the unmixed
+// coverages with the axis held (least squares over a geometric scan from a fifth of the blob's to
+// beyond it) starts the fit instead: a matched filter over the ball's scale.
+double ScanRadius(const std::vector<CoverageSample>& samples, const Eigen::Vector3d& axis, double rho) {
+  double best = rho, best_cost = INFINITY;
+  for (double f = 0.2; f < 1.25; f *= 1.08) {
+    double cost = 0.0;
+    for (const CoverageSample& px : samples) {
+      const double r = px.alpha - CapCoverage(px, axis, f * rho);
+      cost += r * r;
+    }
+    if (cost < best_cost) best_cost = cost, best = f * rho;
+  }
+  return best;
+}
+
+// The streak the unmixed coverages show around the fitted cap: their second moments in the tangent
+// plane at its axis, beyond a disc's rho^2 / 4 (the same along every direction), L^2 / 12 along the
+// sweep. Each pixel's coverage is noisy but unbiased, so the sums are too; the pooled blob (BlobStreak)
+// loses a streak's faint tail to the chroma test, these keep it.
+internal::PooledStreak CoverageStreak(const internal::PooledPass& pass, const CapFit& fit) {
+  Eigen::Vector3d t_az, t_el;
+  AzElTangents(fit.axis, &t_az, &t_el);
+  double w = 0.0, var_diff = 0.0, var_cross = 0.0;
+  Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < pass.samples.size(); ++i) {
+    const CoverageSample& px = pass.samples[i];
+    const Eigen::Vector3d r = px.ray.cast<double>();
+    const Eigen::Vector2d q(t_az.dot(r) / fit.axis.dot(r), t_el.dot(r) / fit.axis.dot(r));
+    const double a = px.alpha * px.solid_angle, v = pass.var_alpha[i] * px.solid_angle * px.solid_angle;
+    w += a, m1 += a * q, m2 += a * q * q.transpose();
+    // The noise of the moments' anisotropy (m00 - m11, 2 m01) about the cap's centre.
+    var_diff += v * std::pow(q.x() * q.x() - q.y() * q.y(), 2), var_cross += v * std::pow(2.0 * q.x() * q.y(), 2);
+  }
+  internal::PooledStreak s;
+  if (!(w > 0)) return s;
+  m1 /= w;
+  const Eigen::Matrix2d M = m2 / w - m1 * m1.transpose();
+  // lmax - lmin = |(m00 - m11, 2 m01)|: noise alone makes it positive, by about its own sigma, which
+  // is taken off.
+  const double spread = std::hypot(M(0, 0) - M(1, 1), 2.0 * M(0, 1));
+  const double noise = std::sqrt(var_diff + var_cross) / w;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
+  s.length = std::sqrt(12.0 * std::max(0.0, spread - noise));
+  s.major = eig.eigenvectors().col(1);
+  return s;
+}
+
+// The jackknife over the ring's sectors: the cap refitted without each sector's pixels in turn,
+//   J = (n - 1) / n sum_s (theta_s - mean)(theta_s - mean)^T,  theta = (t_az, t_el, rho),
+// which sees what the fit's own covariance cannot: errors shared along a stretch of the edge.
+Eigen::Matrix3d SectorJackknife(const internal::PooledPass& pass, const CapFit& fit, const CapFitOptions& options) {
+  Eigen::Vector3d t_az, t_el;
+  AzElTangents(fit.axis, &t_az, &t_el);
+  thread_local std::vector<CoverageSample> rest;
+  std::vector<Eigen::Vector3d> theta;
+  for (int s = 0; s < kSectors; ++s) {
+    rest.clear();
+    for (std::size_t i = 0; i < pass.samples.size(); ++i) {
+      if (pass.sector[i] != s) rest.push_back(pass.samples[i]);
+    }
+    if (rest.size() == pass.samples.size() || rest.size() < 8) continue;
+    const std::optional<CapFit> f = FitCap(rest, fit.axis, fit.rho, options);
+    if (f) theta.emplace_back(t_az.dot(f->axis), t_el.dot(f->axis), f->rho - fit.rho);
+  }
+  const double n = static_cast<double>(theta.size());
+  if (n < 3) return Eigen::Matrix3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& t : theta) mean += t / n;
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  for (const auto& t : theta) J += (t - mean) * (t - mean).transpose();
+  return (n - 1.0) / n * J;
+}
+
+}  // namespace
 
 void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps,
                                        const Blob& blob, const FrameInfo& frame, int k, Detection* det) const {
@@ -207,6 +330,7 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
     double var_sum = 0.0;
     for (const double v : pass.var_alpha) var_sum += v;
     pred_var = var_sum / static_cast<double>(pass.var_alpha.size());
+    if (it == 0) rho = ScanRadius(pass.samples, axis, rho);
     fit_options.prior_sigma = std::sqrt(pred_var + o_.fit.prior_sigma * o_.fit.prior_sigma);
     fit = FitCap(pass.samples, axis, rho, fit_options);
     if (!fit) {
@@ -217,7 +341,12 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
     axis = fit->axis, rho = fit->rho;
     if (moved < 0.3 * pixel) break;
   }
-  PooledVerdict(pass, *fit, pred_var, frame, k, streak, det);
+  internal::PooledStreak seen = streak;
+  if (frame.exposure_s > 0) {
+    const internal::PooledStreak c = CoverageStreak(pass, *fit);
+    if (c.length > seen.length) seen = c;
+  }
+  PooledVerdict(pass, *fit, pred_var, SectorJackknife(pass, *fit, fit_options), frame, k, seen, det);
 }
 
 internal::PooledStreak BallDetector::Impl::BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis,
@@ -259,8 +388,8 @@ internal::PooledStreak BallDetector::Impl::BlobStreak(const Components& comps, c
 }
 
 void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
-                                       const FrameInfo& frame, int k, const internal::PooledStreak& streak,
-                                       Detection* det) const {
+                                       const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
+                                       const internal::PooledStreak& streak, Detection* det) const {
   // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
   // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
   double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
@@ -271,7 +400,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
     noise2 += ah * ah * pass.var_alpha[i];
     area += pass.samples[i].alpha;
     s2 += ah * ah;
-    num += ah * (pass.colour[i] - pass.G);
+    num += ah * (pass.colour[i] - (1.0 - ah) * pass.bg[i]);
     num_var += ah * ah * pass.var[i];
   }
   const double pixel = camera_.PixelAngularSize(det->centre_px);
@@ -285,6 +414,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   if (const auto uv = camera_.RayToPixel(fit.axis)) det->centre_px = *uv;
   det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
   const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
+  det->snr = snr;
   if (!(s2 > 0) || snr < o_.min_snr) {
     det->reason = Reason::kLowSnr;
     return;
@@ -294,7 +424,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   // background's by more than 3 sigma of its own noise, else its colour cannot be told (low_snr), and
   // lie within the tolerance and those 3 sigma of the nominal, else it is something else (a brick, the
   // skin: no_blob).
-  const Eigen::Vector3d B = pass.G + num / s2, B_var = num_var / (s2 * s2);
+  const Eigen::Vector3d B = num / s2, B_var = num_var / (s2 * s2);
   if (!(B.sum() > 0)) {
     det->reason = Reason::kLowSnr;
     return;
@@ -320,6 +450,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
   const double noise = f2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
   Eigen::Matrix3d cov = noise * fit.unit_cov;
+  cov += jackknife;
   // Floors in local pixels, the clean image's and the pooled model's own (a constant background
   // around the ball, the clamping undone from pooled values at its edge, the shading of a large
   // ball's unlit side: errors no residual shows), and a share of the ball's radius (they grow with it).

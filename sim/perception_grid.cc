@@ -188,7 +188,14 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
                                : perception::FrameInfo(d.X_close, 1.0, request.frame_index);
           const perception::Detection det = rig.detectors[pair * n_cameras + ci]->Detect(f.rgb.view(), info, std::nullopt);
           ++cell.reasons[perception::ReasonName(det.reason)];
+          GridFrame& fr = cell.frame_results.emplace_back();
+          fr.distance_m = (0.5 * (d.p_open + d.p_close) - d.X_close.translation()).norm();
+          fr.ecc_deg = RadToDeg(AngleBetween(Eigen::Vector3d::UnitX(), d.X_close.inverse() * d.p_close));
+          fr.reason = perception::ReasonName(det.reason);
+          fr.radius_px = det.radius_px;
+          fr.snr = det.snr;
           if (!det.measurement) continue;
+          fr.measured = true;
           ++cell.measured;
           const BallMeasurement& m = *det.measurement;
           // The truth: the ball at mid-exposure, in the measurement's own eye frame.
@@ -203,6 +210,13 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           dir_err.push_back(RadToDeg(angle) * 60.0);
           dir_err_px.push_back(angle / camera.PixelAngularSize(det.centre_px));
           range_err.push_back(100.0 * std::abs(err[2]) / zt[2]);
+          fr.direction_md = std::sqrt(md2);
+          fr.range_z = err[2] / std::sqrt(m.R(2, 2));
+          fr.direction_arcmin = dir_err.back();
+          fr.range_percent = 100.0 * err[2] / zt[2];
+          fr.direction_sigma_arcmin = RadToDeg(std::sqrt(0.5 * m.R.topLeftCorner<2, 2>().trace())) * 60.0;
+          fr.range_sigma_percent = 100.0 * std::sqrt(m.R(2, 2)) / zt[2];
+          fr.rho_arcmin = RadToDeg(det.rho_rad) * 60.0;
         }
         cell.direction_errors_arcmin = dir_err;
         cell.range_errors_percent = range_err;
@@ -259,6 +273,24 @@ std::string GridCsv(const std::vector<GridCell>& cells) {
                   Share(c.direction_inside, c.measured), Share(c.range_inside, c.measured), c.median_direction_arcmin,
                   c.median_direction_px, c.median_range_percent);
     out += b + Reasons(c) + "\n";
+  }
+  return out;
+}
+
+std::string GridFramesCsv(const std::vector<GridCell>& cells) {
+  std::string out =
+      "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,distance_m,ecc_deg,measured,reason,radius_px,snr,"
+      "direction_md,range_z,direction_arcmin,range_percent,direction_sigma_arcmin,range_sigma_percent,rho_arcmin\n";
+  char b[320];
+  for (const GridCell& c : cells) {
+    for (const GridFrame& f : c.frame_results) {
+      std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
+                    c.exposure.exposure_s, EyeMotionName(c.exposure.motion), c.camera.c_str(), c.color.x(), c.color.y(),
+                    c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, f.reason.c_str(), f.radius_px, f.snr,
+                    f.direction_md, f.range_z, f.direction_arcmin, f.range_percent, f.direction_sigma_arcmin,
+                    f.range_sigma_percent, f.rho_arcmin);
+      out += b;
+    }
   }
   return out;
 }

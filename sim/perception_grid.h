@@ -53,6 +53,21 @@ struct PerceptionGridOptions {
   std::function<void(int done, int total)> progress;
 };
 
+// One frame of a cell, as measured: what was drawn, the detector's verdict and, with a measurement,
+// its errors in its own sigmas (for finding where the covariance is wrong).
+struct GridFrame {
+  double distance_m = 0.0, ecc_deg = 0.0;
+  std::string reason;          // the detector's ("" when measured and not inflated)
+  bool measured = false;
+  double radius_px = 0.0;      // the ball's seen radius (pixels)
+  double snr = 0.0;            // pooled: the matched filter's (0: a clean image)
+  double direction_md = 0.0;   // Mahalanobis distance in direction (2 dof; 3 sigma at 3)
+  double range_z = 0.0;        // range error / its sigma
+  double direction_arcmin = 0.0, range_percent = 0.0;
+  double direction_sigma_arcmin = 0.0, range_sigma_percent = 0.0;  // the measurement's (direction: RMS of its axes)
+  double rho_arcmin = 0.0;     // the ball's measured angular radius
+};
+
 struct GridCell {
   double light_level = 0.0;
   ExposureCase exposure;
@@ -66,6 +81,7 @@ struct GridCell {
   double median_direction_px = 0.0;  // in local pixels (the camera's angular pixel size there)
   std::map<std::string, int> reasons;  // why not measured (or why inflated), by name
   std::vector<double> direction_errors_arcmin, range_errors_percent;  // of the measured, frame by frame
+  std::vector<GridFrame> frame_results;  // every counted frame, in order
 };
 
 std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const PerceptionGridOptions& options);
@@ -74,6 +90,8 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
 // level and exposure pooled over the cameras and balls, a row each (the README's table).
 std::string GridCsv(const std::vector<GridCell>& cells);
 std::string GridMarkdown(const std::vector<GridCell>& cells);
+// Every counted frame, a row each, with its cell's light, exposure, camera and ball.
+std::string GridFramesCsv(const std::vector<GridCell>& cells);
 std::string GridSummary(const std::vector<GridCell>& cells);
 
 }  // namespace eyecatch::sim

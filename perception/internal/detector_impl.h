@@ -42,11 +42,14 @@ struct Components {
 };
 
 // The pooled measurement's pixels around a cap (pooled_measure.cc): each one's coverage, debiased
-// colour, per-channel variance and coverage variance, and the background's mean colour.
+// colour, per-channel variance and coverage variance, and the background's mean colours.
+// G is the whole ring's mean, bg each pixel's background: the mean of the ring's sector it lies in
+// (the background around a ball is seldom one colour: sky above a horizon, a wall beside the ground).
 struct PooledPass {
   std::vector<CoverageSample> samples;
-  std::vector<Eigen::Vector3d> colour, var;
+  std::vector<Eigen::Vector3d> colour, var, bg;
   std::vector<double> var_alpha;
+  std::vector<int> sector;  // of each fit pixel: its sector of the ring around the cap
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
   int ring = 0;
 };
@@ -100,8 +103,10 @@ class BallDetector::Impl {
   bool PooledPixels(const ImageView<const std::uint8_t>& rgb, const Eigen::Vector3d& axis, double rho, int k,
                     internal::PooledPass* out) const;
   // The fitted cap's signal to noise, colour, covariance and reason, and its measurement.
-  void PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var, const FrameInfo& frame,
-                     int k, const internal::PooledStreak& streak, Detection* det) const;
+  // jackknife: the fit's spread when each sector of the ring is left out in turn (systematic errors of
+  // one stretch of the edge: a background the ring's mean misses, a halo on one side).
+  void PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var, const Eigen::Matrix3d& jackknife,
+                     const FrameInfo& frame, int k, const internal::PooledStreak& streak, Detection* det) const;
   // With an exposure: the pooled blob's elongation beyond the box filter's own spread.
   internal::PooledStreak BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis, int k) const;
   // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).

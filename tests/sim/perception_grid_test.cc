@@ -83,7 +83,20 @@ TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
   ASSERT_NE(b, std::string::npos);
   PerceptionGridOptions o;  // the command's defaults with --frames 16
   o.frames_per_cell = 16;
-  EXPECT_EQ(readme.substr(a + open.size(), b - a - open.size()), GridSummary(RunPerceptionGrid(scenes::DefaultScene(), o)));
+  const std::vector<GridCell> cells = RunPerceptionGrid(scenes::DefaultScene(), o);
+  EXPECT_EQ(readme.substr(a + open.size(), b - a - open.size()), GridSummary(cells));
+  // What the README says of the table: with a noisy sensor down to 40 e- at white, over every exposure,
+  // camera and ball, the measurements are honest (inside 3 sigma at 100 e- 97%, at 40 e- 95%).
+  for (const auto& [light, share] : {std::pair{100.0, 0.97}, std::pair{40.0, 0.95}}) {
+    std::vector<GridCell> level;
+    for (const GridCell& c : cells) {
+      if (c.light_level == light) level.push_back(c);
+    }
+    const int measured = Sum(level, &GridCell::measured);
+    EXPECT_GE(measured, 100) << light << " e-";
+    EXPECT_GE(Sum(level, &GridCell::direction_inside), share * measured) << light << " e-";
+    EXPECT_GE(Sum(level, &GridCell::range_inside), share * measured) << light << " e-";
+  }
 }
 
 }  // namespace
