@@ -61,6 +61,19 @@ Eigen::Vector3d UnitAxis(Axis axis) {
 
 }  // namespace
 
+Link ParentLink(Link link) {
+  for (const LinkDef& def : Links()) {
+    if (def.link == link) return def.parent;
+  }
+  return kPelvis;
+}
+
+const char* LinkName(Link link) {
+  static constexpr std::array<const char*, kNumLinks> kNames = {
+      "pelvis", "torso", "head", "r_upper_arm", "r_forearm", "r_hand", "l_upper_arm", "l_forearm", "l_hand"};
+  return kNames.at(link);
+}
+
 Humanoid::Humanoid(const CharacterOptions& c) {
   X_WPelvis_ = Eigen::Translation3d(c.position + Eigen::Vector3d(0, 0, kHipHeight)) *
                Eigen::AngleAxisd(DegToRad(c.yaw_deg), Eigen::Vector3d::UnitZ());

@@ -32,6 +32,12 @@ inline constexpr int kArmJoints = 7;  // per arm, from the shoulder's flexion on
 
 enum Link : int { kPelvis, kTorso, kHead, kRUpperArm, kRForearm, kRHand, kLUpperArm, kLForearm, kLHand, kNumLinks };
 
+// The link tree, root first: each link's parent (kPelvis for the pelvis itself, the root fixed to the
+// world) and its name ("pelvis", "torso", "head", "r_upper_arm", "r_forearm", "r_hand", "l_...").
+// A link's parent comes before it in this order.
+Link ParentLink(Link link);
+const char* LinkName(Link link);
+
 enum class Side { kRight, kLeft };
 
 enum class Material : int { kShirt, kSkin, kTrousers };

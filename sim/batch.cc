@@ -167,7 +167,7 @@ void WriteBatchIndex(const std::string& dir_text, const std::function<void(const
     for (const auto& e : fs::recursive_directory_iterator(t)) {
       if (!e.is_regular_file()) continue;
       const std::string rel = fs::relative(e.path(), t).generic_string();
-      if (rel != internal::kUnhashedTrialFile) names.push_back(rel);
+      if (!internal::IsUnhashedTrialFile(rel)) names.push_back(rel);
     }
     std::sort(names.begin(), names.end());
     for (const auto& n : names) files[n] = Sha256File((t / n).string());

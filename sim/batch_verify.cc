@@ -35,12 +35,13 @@ class Verifier {
     }
   }
 
-  // Every file under `root` (recursively) must be in `listed` (paths relative to root) or `unhashed`.
-  void ReportUnlisted(const fs::path& root, const std::set<std::string>& listed, std::string_view unhashed) {
+  // Every file under the trial directory `root` (recursively) must be in `listed` (paths relative to
+  // root) or be one no hash covers.
+  void ReportUnlisted(const fs::path& root, const std::set<std::string>& listed) {
     for (const auto& e : fs::recursive_directory_iterator(root)) {
       if (e.is_directory()) continue;
       const std::string rel = fs::relative(e.path(), root).generic_string();
-      if (rel != unhashed && !listed.count(rel)) Report("not in the manifest: ", e.path());
+      if (!internal::IsUnhashedTrialFile(rel) && !listed.count(rel)) Report("not in the manifest: ", e.path());
     }
   }
 
@@ -91,7 +92,7 @@ bool VerifyBatch(const std::string& dir_text, std::vector<std::string>* problems
       listed.insert(file);
       v.Check(trial_dir / file, HashAt(sha, name + "/" + file, manifest_path));
     }
-    if (fs::is_directory(trial_dir)) v.ReportUnlisted(trial_dir, listed, internal::kUnhashedTrialFile);
+    if (fs::is_directory(trial_dir)) v.ReportUnlisted(trial_dir, listed);
   }
 
   std::set<std::string> listed_top;

@@ -444,6 +444,7 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
   rec.decision_sigma_m = hand_.decision_variable_m;
   rec.grasp = hand_ctl_.Grasp(hand_, t);
   rec.palm_normal_W = body_.PalmNormal_W(now.pose, side_);
+  rec.X_WL = now.pose.X_WL;
   timeline_.push_back(rec);
   ++frame_index_;
 }

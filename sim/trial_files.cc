@@ -21,8 +21,8 @@ void Remove(const fs::path& p) {
 }
 
 // The trial's files at the top of DIR, as sim/trial_runner.cc names them.
-constexpr std::array<std::string_view, 6> kTrialFiles = {"trial.json",  "timeline.csv", "scene.yaml",
-                                                        "timing.json", "labels.jsonl", "view.mp4"};
+constexpr std::array<std::string_view, 7> kTrialFiles = {"trial.json",  "timeline.csv", "scene.yaml", "timing.json",
+                                                        "labels.jsonl", "view.mp4",     "motion.bvh"};
 
 // An eye frame or one of its AOVs, finished ("000012.png") or a temporary (".000012_ids.partial.exr").
 bool IsEyeFrameFile(const std::string& name) {

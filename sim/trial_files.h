@@ -16,7 +16,7 @@ namespace eyecatch::sim {
 void RemoveOutputFiles(const std::string& dir, std::span<const std::string_view> names);
 
 // Removes what RunTrial writes: trial.json, timeline.csv, scene.yaml, timing.json, labels.jsonl,
-// view.mp4, and in DIR/eye the frames NNNNNN.png with their NNNNNN_depth.exr and NNNNNN_ids.exr
+// view.mp4, motion.bvh, and in DIR/eye the frames NNNNNN.png with their NNNNNN_depth.exr and NNNNNN_ids.exr
 // (and their temporaries); DIR/eye itself when that leaves it empty. Nothing when DIR does not exist.
 void RemoveTrialOutputs(const std::string& dir);
 

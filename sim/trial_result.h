@@ -1,18 +1,28 @@
 #pragma once
 // What one closed-loop trial produced: the per-tick timeline and the summary that trial.json holds.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "core/measurement.h"
+#include "scenes/humanoid.h"
 
 namespace eyecatch::sim {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+using LinkPoses = std::array<Eigen::Isometry3d, scenes::kNumLinks>;
+inline LinkPoses IdentityLinkPoses() {
+  LinkPoses X;
+  X.fill(Eigen::Isometry3d::Identity());
+  return X;
+}
 
 // One row of timeline.csv: the tick at time t_s, after its estimate and plans.
 struct TickRecord {
@@ -43,6 +53,8 @@ struct TickRecord {
   double decision_sigma_m = kNaN;
   double grasp = 0.0;                                        // 0 open .. 1 closed
   Eigen::Vector3d palm_normal_W = Eigen::Vector3d::UnitX();  // actual
+  // Every link's pose at t_s (scenes/humanoid.h): the body the third-person view draws, and motion.bvh.
+  LinkPoses X_WL = IdentityLinkPoses();
 };
 
 struct Interval {

@@ -1,5 +1,6 @@
 #include "sim/trial_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "render/video_writer.h"
 #include "scenes/scene_loader.h"
 #include "sim/atomic_file.h"
+#include "sim/bvh_writer.h"
 #include "sim/closed_loop.h"
 #include "sim/frame_label.h"
 #include "sim/trial_writer.h"
@@ -85,6 +87,9 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
     if (video) video->Finish();
     WriteFileAtomic(dir + "/scene.yaml", scenes::ToYaml(scene));
     WriteFileAtomic(dir + "/timeline.csv", TimelineCsv(result));
+    // A BVH frame at every tick of the finer step (ticks of the coarser one fall on every other frame).
+    const double frame_time_s = std::min(scene.sim.dt_before_pursuit_s, scene.sim.dt_pursuit_s);
+    WriteFileAtomic(dir + "/motion.bvh", MotionBvh(result, scenes::Humanoid(scene.character), frame_time_s));
     if (options.dataset) WriteFileAtomic(dir + "/labels.jsonl", labels);
   }
   output_s += std::chrono::duration<double>(Clock::now() - t0).count();

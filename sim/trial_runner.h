@@ -1,6 +1,6 @@
 #pragma once
 // One trial from scene to files: runs the closed loop and writes DIR/trial.json, DIR/timeline.csv,
-// DIR/scene.yaml (the resolved scene), DIR/eye/NNNNNN.png (each with its camera model and eye pose in
+// DIR/motion.bvh (the body's motion, sim/bvh_writer.h), DIR/scene.yaml (the resolved scene), DIR/eye/NNNNNN.png (each with its camera model and eye pose in
 // the metadata) and DIR/view.mp4 (third-person, 50 fps); datasets add the AOVs and labels.jsonl. Every file is written atomically, and
 // trial.json last: its presence means the trial is complete.
 

@@ -69,7 +69,9 @@ eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS ey
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)
 eyecatch_test(regress_test COST 30 SOURCES e2e/regress_test.cc DEPS eyecatch::core eyecatch::render)
-foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test)
+# eyecatch report's pages in headless Chromium (skipped without it), and catch's motion.bvh.
+eyecatch_test(report_test WHOLE COST 25 SOURCES e2e/report_test.cc DEPS eyecatch::scenes nlohmann_json::nlohmann_json)
+foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test report_test)
   add_dependencies(${t} eyecatch)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
 endforeach()

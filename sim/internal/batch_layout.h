@@ -21,9 +21,17 @@ inline std::string TrialName(int i) {
 inline constexpr std::array<std::string_view, 6> kIndexFiles = {"batch.json",  "setting.json",   "summary.csv",
                                                                   "report.md",   "labels.jsonl",   "annotations.json"};
 
-// Files no hash covers: the manifest itself and the report plot at the top (matplotlib's bytes depend
-// on its version), and in each trial the wall-clock seconds.
-inline constexpr std::array<std::string_view, 2> kUnhashedIndexFiles = {"manifest.json", "report.png"};
-inline constexpr std::string_view kUnhashedTrialFile = "timing.json";
+// Files no hash covers: the manifest itself, the report plot at the top (matplotlib's bytes depend on
+// its version) and the pages of `eyecatch report` (made after the batch, from its files), and in each
+// trial the wall-clock seconds and the trial's page.
+inline constexpr std::array<std::string_view, 3> kUnhashedIndexFiles = {"manifest.json", "report.png", "report.html"};
+inline constexpr std::array<std::string_view, 2> kUnhashedTrialFiles = {"timing.json", "report.html"};
+
+inline bool IsUnhashedTrialFile(std::string_view relative_path) {
+  for (const std::string_view name : kUnhashedTrialFiles) {
+    if (relative_path == name) return true;
+  }
+  return false;
+}
 
 }  // namespace eyecatch::sim::internal

@@ -115,6 +115,8 @@ TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
   ASSERT_EQ(first_frames, TimelineRows(out));
   ASSERT_TRUE(fs::exists(out / "view.mp4"));
   ASSERT_TRUE(fs::exists(out / "hand_decomposition.json"));
+  ASSERT_TRUE(fs::exists(out / "motion.bvh"));
+  std::ofstream(out / "report.html") << "the page eyecatch report made of the first run";
 
   // Fewer frames, no video, no plots: only this run's outputs are left.
   r = Eyecatch("catch " + scene + " --set duration_s=0.6 --set output.video=false --set output.plots=false --quiet --out " +
@@ -122,7 +124,7 @@ TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_LT(EyeFrames(out), first_frames);
   EXPECT_EQ(EyeFrames(out), TimelineRows(out));
-  for (const char* gone : {"view.mp4", "hand_decomposition.json", "hand_decomposition.csv", "trial.png"}) {
+  for (const char* gone : {"view.mp4", "hand_decomposition.json", "hand_decomposition.csv", "trial.png", "report.html"}) {
     EXPECT_FALSE(fs::exists(out / gone)) << gone;
   }
 

@@ -18,6 +18,22 @@ TEST(Humanoid, RestLayout) {
   EXPECT_GT(body.PalmNormal_W(pose, Side::kRight).x(), 0.99);  // palm forward
 }
 
+// The tree motion.bvh is written from: parents first, and each link's origin fixed in its parent's
+// frame whatever the posture (a BVH OFFSET).
+TEST(Humanoid, LinkTreeHasParentsFirstAndFixedOffsets) {
+  const Humanoid body{CharacterOptions{}};
+  const HumanoidPose zero = body.ForwardKinematics(JointVector::Zero()), bent = body.ForwardKinematics(body.rest());
+  EXPECT_EQ(ParentLink(kPelvis), kPelvis);
+  EXPECT_STREQ(LinkName(kRHand), "r_hand");
+  for (int l = 1; l < kNumLinks; ++l) {
+    const Link parent = ParentLink(Link(l));
+    EXPECT_LT(parent, l) << LinkName(Link(l));
+    const Eigen::Vector3d offset_zero = zero.X_WL[parent].inverse() * zero.X_WL[l].translation();
+    const Eigen::Vector3d offset_bent = bent.X_WL[parent].inverse() * bent.X_WL[l].translation();
+    EXPECT_LT((offset_zero - offset_bent).norm(), 1e-12) << LinkName(Link(l));
+  }
+}
+
 TEST(Humanoid, YawTurnsTheWholeBody) {
   CharacterOptions c;
   c.yaw_deg = 90;

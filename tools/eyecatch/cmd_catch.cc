@@ -18,11 +18,11 @@ namespace {
 
 // A previous catch's outputs in DIR, so that none of them outlives the run that replaces it (a second
 // run with fewer frames, or without video or plots): the trial's files, the hand decomposition and
-// the trial plot. A user's other files stay.
+// the trial plot, and the page `eyecatch report` made of it. A user's other files stay.
 void RemovePreviousCatch(const std::string& dir) {
   sim::RemoveTrialOutputs(dir);
-  constexpr std::array<std::string_view, 3> kCatchFiles = {"hand_decomposition.json", "hand_decomposition.csv",
-                                                           "trial.png"};
+  constexpr std::array<std::string_view, 4> kCatchFiles = {"hand_decomposition.json", "hand_decomposition.csv",
+                                                           "trial.png", "report.html"};
   sim::RemoveOutputFiles(dir, kCatchFiles);
 }
 

@@ -22,5 +22,6 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code);
 void AddDetectCommand(CLI::App& app, ExitCode& exit_code);
 void AddPerceptionGridCommand(CLI::App& app, ExitCode& exit_code);
 void AddCompareHumanCommand(CLI::App& app, ExitCode& exit_code);
+void AddReportCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace eyecatch::tools

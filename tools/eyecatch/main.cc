@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   eyecatch::tools::AddDetectCommand(app, exit_code);
   eyecatch::tools::AddPerceptionGridCommand(app, exit_code);
   eyecatch::tools::AddCompareHumanCommand(app, exit_code);
+  eyecatch::tools::AddReportCommand(app, exit_code);
 
   std::unique_ptr<tbb::global_control> limit;
   app.parse_complete_callback([&] {
