@@ -45,10 +45,10 @@ std::string Row(const std::string& key, const std::string& value_html) {
   return "<tr><th>" + HtmlEscape(key) + "</th><td>" + value_html + "</td></tr>\n";
 }
 
-// The object's members as rows (nested objects are left out).
-std::string ObjectTable(const ordered_json& j, const char* key) {
+// The object's members as rows under `title` (nested objects are left out).
+std::string ObjectTable(const ordered_json& j, const char* key, const char* title) {
   if (!j.contains(key) || !j[key].is_object()) return "";
-  std::string h = std::string("<h2>") + key + "</h2>\n<table>\n";
+  std::string h = std::string("<h2>") + title + "</h2>\n<table>\n";
   for (const auto& [k, v] : j[key].items()) {
     if (!v.is_object()) h += Row(k, ValueText(v));
   }
@@ -239,7 +239,8 @@ std::string TrialPageHtml(const TrialPageArgs& a) {
   std::string h = PageStart("eyecatch trial: " + scene + " " + seed);
   h += "<h1>Trial: " + HtmlEscape(scene) + (seed.empty() ? "" : ", seed " + seed) + "</h1>\n";
   if (!a.batch_href.empty()) h += "<p><a href=\"" + a.batch_href + "\">the batch</a></p>\n";
-  h += OutcomeTable(j) + ObjectTable(j, "estimator") + ObjectTable(j, "observer") + ObjectTable(j, "throw");
+  h += OutcomeTable(j) + ObjectTable(j, "estimator", "Estimator (over the flight)") +
+       ObjectTable(j, "observer", "Observer") + ObjectTable(j, "throw", "Throw");
   h += Media(a, prefix) + EyeStrip(a, prefix) + FileLinks(a, prefix);
   return h + PageEnd();
 }

@@ -399,6 +399,21 @@ TEST_F(Report, MotionBvhIsTheHumanoidAndReproducesThePalm) {
   EXPECT_LT(worst, 0.001) << "the BVH's palm is off the timeline's by up to " << worst << " m";
   EXPECT_GT(travel, 0.1) << "the palm hardly moved: nothing was checked";
 
+  // A frame between two ticks (20 ms apart in pursuit) blends them: its palm is near the midpoint of theirs.
+  int between = 0;
+  double worst_between = 0;
+  for (std::size_t i = 0; i + 1 < timeline.rows.size(); ++i) {
+    const long a = std::lround(timeline.Num(i, "t_s") / 0.01), b = std::lround(timeline.Num(i + 1, "t_s") / 0.01);
+    if (b != a + 2) continue;
+    const Eigen::Vector3d p = EndSites(bvh, bvh.motion.at(a + 1)).at(hand) / 100.0;
+    Eigen::Vector3d mid = Eigen::Vector3d::Zero();
+    for (std::size_t r : {i, i + 1}) mid += 0.5 * Eigen::Vector3d(timeline.Num(r, "hand_x"), timeline.Num(r, "hand_y"), timeline.Num(r, "hand_z"));
+    worst_between = std::max(worst_between, (Eigen::Vector3d(p.z(), p.x(), p.y()) - mid).norm());
+    ++between;
+  }
+  EXPECT_GT(between, 10);
+  EXPECT_LT(worst_between, 0.005) << "an interpolated frame's palm is off by up to " << worst_between << " m";
+
   // Batch trials write it too, and their manifest hashes it.
   EXPECT_TRUE(fs::exists(root_ / "batch" / "trials" / "000000" / "motion.bvh"));
   EXPECT_NE(Slurp(root_ / "batch" / "manifest.json").find("\"motion.bvh\""), std::string::npos);
