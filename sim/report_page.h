@@ -6,9 +6,10 @@
 // Trial page: outcome and times, decision against apex, the estimator's and observer's statistics
 // (trial.json), the plots (trial.png, hand_decomposition.png, when present), the third-person video
 // (view.mp4, when present) and a strip of at most `max_eye_frames` eye frames (every Nth of
-// eye/NNNNNN.png, when present), each with its tick's detection drawn over it from timeline.csv
-// (blob_u, blob_v, blob_area_px, meas, meas_reason): a green ring where the measurement was used, an
-// orange one where perception found a blob that was not, and the reason in the caption when not used.
+// eye/NNNNNN.png, when present), each with the blob perception found in it ringed (timeline.csv's
+// blob_u, blob_v, blob_area_px): green where the estimator used this frame's measurement when it
+// arrived (the row whose meas_t_s is the frame's: meas), orange where not, grey where the timeline
+// cannot say (two arrived in one tick, the row keeps the later); meas_reason in the caption.
 // Batch page: the catch rate with its 95% Wilson interval, summary.csv as a table whose trial numbers
 // link to the trials' pages, and report.md and report.png when present; every finished trial's page is
 // written too, as trials/NNNNNN/report.html (no hash of the manifest covers either page).
