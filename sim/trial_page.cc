@@ -146,8 +146,8 @@ std::string EyeFrameName(std::size_t frame) {
   return buf;
 }
 
-// The detection over the image: a ring at the blob (pixel centres at integer coordinates), green
-// where the measurement was used, orange where not.
+// The detection over the image: a ring at the blob (pixel centres at integer coordinates), coloured
+// by what became of the frame's measurement.
 std::string Marker(const Tick& d, const Fate& fate, int width, int height) {
   std::string h = "<svg viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) + "\" aria-hidden=\"true\">";
   if (std::isfinite(d.u) && std::isfinite(d.v)) {
@@ -185,8 +185,9 @@ std::string EyeStrip(const TrialPageArgs& a, const fs::path& prefix) {
   if (frames.empty()) return "<h2>Eye frames</h2>\n<p>No eye frames in this directory.</p>\n";
   const std::size_t n = static_cast<std::size_t>(std::max(1, a.max_eye_frames));
   const std::size_t step = (frames.size() + n - 1) / n;
-  std::string h = "<h2>Eye frames</h2>\n<p>Every " + std::to_string(step) + (step == 1 ? "st" : "th") + " of " +
-                  std::to_string(frames.size()) +
+  const std::string count = std::to_string(frames.size());
+  std::string h = "<h2>Eye frames</h2>\n<p>" +
+                  (step == 1 ? "All " + count : "One in every " + std::to_string(step) + " of the " + count) +
                   " frames, each with the blob perception found in it: a green ring where the estimator used this "
                   "frame's measurement (when it arrived, after the visual delay), an orange one where not, a grey one "
                   "where the timeline does not say, and why in the caption (timeline.csv's meas_reason).</p>\n"
