@@ -21,7 +21,10 @@ void AddReportCommand(CLI::App& app, ExitCode& exit_code) {
       ->check(CLI::Range(1, 100000));
   cmd->callback([args, &exit_code] {
     const sim::ReportResult r = sim::WriteReport(args->dir, args->options);
-    if (r.batch) std::printf("report: batch page and %d trial pages -> %s\n", r.trial_pages, r.page.c_str());
+    if (r.batch) {
+      std::printf("report: batch page and %d trial page%s -> %s\n", r.trial_pages, r.trial_pages == 1 ? "" : "s",
+                  r.page.c_str());
+    }
     else std::printf("report: trial page -> %s\n", r.page.c_str());
     exit_code = 0;
   });
