@@ -13,6 +13,11 @@
 //   pinhole_rays    the same for a pinhole whose centre pixel is MAR0 (its pixels shrink off-axis)
 // Arguments: 0 = the ISA chosen without EYECATCH_EMBREE_ISA (the best the CPU runs: avx512 here),
 // 1 = avx2, for the ISA policy's comparison.
+// These render with full sampling (FrameRequest's default). BM_AdaptivePaired renders the same frame with
+// full and with adaptive sampling (the scene's default, eye.adaptive_sampling) alternately:
+//   adaptive_speedup  full frame time / adaptive frame time, the median of back-to-back pairs
+//   full_ms, adaptive_ms; primary_full, primary_adaptive, shadow_full, shadow_adaptive (rays per frame);
+//   primary_share     primary_adaptive / primary_full
 // BM_IsaPaired renders the frame with the best-ISA (avx512) and an avx2 renderer alternately: avx2_over_avx512 is
 // the median ratio of their frame times. BM_UniformEquivalent renders the uniform image above, for the
 // time it would cost.
@@ -175,6 +180,41 @@ void BM_IsaPaired(benchmark::State& state) {
   state.counters["avx2_over_avx512"] = ratios[ratios.size() / 2];
 }
 BENCHMARK(BM_IsaPaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_AdaptivePaired(benchmark::State& state) {
+  Setup setup;
+  render::Renderer renderer(setup.scene, setup.body);
+  render::FrameRequest full = setup.request, adaptive = setup.request;
+  full.adaptive_sampling = false;
+  adaptive.adaptive_sampling = setup.scene.eye.adaptive_sampling;
+  adaptive.adaptive_threshold = static_cast<float>(setup.scene.eye.adaptive_threshold);
+  std::vector<double> ratios;
+  double full_s = 0, adaptive_s = 0;
+  render::Frame f, a;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    f = renderer.Render(*setup.camera, setup.exposure, full);
+    const auto t1 = Clock::now();
+    a = renderer.Render(*setup.camera, setup.exposure, adaptive);
+    const auto t2 = Clock::now();
+    benchmark::DoNotOptimize(f.rgb.data());
+    benchmark::DoNotOptimize(a.rgb.data());
+    const double tf = std::chrono::duration<double>(t1 - t0).count(), ta = std::chrono::duration<double>(t2 - t1).count();
+    full_s += tf, adaptive_s += ta;
+    ratios.push_back(tf / ta);
+  }
+  const double n = static_cast<double>(state.iterations());
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["adaptive_speedup"] = ratios[ratios.size() / 2];
+  state.counters["full_ms"] = 1e3 * full_s / n;
+  state.counters["adaptive_ms"] = 1e3 * adaptive_s / n;
+  state.counters["primary_full"] = static_cast<double>(f.primary_rays);
+  state.counters["primary_adaptive"] = static_cast<double>(a.primary_rays);
+  state.counters["shadow_full"] = static_cast<double>(f.shadow_rays);
+  state.counters["shadow_adaptive"] = static_cast<double>(a.shadow_rays);
+  state.counters["primary_share"] = static_cast<double>(a.primary_rays) / static_cast<double>(f.primary_rays);
+}
+BENCHMARK(BM_AdaptivePaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The uniform-acuity image with the foveal resolution over the same field of view.
 void BM_UniformEquivalent(benchmark::State& state) {

@@ -1,7 +1,13 @@
 // The closed loop's cost per tick on the default scene, split into its stages (user counters are the
-// fraction of the tick each stage takes, from the loop's own stage timers).
+// fraction of the tick each stage takes, from the loop's own stage timers). BM_AdaptivePairedTrial runs
+// the default trial with full sampling and with adaptive sampling (the default) alternately: ticks per
+// second of each, their ratio (the median over pairs) and the eye frames' rays per frame.
 
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
 
 #include "scenes/scene_loader.h"
 #include "sim/closed_loop.h"
@@ -26,5 +32,46 @@ void BM_DefaultTrial(benchmark::State& state) {
   state.counters["motor_frac"] = motor / total;
 }
 BENCHMARK(BM_DefaultTrial)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// One trial's wall time, ticks and result.
+struct Run {
+  double seconds = 0, ticks = 0;
+  eyecatch::sim::TrialResult result;
+};
+Run RunTrial(const eyecatch::scenes::Scene& scene) {
+  Run r;
+  const auto t0 = std::chrono::steady_clock::now();
+  eyecatch::sim::ClosedLoop loop(scene);
+  while (loop.Step()) ++r.ticks;
+  ++r.ticks;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.result = loop.Result();
+  return r;
+}
+
+void BM_AdaptivePairedTrial(benchmark::State& state) {
+  eyecatch::scenes::Scene full = eyecatch::scenes::DefaultScene(), adaptive = full;
+  full.eye.adaptive_sampling = false;
+  adaptive.eye.adaptive_sampling = true;
+  std::vector<double> ratios;
+  double full_s = 0, adaptive_s = 0, full_ticks = 0, adaptive_ticks = 0;
+  Run f, a;
+  for (auto _ : state) {
+    f = RunTrial(full);
+    a = RunTrial(adaptive);
+    full_s += f.seconds, adaptive_s += a.seconds, full_ticks += f.ticks, adaptive_ticks += a.ticks;
+    ratios.push_back((a.ticks / a.seconds) / (f.ticks / f.seconds));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  const double frames_full = f.result.frames, frames = a.result.frames;
+  state.counters["ticks_per_s_full"] = full_ticks / full_s;
+  state.counters["ticks_per_s_adaptive"] = adaptive_ticks / adaptive_s;
+  state.counters["adaptive_over_full"] = ratios[ratios.size() / 2];
+  state.counters["primary_per_frame_full"] = static_cast<double>(f.result.rays.primary) / frames_full;
+  state.counters["primary_per_frame_adaptive"] = static_cast<double>(a.result.rays.primary) / frames;
+  state.counters["shadow_per_frame_full"] = static_cast<double>(f.result.rays.shadow) / frames_full;
+  state.counters["shadow_per_frame_adaptive"] = static_cast<double>(a.result.rays.shadow) / frames;
+}
+BENCHMARK(BM_AdaptivePairedTrial)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 }  // namespace

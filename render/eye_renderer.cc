@@ -24,6 +24,14 @@ using internal::PacketRecord;
 
 namespace {
 constexpr std::size_t kMaxKeyframes = 129;  // Embree's motion step limit
+
+// f(i) for i in [0, n) (tiles or rows) on the worker threads.
+template <class F>
+void ForEach(int n, const F& f) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, n), [&](const tbb::blocked_range<int>& r) {
+    for (int t = r.begin(); t < r.end(); ++t) f(t);
+  });
+}
 }  // namespace
 
 struct RecordedRays::Data {
@@ -56,6 +64,7 @@ class Renderer::Impl {
   Frame Render(const CameraModel& camera, const Exposure& exposure, const FrameRequest& request,
                RecordedRays::Data* record);
   std::uint64_t TraceBare(const RecordedRays::Data& rays) const;
+  void RenderAdaptive(float threshold_levels, int tiles, internal::FrameJob* job);
   const std::string& isa() const { return isa_; }
   int num_triangles() const { return geometry_.num_triangles(); }
 
@@ -68,6 +77,7 @@ class Renderer::Impl {
   alignas(64) float sun_x_[kLanes], sun_y_[kLanes], sun_z_[kLanes];  // shadow ray directions
   std::uint64_t seed_;
   internal::SensorNoise eye_noise_;
+  internal::AdaptivePass adaptive_;  // adaptive sampling's buffers, kept between frames
 };
 
 Renderer::Impl::Impl(const scenes::Scene& scene, const scenes::Humanoid& body)
@@ -102,6 +112,7 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   if (request.aovs) {
     frame.depth = ImageF(W, H, 1, std::numeric_limits<float>::infinity());  // invalid pixels see nothing
     frame.ids = Image<std::uint32_t>(W, H, 1, 0u);
+    frame.samples = Image<std::uint16_t>(W, H, 1, std::uint16_t{0});
   }
   internal::FrameJob job;
   job.geometry = &geometry_;
@@ -129,10 +140,34 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
     record->tiles.assign(tiles, {});
     job.record = &record->tiles;
   }
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& r) {
-    for (int t = r.begin(); t < r.end(); ++t) internal::RenderTile(job, t);
-  });
+  std::vector<internal::RayCount> counts(tiles);
+  job.counts = &counts;
+  // A camera moving in the exposure moves every pixel: adaptive sampling would refine them all.
+  if (request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving()) {
+    RenderAdaptive(request.adaptive_threshold, tiles, &job);
+  } else {
+    ForEach(tiles, [&](int t) { internal::RenderTile(job, t); });
+  }
+  for (const internal::RayCount& c : counts) {
+    frame.primary_rays += c.primary, frame.shadow_rays += c.shadow, frame.full_primary_rays += c.full_primary;
+  }
   return frame;
+}
+
+// Pass 1 over the whole frame, the neighbour tests over all of it, then pass 2: each a loop over fixed
+// tiles or rows, so what is refined never depends on which thread ran which part.
+void Renderer::Impl::RenderAdaptive(float threshold_levels, int tiles, internal::FrameJob* job) {
+  internal::AdaptivePass& a = adaptive_;
+  a.threshold_levels = threshold_levels;
+  a.sums.resize(static_cast<std::size_t>(tiles) * 3 * kTile * kTile);  // pass 1 writes every entry
+  a.look.Resize(job->width, job->height);
+  a.right.resize(a.look.shape.size());
+  a.down.resize(a.look.shape.size());
+  job->adaptive = &a;
+  ForEach(tiles, [&](int t) { internal::RenderTileFirstPass(*job, t); });
+  ForEach(job->height, [&](int y) { internal::MarkPairs(a.look, a.threshold_levels, y, y + 1, a.right.data(), a.down.data()); });
+  ForEach(tiles, [&](int t) { internal::RenderTileRefine(*job, t); });
+  job->adaptive = nullptr;
 }
 
 std::uint64_t Renderer::Impl::TraceBare(const RecordedRays::Data& rays) const {

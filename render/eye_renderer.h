@@ -15,6 +15,11 @@
 //               the triangles tessellate, shadow rays in packets (rtcOccluded16); misses see the sky;
 //   5. pixel:   the mean over samples (linear), optional sensor noise (shot noise at the scene's light
 //               level plus read noise, seeded by (seed, frame, pixel)), then sRGB 8 bit.
+// With adaptive sampling a first pass over the whole frame traces sample 0 of every pixel; only the
+// 4 x 4 packets near an edge of what it saw (another object, a depth jump, a colour difference above
+// the threshold, a moving instance; render/internal/adaptive_sampling.h) get samples 1 .. spp - 1,
+// the others keep their one sample. A refined pixel therefore has full sampling's value to the bit,
+// and a camera moving during the exposure samples every pixel fully.
 // A saccade or a fast ball therefore smears the image by itself: blur is sampled, not a filter.
 //
 // Determinism: each renderer runs one Embree ISA, the best the CPU supports or the one
@@ -81,12 +86,18 @@ struct FrameRequest {
   std::uint64_t frame_index = 0;  // keys the per-pixel random streams
   bool aovs = false;              // also depth and object id (from one ray through each pixel centre)
   bool sensor_noise = true;       // eye views get the scene's sensor noise (eye.light_level > 0)
+  bool adaptive_sampling = false; // one sample where the first pass shows no edge (see above)
+  float adaptive_threshold = 16.0f;  // sRGB levels between neighbouring first-pass pixels that make an edge
 };
 
 struct Frame {
   ImageRgb8 rgb;              // sRGB, 3 channels
   ImageF depth;               // metres along the centre ray at shutter close; +inf where nothing is hit (with aovs)
   Image<std::uint32_t> ids;   // ObjectId of the centre ray (with aovs)
+  Image<std::uint16_t> samples;  // samples each pixel got: samples_per_pixel, or 1 where adaptive sampling kept one (with aovs)
+  // Rays traced for the colour image (the AOVs' centre rays not counted), and the primary rays full
+  // sampling would have traced (valid pixels x samples per pixel).
+  std::int64_t primary_rays = 0, shadow_rays = 0, full_primary_rays = 0;
 };
 
 // The rays one frame traced, packet by packet in tile order (see Renderer::RecordRays).

@@ -50,6 +50,8 @@ struct EyeOptions {
   std::string camera = "foveated";  // foveated | pinhole | fisheye
   int width = 256, height = 256;    // eye.image_size
   int samples_per_pixel = 4;
+  bool adaptive_sampling = true;    // all samples only near edges of the one-sample image
+  double adaptive_threshold = 16.0;  // sRGB levels between neighbouring one-sample pixels that make an edge
   double fov_deg = 90.0;            // horizontal field of view
   double e2_deg = 2.5;              // foveated: eccentricity at which the pixel size doubles
   double mar0_arcmin = 0.0;         // foveated: central pixel size; 0 = derived from size and fov

@@ -364,6 +364,15 @@ std::vector<KeyEntry> BuildKeys() {
   }
   k.push_back(Integer("eye.samples_per_pixel", 1, 1024, "anti-aliasing samples per pixel",
                       [](Scene& s) -> int& { return s.eye.samples_per_pixel; }));
+  k.push_back(Bool("eye.adaptive_sampling",
+                   "one sample per pixel, all samples_per_pixel only in 4 x 4 packets near an edge of the "
+                   "one-sample image (object, depth jump, colour step, moving part); refined pixels are "
+                   "exactly full sampling's",
+                   [](Scene& s) -> bool& { return s.eye.adaptive_sampling; }));
+  k.push_back(Number("eye.adaptive_threshold", Closed(0.0, 255.0),
+                     "adaptive sampling: sRGB levels (of 255) between neighbouring one-sample pixels that "
+                     "count as an edge; 0 = any difference",
+                     [](Scene& s) -> double& { return s.eye.adaptive_threshold; }));
   k.push_back(Number("eye.fov_deg", {1.0, 170.0, false, false}, "horizontal field of view",
                      [](Scene& s) -> double& { return s.eye.fov_deg; }));
   k.push_back(Number("eye.e2_deg", Closed(0.1, 30.0), "foveated: eccentricity where pixel size doubles",

@@ -113,6 +113,7 @@ class ClosedLoop::Impl {
   std::uint64_t frame_index_ = 0;
   std::vector<TickRecord> timeline_;
   StageTiming timing_;
+  RayCounts rays_;  // the eye frames', summed
   int measurements_ = 0;
   // Estimator: the visual delay line, every measurement perception made (for the reference) and
   // the offline reference fitted to them.
@@ -253,9 +254,14 @@ void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
   render::FrameRequest request;
   request.view = render::View::kEye;
   request.samples_per_pixel = scene_.eye.samples_per_pixel;
+  request.adaptive_sampling = scene_.eye.adaptive_sampling;
+  request.adaptive_threshold = static_cast<float>(scene_.eye.adaptive_threshold);
   request.frame_index = frame_index_;
   request.aovs = eye_aovs_;
   frame_ = renderer_.Render(*camera_, exposure, request);
+  rays_.primary += frame_.primary_rays;
+  rays_.shadow += frame_.shadow_rays;
+  rays_.full_primary += frame_.full_primary_rays;
   frame_X_WE_ = now.X_WE;
   frame_X_WE_open_.reset();
   if (scene_.eye.exposure_s > 0) frame_X_WE_open_ = exposure.X_WC_open;
@@ -555,6 +561,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.sim_time_s = t_;
   r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements, scene_.eye.exposure_s);
   r.timing = timing_;
+  r.rays = rays_;
   r.camera = camera_->Describe().ToString();
   r.embree_isa = renderer_.isa();
   r.timeline = timeline_;

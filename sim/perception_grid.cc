@@ -178,11 +178,15 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           ex.open.p_WBall = d.p_open;
           render::FrameRequest request;
           request.samples_per_pixel = base.eye.samples_per_pixel;
+          request.adaptive_sampling = base.eye.adaptive_sampling;
+          request.adaptive_threshold = static_cast<float>(base.eye.adaptive_threshold);
           request.frame_index = (static_cast<std::uint64_t>(cell_index) << 20) + static_cast<std::uint64_t>(attempt);
           request.aovs = true;
           const render::Frame f = rig.renderers[pair]->Render(camera, ex, request);
           if (!Visible(camera, f, d, R, o.min_visible_px)) continue;
           ++cell.frames;
+          cell.primary_rays += f.primary_rays;
+          cell.full_primary_rays += f.full_primary_rays;
           const perception::FrameInfo info =
               e.exposure_s > 0 ? perception::FrameInfo(d.X_close, 1.0, request.frame_index, e.exposure_s, d.X_open)
                                : perception::FrameInfo(d.X_close, 1.0, request.frame_index);

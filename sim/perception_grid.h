@@ -64,6 +64,7 @@ struct GridCell {
   int range_inside = 0;        // ... and in range
   double median_direction_arcmin = 0.0, median_range_percent = 0.0;  // of the measured
   double median_direction_px = 0.0;  // in local pixels (the camera's angular pixel size there)
+  std::int64_t primary_rays = 0, full_primary_rays = 0;  // rendered, of the counted frames (render::Frame)
   std::map<std::string, int> reasons;  // why not measured (or why inflated), by name
   std::vector<double> direction_errors_arcmin, range_errors_percent;  // of the measured, frame by frame
 };

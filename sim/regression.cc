@@ -268,6 +268,8 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   for (const ReferenceFrame& f : ReferenceFrames(base, body)) {
     render::FrameRequest request;
     request.samples_per_pixel = 4;
+    request.adaptive_sampling = base.eye.adaptive_sampling;
+    request.adaptive_threshold = static_cast<float>(base.eye.adaptive_threshold);
     request.frame_index = index++;
     const render::Frame frame = renderer.Render(*f.camera, f.exposure, request);
     const perception::BallDetector detector(*f.camera, DetectorOptionsFor(base));

@@ -69,6 +69,12 @@ struct StageTiming {
   double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0, output_s = 0;
 };
 
+// Rays the eye frames traced (render::Frame's counts, summed): primary and shadow rays, and the
+// primary rays full sampling would have traced (adaptive sampling's saving is the difference).
+struct RayCounts {
+  std::int64_t primary = 0, shadow = 0, full_primary = 0;
+};
+
 // The throw a trial ran (after variation), for summaries.
 struct ThrowRecord {
   Eigen::Vector3d launch_position = Eigen::Vector3d::Zero();
@@ -111,6 +117,7 @@ struct TrialResult {
   double wall_s = 0.0;
   ObserverStats observer;
   StageTiming timing;
+  RayCounts rays;
   std::string camera;       // the eye camera's description (derived values included)
   std::string embree_isa;
   std::vector<TickRecord> timeline;

@@ -92,6 +92,7 @@ std::string TrialJson(const TrialResult& r, bool timing) {
     j["wall_s"] = Num(r.wall_s);
     j["timing"] = Timing(r);
   }
+  j["rays"] = {{"primary", r.rays.primary}, {"shadow", r.rays.shadow}, {"full_primary", r.rays.full_primary}};
   j["camera"] = r.camera;
   j["embree_isa"] = r.embree_isa;
   return j.dump(2) + "\n";

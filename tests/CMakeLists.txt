@@ -57,7 +57,7 @@ eyecatch_test(motor_test SOURCES
   motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
-eyecatch_test(perception_grid_test COST 20 SOURCES sim/perception_grid_test.cc DEPS eyecatch::sim TBB::tbb)
+eyecatch_test(perception_grid_test COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(human_comparison_test COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
 # The command line's own pieces that need no program run.
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc

@@ -59,21 +59,30 @@ void Record(std::vector<PacketRecord>* record, const float* ox, const float* oy,
   r.shadow = shadow;
 }
 
-// Rays for `samples` passes over the tile's pixels (centres px, py; jitter jx, jy; times tau).
-void CameraRays(const FrameJob& job, int samples, const float* px, const float* py, const float* jx, const float* jy,
-                const float* tau, TileRays* rays) {
+// Rays for `samples` passes over n pixels (centres px, py; jitter jx, jy; times tau; pass after pass).
+[[gnu::always_inline]] inline void CameraRays(const FrameJob& job, int n, int samples, const float* px,
+                                              const float* py, const float* jx, const float* jy, const float* tau,
+                                              TileRays* rays) {
   alignas(64) float cx[kBatch], cy[kBatch], cz[kBatch];
-  const int n = samples * kTilePixels;
-  std::copy_n(tau, n, rays->tau);
-  job.camera->PixelSamplesToRaysSoA(kTilePixels, samples, px, py, jx, jy, cx, cy, cz);
-  job.path->ToWorld(std::span<const float>(rays->tau, static_cast<std::size_t>(n)), cx, cy, cz, rays->ox, rays->oy,
-                    rays->oz, rays->dx, rays->dy, rays->dz);
+  const int total = samples * n;
+  std::copy_n(tau, total, rays->tau);
+  job.camera->PixelSamplesToRaysSoA(n, samples, px, py, jx, jy, cx, cy, cz);
+  job.path->ToWorld(std::span<const float>(rays->tau, static_cast<std::size_t>(total)), cx, cy, cz, rays->ox,
+                    rays->oy, rays->oz, rays->dx, rays->dy, rays->dz);
 }
 
-// Traces and shades packet p of the batch; adds each lane's radiance to the tile's sums.
-[[gnu::always_inline]] inline void TracePacket(const FrameJob& job, int p, const TileRays& r, const int* valid,
-                                               TileSums* sums, std::vector<PacketRecord>* record) {
-  const int base = p * kLanes, pixel_base = (p % kPackets) * kLanes;
+// Pass 1's view of a tile's lanes: the shape hit (kSkyShape for none) and its distance.
+struct FirstHits {
+  std::int32_t shape[kTilePixels];
+  float depth[kTilePixels];
+};
+
+// Traces and shades the packet at `ray_base` of the batch, whose lanes are the tile's pixels from
+// `pixel_base`; adds each lane's radiance to the tile's sums (and with hits, keeps what it hit).
+[[gnu::always_inline]] inline void TracePacket(const FrameJob& job, int ray_base, int pixel_base, const TileRays& r,
+                                               const int* valid, TileSums* sums, FirstHits* hits, RayCount* count,
+                                               std::vector<PacketRecord>* record) {
+  const int base = ray_base;
   const float *ox = r.ox + base, *oy = r.oy + base, *oz = r.oz + base;
   const float *dx = r.dx + base, *dy = r.dy + base, *dz = r.dz + base, *tau = r.tau + base;
   alignas(64) RTCRayHit16 rh;
@@ -87,17 +96,24 @@ void CameraRays(const FrameJob& job, int samples, const float* px, const float* 
 
   alignas(64) std::int32_t shape[kLanes];
   std::int32_t lo = std::numeric_limits<std::int32_t>::max(), hi = -1;
+  int active = 0;
   for (int l = 0; l < kLanes; ++l) {
     const bool hit = valid[l] != 0 && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
     const std::int32_t s = hit ? job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l]) : -1;
     shape[l] = s;
     lo = hit ? std::min(lo, s) : lo;
     hi = std::max(hi, s);
+    active += valid[l] != 0;
+  }
+  if (hits) {
+    for (int l = 0; l < kLanes; ++l) hits->shape[pixel_base + l] = shape[l], hits->depth[pixel_base + l] = rh.ray.tfar[l];
   }
   ShadeOut out;
   ShadePacket(job.tables, {ox, oy, oz, dx, dy, dz, tau, rh.ray.tfar, shape, lo, hi}, &out);
-  int any_shadow = 0;
-  for (int l = 0; l < kLanes; ++l) any_shadow |= out.shadow[l];
+  int any_shadow = 0, shadow_rays = 0;
+  for (int l = 0; l < kLanes; ++l) any_shadow |= out.shadow[l], shadow_rays += out.shadow[l] != 0;
+  count->primary += active;
+  count->shadow += shadow_rays;
   alignas(64) RTCRay16 shadow;
   if (any_shadow != 0) {
     FillRays(out.sx, out.sy, out.sz, job.sun_x, job.sun_y, job.sun_z, tau, job.mask, &shadow);
@@ -122,79 +138,107 @@ void CameraRays(const FrameJob& job, int samples, const float* px, const float* 
   }
 }
 
-}  // namespace
-
-EYECATCH_SIMD_CLONES
-void RenderTile(const FrameJob& job, int tile) {
-  const int x0 = (tile % job.tiles_x) * kTile, y0 = (tile / job.tiles_x) * kTile;
-  // Pixel centres in lane order; jitter and times for each pass of a group.
-  alignas(64) float px[kTilePixels], py[kTilePixels], jx[kBatch], jy[kBatch], tau[kBatch];
+// A tile's pixels in lane order: centres, image index (0 outside), sampler keys, validity by packet.
+struct TilePixels {
+  int x0 = 0, y0 = 0;
+  alignas(64) float px[kTilePixels], py[kTilePixels], rotation[kTilePixels];
   alignas(64) std::uint32_t pixel[kTilePixels], key[kTilePixels];
+  alignas(64) int valid[kPackets][kLanes];
+  bool inside[kTilePixels];
+  std::uint16_t any = 0;  // bit p: packet p holds a valid pixel
+};
+
+[[gnu::always_inline]] inline void SetUpTile(const FrameJob& job, int tile, TilePixels* t) {
   static_assert(LaneOf(LaneX(21), LaneY(21)) == 21 && LaneOf(LaneX(kTilePixels - 7), LaneY(kTilePixels - 7)) ==
                     kTilePixels - 7, "lane layout");
-  alignas(64) float rotation[kTilePixels];
-  bool inside[kTilePixels];
+  t->x0 = (tile % job.tiles_x) * kTile, t->y0 = (tile / job.tiles_x) * kTile;
   const int width = job.width, height = job.height;
   for (int i = 0; i < kTilePixels; ++i) {
-    const int x = x0 + LaneX(i), y = y0 + LaneY(i);
-    inside[i] = (x < width) & (y < height);
-    pixel[i] = static_cast<std::uint32_t>(fmath::SelectInt(inside[i], y * width + x, 0));
-    px[i] = static_cast<float>(x);
-    py[i] = static_cast<float>(y);
+    const int x = t->x0 + LaneX(i), y = t->y0 + LaneY(i);
+    t->inside[i] = (x < width) & (y < height);
+    t->pixel[i] = static_cast<std::uint32_t>(fmath::SelectInt(t->inside[i], y * width + x, 0));
+    t->px[i] = static_cast<float>(x);
+    t->py[i] = static_cast<float>(y);
   }
   if (!job.all_valid) {
     for (int i = 0; i < kTilePixels; ++i) {
-      inside[i] = inside[i] && job.camera->IsValidPixel({px[i], py[i]});
-      if (!inside[i]) pixel[i] = 0;
+      t->inside[i] = t->inside[i] && job.camera->IsValidPixel({t->px[i], t->py[i]});
+      if (!t->inside[i]) t->pixel[i] = 0;
     }
   }
-  alignas(64) int valid[kPackets][kLanes];
-  bool any[kPackets];
+  t->any = 0;
   for (int p = 0; p < kPackets; ++p) {
-    any[p] = false;
+    bool any = false;
     for (int l = 0; l < kLanes; ++l) {
-      valid[p][l] = inside[p * kLanes + l] ? -1 : 0;
-      any[p] = any[p] || inside[p * kLanes + l];
+      t->valid[p][l] = t->inside[p * kLanes + l] ? -1 : 0;
+      any = any || t->inside[p * kLanes + l];
     }
+    if (any) t->any = static_cast<std::uint16_t>(t->any | (1u << p));
   }
-  const PixelSampler& sampler = *job.sampler;
-  sampler.PixelKeys(pixel, key, rotation);
-  const int spp = sampler.samples_per_pixel();
-  std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
-  TileSums sums;
+  job.sampler->PixelKeys(t->pixel, t->key, t->rotation);
+}
+
+// Samples [s_begin, s_end) of the tile's packets in `packets` (a bit each), added to sums; with hits,
+// what sample s_begin hit.
+[[gnu::always_inline]] inline void TraceSamples(const FrameJob& job, const TilePixels& t, std::uint16_t packets,
+                                                int s_begin, int s_end, TileSums* sums, FirstHits* hits,
+                                                RayCount* count, std::vector<PacketRecord>* record) {
+  int list[kPackets], m = 0;
+  for (int p = 0; p < kPackets; ++p) {
+    if ((packets >> p) & 1u) list[m++] = p;
+  }
+  if (m == 0) return;
+  // The listed packets' pixels side by side: rays are made for them only.
+  const int n = m * kLanes;
+  alignas(64) float px[kTilePixels], py[kTilePixels], rotation[kTilePixels], jx[kBatch], jy[kBatch], tau[kBatch];
+  alignas(64) std::uint32_t key[kTilePixels];
+  for (int q = 0; q < m; ++q) {
+    const int from = list[q] * kLanes, to = q * kLanes;
+    std::copy_n(t.px + from, kLanes, px + to), std::copy_n(t.py + from, kLanes, py + to);
+    std::copy_n(t.key + from, kLanes, key + to), std::copy_n(t.rotation + from, kLanes, rotation + to);
+  }
+  const auto un = static_cast<std::size_t>(n);
   TileRays rays;
-  for (int s0 = 0; s0 < spp; s0 += kGroup) {
-    const int group = std::min(kGroup, spp - s0);
+  for (int s0 = s_begin; s0 < s_end; s0 += kGroup) {
+    const int group = std::min(kGroup, s_end - s0);
     for (int g = 0; g < group; ++g) {
-      const int o = g * kTilePixels;
-      sampler.Generate(s0 + g, key, rotation, {jx + o, kTilePixels}, {jy + o, kTilePixels}, {tau + o, kTilePixels});
+      const int o = g * n;
+      job.sampler->Generate(s0 + g, {key, un}, {rotation, un}, {jx + o, un}, {jy + o, un}, {tau + o, un});
     }
-    CameraRays(job, group, px, py, jx, jy, tau, &rays);
+    CameraRays(job, n, group, px, py, jx, jy, tau, &rays);
     for (int g = 0; g < group; ++g) {
-      for (int p = 0; p < kPackets; ++p) {
-        if (any[p]) TracePacket(job, g * kPackets + p, rays, valid[p], &sums, record);
+      for (int q = 0; q < m; ++q) {
+        TracePacket(job, (g * m + q) * kLanes, list[q] * kLanes, rays, t.valid[list[q]], sums,
+                    s0 + g == s_begin ? hits : nullptr, count, record);
       }
     }
   }
-  // The mean, the sensor's noise, sRGB codes, then the tile's rows into the image.
-  const float inv_spp = 1.0f / static_cast<float>(spp);
+}
+
+// The mean (over spp samples in the packets of `refined`, over one elsewhere), the sensor's noise,
+// sRGB codes, then the tile's rows into the image; and the AOVs.
+[[gnu::always_inline]] inline void FinishTile(const FrameJob& job, const TilePixels& t, const TileSums& sums,
+                                              std::uint16_t refined) {
+  const float inv_spp = 1.0f / static_cast<float>(job.sampler->samples_per_pixel());
   alignas(64) float mean[3][kTilePixels];
   for (int i = 0; i < kTilePixels; ++i) {
-    mean[0][i] = sums.r[i] * inv_spp, mean[1][i] = sums.g[i] * inv_spp, mean[2][i] = sums.b[i] * inv_spp;
+    const float inv = ((refined >> (i / kLanes)) & 1u) != 0 ? inv_spp : 1.0f;
+    mean[0][i] = sums.r[i] * inv, mean[1][i] = sums.g[i] * inv, mean[2][i] = sums.b[i] * inv;
   }
   if (job.noise.enabled()) {
     for (int i = 0; i < kTilePixels; ++i) {
-      if (!inside[i]) continue;
+      if (!t.inside[i]) continue;
       float c[3] = {mean[0][i], mean[1][i], mean[2][i]};
-      ApplySensorNoise(job.noise, job.seed, job.frame_index, pixel[i], c);
+      ApplySensorNoise(job.noise, job.seed, job.frame_index, t.pixel[i], c);
       mean[0][i] = c[0], mean[1][i] = c[1], mean[2][i] = c[2];
     }
   }
   alignas(64) std::uint8_t code[3][kTilePixels];
   LinearToSrgb8(3 * kTilePixels, mean[0], code[0]);
   for (int i = 0; i < kTilePixels; ++i) {
-    if (!inside[i]) code[0][i] = code[1][i] = code[2][i] = 0;
+    if (!t.inside[i]) code[0][i] = code[1][i] = code[2][i] = 0;
   }
+  const int x0 = t.x0, y0 = t.y0;
   Frame& frame = *job.frame;
   for (int ty = 0; ty < kTile && y0 + ty < job.height; ++ty) {
     std::uint8_t* row = &frame.rgb.at(x0, y0 + ty, 0);
@@ -204,11 +248,19 @@ void RenderTile(const FrameJob& job, int tile) {
     }
   }
   if (!job.aovs) return;
+  const auto spp = static_cast<std::uint16_t>(job.sampler->samples_per_pixel());
+  for (int i = 0; i < kTilePixels; ++i) {
+    const int x = x0 + LaneX(i), y = y0 + LaneY(i);
+    if (x >= job.width || y >= job.height || !t.inside[i]) continue;
+    frame.samples.at(x, y) = ((refined >> (i / kLanes)) & 1u) != 0 ? spp : std::uint16_t{1};
+  }
   // AOVs: one ray through each pixel centre at shutter close.
+  alignas(64) float jx[kTilePixels], jy[kTilePixels], tau[kTilePixels];
   for (int i = 0; i < kTilePixels; ++i) jx[i] = jy[i] = 0.5f, tau[i] = 1.0f;
-  CameraRays(job, 1, px, py, jx, jy, tau, &rays);
+  TileRays rays;
+  CameraRays(job, kTilePixels, 1, t.px, t.py, jx, jy, tau, &rays);
   for (int p = 0; p < kPackets; ++p) {
-    if (!any[p]) continue;
+    if (((t.any >> p) & 1u) == 0) continue;
     alignas(64) RTCRayHit16 rh;
     const int base = p * kLanes;
     FillRays(rays.ox + base, rays.oy + base, rays.oz + base, rays.dx + base, rays.dy + base, rays.dz + base,
@@ -217,18 +269,86 @@ void RenderTile(const FrameJob& job, int tile) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    rtcIntersect16(valid[p], job.geometry->scene(), &ctx, &rh);
+    rtcIntersect16(t.valid[p], job.geometry->scene(), &ctx, &rh);
     for (int l = 0; l < kLanes; ++l) {
       const int i = base + l;
       const int x = x0 + LaneX(i), y = y0 + LaneY(i);
       if (x >= job.width || y >= job.height) continue;
-      const bool hit = inside[i] && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+      const bool hit = t.inside[i] && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
       frame.depth.at(x, y) = hit ? rh.ray.tfar[l] : kInf;
       frame.ids.at(x, y) = hit ? static_cast<std::uint32_t>(
                                      job.geometry->shape(job.geometry->ShapeIndex(rh.hit.instID[0][l], rh.hit.geomID[l])).id)
                                : static_cast<std::uint32_t>(ObjectId::kBackground);
     }
   }
+}
+
+int InsidePixels(const TilePixels& t) {
+  int n = 0;
+  for (int i = 0; i < kTilePixels; ++i) n += t.inside[i];
+  return n;
+}
+
+}  // namespace
+
+EYECATCH_SIMD_CLONES
+void RenderTile(const FrameJob& job, int tile) {
+  TilePixels t;
+  SetUpTile(job, tile, &t);
+  const int spp = job.sampler->samples_per_pixel();
+  std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
+  RayCount& count = (*job.counts)[tile];
+  count.full_primary += static_cast<std::int64_t>(InsidePixels(t)) * spp;
+  TileSums sums;
+  TraceSamples(job, t, t.any, 0, spp, &sums, nullptr, &count, record);
+  FinishTile(job, t, sums, 0xffffu);
+}
+
+EYECATCH_SIMD_CLONES
+void RenderTileFirstPass(const FrameJob& job, int tile) {
+  TilePixels t;
+  SetUpTile(job, tile, &t);
+  std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
+  TileSums sums;
+  FirstHits hits;
+  TraceSamples(job, t, t.any, 0, 1, &sums, &hits, &(*job.counts)[tile], record);
+  AdaptivePass& a = *job.adaptive;
+  float* kept = a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels;
+  std::copy_n(sums.r, kTilePixels, kept), std::copy_n(sums.g, kTilePixels, kept + kTilePixels);
+  std::copy_n(sums.b, kTilePixels, kept + 2 * kTilePixels);
+  // What the pass saw, in image layout: the shape, its distance, its moving flag and sRGB codes.
+  alignas(64) std::uint8_t code[3 * kTilePixels];
+  LinearToSrgb8(3 * kTilePixels, kept, code);
+  FirstLook& look = a.look;
+  for (int i = 0; i < kTilePixels; ++i) {
+    const int x = t.x0 + LaneX(i), y = t.y0 + LaneY(i);
+    if (x >= job.width || y >= job.height) continue;
+    const std::size_t j = static_cast<std::size_t>(y) * job.width + x;
+    const bool seen = t.inside[i];
+    const std::int32_t s = seen ? hits.shape[i] : kInvalidPixel;
+    look.shape[j] = s;
+    look.depth[j] = seen && s >= 0 ? hits.depth[i] : kInf;
+    look.moving[j] = s >= 0 && job.tables.moving[s] != 0 ? 1 : 0;
+    look.r[j] = code[i], look.g[j] = code[kTilePixels + i], look.b[j] = code[2 * kTilePixels + i];
+  }
+}
+
+EYECATCH_SIMD_CLONES
+void RenderTileRefine(const FrameJob& job, int tile) {
+  TilePixels t;
+  SetUpTile(job, tile, &t);
+  const int spp = job.sampler->samples_per_pixel();
+  std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
+  RayCount& count = (*job.counts)[tile];
+  count.full_primary += static_cast<std::int64_t>(InsidePixels(t)) * spp;
+  const AdaptivePass& a = *job.adaptive;
+  const auto refined = static_cast<std::uint16_t>(RefinedPackets(a.look, a.right.data(), a.down.data(), t.x0, t.y0) & t.any);
+  TileSums sums;
+  const float* kept = a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels;
+  std::copy_n(kept, kTilePixels, sums.r), std::copy_n(kept + kTilePixels, kTilePixels, sums.g);
+  std::copy_n(kept + 2 * kTilePixels, kTilePixels, sums.b);
+  TraceSamples(job, t, refined, 1, spp, &sums, nullptr, &count, record);
+  FinishTile(job, t, sums, refined);
 }
 
 EYECATCH_SIMD_CLONES

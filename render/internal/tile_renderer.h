@@ -6,6 +6,12 @@
 // (render/internal/shading.h), rtcOccluded16 towards the sun, and the sums per pixel; then the mean,
 // the sensor noise and sRGB. With a record, every traced packet is kept (RecordedRays, for the
 // bench's bare-Embree baseline, TraceRecorded).
+//
+// Adaptive sampling (render/internal/adaptive_sampling.h) splits a tile in two: RenderTileFirstPass
+// traces sample 0 of every pixel and keeps its sums and what it saw; after every tile's first pass
+// and the neighbour tests, RenderTileRefine traces samples 1 .. spp - 1 of the refined packets only, adds
+// them to the kept sums (in sample order, so a refined pixel's sum is full sampling's to the bit) and
+// finishes the tile: the mean over the samples each pixel got, the sensor noise, sRGB.
 
 #include <embree3/rtcore.h>
 
@@ -14,6 +20,7 @@
 
 #include "core/camera_model.h"
 #include "render/eye_renderer.h"
+#include "render/internal/adaptive_sampling.h"
 #include "render/internal/camera_path.h"
 #include "render/internal/pixel_sampler.h"
 #include "render/internal/scene_geometry.h"
@@ -37,6 +44,20 @@ struct PacketRecord {
   bool shadow = false;
 };
 
+// Rays a tile traced (AOV rays not counted), and the primary rays full sampling would trace there.
+struct RayCount {
+  std::int64_t primary = 0, shadow = 0, full_primary = 0;
+};
+
+// Adaptive sampling's state between the passes: pass 1's sums by tile (r, g, b of the tile's pixels
+// in lane order), what it saw, and the neighbour tests made from that (MarkPairs).
+struct AdaptivePass {
+  float threshold_levels = 16.0f;
+  std::vector<float> sums;
+  FirstLook look;
+  std::vector<std::uint8_t> right, down;
+};
+
 // What the tiles of one frame share.
 struct FrameJob {
   const SceneGeometry* geometry = nullptr;
@@ -55,9 +76,15 @@ struct FrameJob {
   int width = 0, height = 0, tiles_x = 0;
   Frame* frame = nullptr;
   std::vector<std::vector<PacketRecord>>* record = nullptr;  // by tile, or null
+  std::vector<RayCount>* counts = nullptr;                    // by tile
+  AdaptivePass* adaptive = nullptr;                           // null: full sampling (RenderTile)
 };
 
+// Full sampling: every sample of every pixel.
 void RenderTile(const FrameJob& job, int tile);
+// Adaptive sampling's two passes (with job.adaptive; the neighbour tests made between them).
+void RenderTileFirstPass(const FrameJob& job, int tile);
+void RenderTileRefine(const FrameJob& job, int tile);
 
 // Traces one tile's recorded packets with nothing but rtcIntersect16 and rtcOccluded16 (the same
 // flags as the renderer); returns a checksum of the hits.
