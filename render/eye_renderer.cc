@@ -154,7 +154,7 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   return frame;
 }
 
-// Pass 1 over the whole frame, the neighbour tests over all of it, then pass 2: each a loop over fixed
+// Pass 1 over the whole frame, the neighbour tests and edge flags over all of it, then pass 2: each a loop over fixed
 // tiles or rows, so what is refined never depends on which thread ran which part.
 void Renderer::Impl::RenderAdaptive(float threshold_levels, int tiles, internal::FrameJob* job) {
   internal::AdaptivePass& a = adaptive_;
@@ -163,9 +163,11 @@ void Renderer::Impl::RenderAdaptive(float threshold_levels, int tiles, internal:
   a.look.Resize(job->width, job->height);
   a.right.resize(a.look.shape.size());
   a.down.resize(a.look.shape.size());
+  a.edge.resize(a.look.shape.size());
   job->adaptive = &a;
   ForEach(tiles, [&](int t) { internal::RenderTileFirstPass(*job, t); });
   ForEach(job->height, [&](int y) { internal::MarkPairs(a.look, a.threshold_levels, y, y + 1, a.right.data(), a.down.data()); });
+  ForEach(job->height, [&](int y) { internal::MarkEdges(a.look, a.right.data(), a.down.data(), y, y + 1, a.edge.data()); });
   ForEach(tiles, [&](int t) { internal::RenderTileRefine(*job, t); });
   job->adaptive = nullptr;
 }

@@ -37,8 +37,12 @@ struct FirstLook {
 // right differ (both valid), down[i] the same with the pixel below (image layout; 0 at the borders).
 void MarkPairs(const FirstLook& look, float threshold_levels, int y0, int y1, std::uint8_t* right, std::uint8_t* down);
 
+// Edge flags of the pixels of rows [y0, y1): moving, or an end of a differing pair (image layout).
+void MarkEdges(const FirstLook& look, const std::uint8_t* right, const std::uint8_t* down, int y0, int y1,
+               std::uint8_t* edge);
+
 // The refined packets of the 16 x 16 tile at (x0, y0): bit b for its 4 x 4 block b (row by row), set
-// when a pixel of the block or its ring is an edge pixel (moving, or an end of a differing pair).
-std::uint16_t RefinedPackets(const FirstLook& look, const std::uint8_t* right, const std::uint8_t* down, int x0, int y0);
+// when a pixel of the block or its ring is an edge pixel.
+std::uint16_t RefinedPackets(const std::uint8_t* edge, int width, int height, int x0, int y0);
 
 }  // namespace eyecatch::render::internal

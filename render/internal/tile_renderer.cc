@@ -342,7 +342,7 @@ void RenderTileRefine(const FrameJob& job, int tile) {
   RayCount& count = (*job.counts)[tile];
   count.full_primary += static_cast<std::int64_t>(InsidePixels(t)) * spp;
   const AdaptivePass& a = *job.adaptive;
-  const auto refined = static_cast<std::uint16_t>(RefinedPackets(a.look, a.right.data(), a.down.data(), t.x0, t.y0) & t.any);
+  const auto refined = static_cast<std::uint16_t>(RefinedPackets(a.edge.data(), job.width, job.height, t.x0, t.y0) & t.any);
   TileSums sums;
   const float* kept = a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels;
   std::copy_n(kept, kTilePixels, sums.r), std::copy_n(kept + kTilePixels, kTilePixels, sums.g);

@@ -50,12 +50,12 @@ struct RayCount {
 };
 
 // Adaptive sampling's state between the passes: pass 1's sums by tile (r, g, b of the tile's pixels
-// in lane order), what it saw, and the neighbour tests made from that (MarkPairs).
+// in lane order), what it saw, and the neighbour tests and edge flags made from that.
 struct AdaptivePass {
   float threshold_levels = 16.0f;
   std::vector<float> sums;
   FirstLook look;
-  std::vector<std::uint8_t> right, down;
+  std::vector<std::uint8_t> right, down, edge;
 };
 
 // What the tiles of one frame share.
