@@ -98,7 +98,7 @@ if(TARGET eyecatch_python)
   add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/python/test_eyecatch.py -v)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300 COST 15
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_EXE=$<TARGET_FILE:eyecatch>")
-  # eyecatch.render, detect, batch and sweep against the program's render, detect, batch and sweep.
+  # eyecatch.render, detect, batch, sweep and dataset against the program's commands.
   add_test(NAME python_stages COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/python/test_stages.py -v)
   set_tests_properties(python_stages PROPERTIES TIMEOUT 300 COST 10
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_EXE=$<TARGET_FILE:eyecatch>;EYECATCH_SCENE=${PROJECT_SOURCE_DIR}/scenes/default.yaml")

@@ -1,9 +1,10 @@
-"""eyecatch.render, detect, batch and sweep against the command line: a Python render of the CLI's
-eye pose is the CLI's PNG byte for byte (still, and a saccade over an exposure with sensor noise); detect on
-that PNG gives what `eyecatch detect` prints; a ball rendered at a known place is measured within 3
-sigma, an empty frame is no_blob; batch and sweep write the CLI's summary.csv, sweep.csv and
-manifest.json byte for byte (the manifest hashes every trial file but timing.json); bad input raises ValueError naming the argument. Run by
-ctest with PYTHONPATH set to the package, EYECATCH_EXE to the program and EYECATCH_SCENE to
+"""eyecatch.render, detect, batch, sweep and dataset against the command line: a Python render of
+the CLI's eye pose is the CLI's PNG byte for byte (still, and a saccade over an exposure with sensor
+noise); detect on that PNG gives what `eyecatch detect` prints; a ball rendered at a known place is
+measured within 3 sigma, an empty frame is no_blob; batch, sweep and dataset write the CLI's
+summary.csv, manifest.json (which hashes every trial file but timing.json), sweep.csv, labels.jsonl
+and annotations.json byte for byte; bad input raises ValueError naming the argument. Run by ctest
+with PYTHONPATH set to the package, EYECATCH_EXE to the program and EYECATCH_SCENE to
 scenes/default.yaml."""
 
 import csv
@@ -205,6 +206,19 @@ class BatchTest(unittest.TestCase):
             with open(os.path.join(a, "sweep.csv"), "rb") as f, open(os.path.join(b, "sweep.csv"), "rb") as g:
                 self.assertEqual(f.read(), g.read())
             self.assertEqual([r["eye.fov_deg"] for r in rows], ["60", "90"])
+
+    def test_dataset_is_the_cli_dataset(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            a, b = os.path.join(tmp, "cli"), os.path.join(tmp, "py")
+            cli("dataset", "--trials", "1", "--every", "5", "--format", "coco", "--jobs", "1", "--out", a, "--quiet",
+                *self.CLI_SETS)
+            self.assertEqual(eyecatch.dataset(eyecatch.load_scene(SCENE, set=self.SETS), trials=1, out=b, every=5,
+                                              coco=True, jobs=1), b)
+            for name in ("labels.jsonl", "annotations.json", "manifest.json"):
+                with open(os.path.join(a, name), "rb") as f, open(os.path.join(b, name), "rb") as g:
+                    self.assertEqual(f.read(), g.read(), name)
+            with open(os.path.join(b, "labels.jsonl")) as f:
+                self.assertGreater(len(f.readlines()), 1)
 
 
 if __name__ == "__main__":
