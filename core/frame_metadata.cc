@@ -64,6 +64,9 @@ Attributes FrameMetadata::ToAttributes() const {
   a.insert(a.end(), {{"eyecatch:seed", std::to_string(seed)},
                      {"eyecatch:frame", std::to_string(frame)},
                      {"eyecatch:embree_isa", embree_isa}});
+  if (light_level > 0) {
+    a.insert(a.end(), {{"eyecatch:light_level", Num(light_level)}, {"eyecatch:read_noise_e", Num(read_noise_e)}});
+  }
   return a;
 }
 
@@ -86,6 +89,10 @@ FrameMetadata FrameMetadata::FromAttributes(const Attributes& a, const std::stri
   if (const auto* t = Find(a, "eyecatch:seed")) m.seed = std::strtoull(t->c_str(), nullptr, 10);
   if (const auto* t = Find(a, "eyecatch:frame")) m.frame = std::strtoull(t->c_str(), nullptr, 10);
   if (const auto* t = Find(a, "eyecatch:embree_isa")) m.embree_isa = *t;
+  if (const auto* t = Find(a, "eyecatch:light_level")) m.light_level = ParseNumber(*t, where, "eyecatch:light_level");
+  if (m.light_level < 0) throw InputError(where, "eyecatch:light_level", "must be >= 0");
+  if (const auto* t = Find(a, "eyecatch:read_noise_e")) m.read_noise_e = ParseNumber(*t, where, "eyecatch:read_noise_e");
+  if (m.read_noise_e < 0) throw InputError(where, "eyecatch:read_noise_e", "must be >= 0");
   return m;
 }
 

@@ -2,7 +2,8 @@
 // What every written eye image carries, so that anyone can turn its pixels back into rays: the camera
 // model and its parameters, the eye pose X_WE of the frame, its time and exposure (with the eye's pose
 // when the shutter opened, so that a stored frame is perceived as it was in the loop), the seed and
-// frame index that keyed its random streams, and the Embree ISA that traced it. Stored as string
+// frame index that keyed its random streams, the Embree ISA that traced it and, with sensor noise, the
+// retina's own noise (its light level and read noise: what the observer knows of its sensor). Stored as string
 // attributes named "eyecatch:<field>" (PNG text chunks, EXR header attributes).
 
 #include <cstdint>
@@ -28,6 +29,9 @@ struct FrameMetadata {
   std::uint64_t seed = 0;
   std::uint64_t frame = 0;
   std::string embree_isa;
+  // The sensor's noise (eye.light_level, eye.read_noise_e); light_level 0: none, and not written.
+  double light_level = 0.0;
+  double read_noise_e = 0.0;
 
   Attributes ToAttributes() const;
   // Throws InputError(where, "eyecatch:camera", ...) when the camera or the pose is missing or bad.

@@ -597,6 +597,8 @@ FrameMetadata ClosedLoop::eye_metadata() const {
   m.seed = impl_->scene_.seed;
   m.frame = impl_->frame_index_ - 1;
   m.embree_isa = impl_->renderer_.isa();
+  m.light_level = impl_->scene_.eye.light_level;
+  m.read_noise_e = impl_->scene_.eye.read_noise_e;
   return m;
 }
 

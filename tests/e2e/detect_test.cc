@@ -228,4 +228,27 @@ TEST(DetectWithAnExposure, StoredFramesArePerceivedAsInTheLoopAndScoredAtMidExpo
   fs::remove_all(trial);
 }
 
+// A dim trial's frames carry their sensor's noise (eyecatch:light_level, eyecatch:read_noise_e): the
+// observer knows its own retina, so `detect` perceives them as the loop did without being told, the
+// same as with the scene's keys given (without them it would take the clean path, confidently wrong).
+TEST(DetectInDimLight, TheFramesSensorIsTheObserversOwn) {
+  const fs::path dir = fs::temp_directory_path() / ("eyecatch_detect_dim_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string dim = " --set eye.light_level=40 --set eye.read_noise_e=3";
+  RunResult r = eyecatch::testing::RunEyecatch("catch --quiet --set duration_s=0.2 --set output.video=false --set "
+                                               "output.plots=false" + dim + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string frames;
+  for (const auto& e : fs::directory_iterator(dir / "eye")) frames += " " + e.path().string();
+  const RunResult own = eyecatch::testing::RunEyecatch("detect" + frames + " --quiet");
+  const RunResult told = eyecatch::testing::RunEyecatch("detect" + frames + " --quiet" + dim);
+  const RunResult clean = eyecatch::testing::RunEyecatch("detect" + frames + " --quiet --set eye.light_level=0");
+  ASSERT_EQ(own.code, 0) << own.err;
+  ASSERT_EQ(told.code, 0) << told.err;
+  EXPECT_EQ(own.out, told.out);
+  EXPECT_EQ(clean.out, own.out);  // light_level 0 gives no sensor: the frame's stands
+  EXPECT_NE(Slurp(dir / "eye" / "000000.png").find("eyecatch:light_level"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -222,7 +222,7 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
     md.seed = scene.seed;
     md.frame = args->frame;
     md.embree_isa = renderer.isa();
-    Attributes attributes = md.ToAttributes();
+    Attributes attributes = md.ToAttributes();  // the sensor's noise follows (always written here)
     attributes.emplace_back("eyecatch:view", "eye");
     attributes.emplace_back("eyecatch:samples_per_pixel", std::to_string(scene.eye.samples_per_pixel));
     attributes.emplace_back("eyecatch:light_level", std::to_string(scene.eye.light_level));

@@ -151,10 +151,14 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       attributes.assign(last.begin(), last.end());
     }
     const FrameMetadata md = FrameMetadata::FromAttributes(attributes, path);
-    Eye& eye = eyes[md.camera.ToString()];
+    // The observer knows its own retina: the frame's sensor noise, unless the scene gives one.
+    perception::DetectorOptions eye_options = options;
+    if (!eye_options.sensor.noisy() && md.light_level > 0) eye_options.sensor = {md.light_level, md.read_noise_e};
+    Eye& eye = eyes[md.camera.ToString() + " sensor " + std::to_string(eye_options.sensor.light_level) + " " +
+                    std::to_string(eye_options.sensor.read_noise_e)];
     if (!eye.camera) {
       eye.camera = MakeCamera(md.camera);
-      eye.detector = std::make_unique<perception::BallDetector>(*eye.camera, options);
+      eye.detector = std::make_unique<perception::BallDetector>(*eye.camera, eye_options);
     }
     if (rgb.width() != eye.camera->width() || rgb.height() != eye.camera->height()) {
       throw InputError(path, "eyecatch:camera",

@@ -1,7 +1,8 @@
 #pragma once
 // Perception on stored eye frames, shared by `eyecatch detect` and `eyecatch regress --images`: each
 // image's camera model and eye pose come from its metadata (core/frame_metadata.h) unless given;
-// what the observer knows (the ball's colour and size, perception.*) from the scene. Offline there is
+// what the observer knows (the ball's colour and size, perception.*) from the scene, and its own sensor's
+// noise from the frame's metadata unless the scene gives one (eye.light_level). Offline there is
 // no estimate, so no gate: the whole image is searched (the blob nearest the visual axis). A frame
 // with an exposure is perceived as in the loop, with the eye's pose at shutter open from the metadata
 // (files without it: a smear is judged from the pixels alone, the measurement stamped at the frame).
