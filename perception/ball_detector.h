@@ -37,6 +37,9 @@
 //     blob's elongation; direction from the streak's centroid, rho from its width). A cut, hidden or
 //     smeared ball yields a measurement with the covariance inflated while enough of it is seen, and
 //     none beyond; either way `reason` says which.
+//  On a clean image, steps 3-6 are clean_measure.cc's, a function each (region and coverage, the box of
+//     the band, moments, elongation, cap fit and seen fractions, the largest arc, covariance, verdict),
+//     their thresholds the calibration options below.
 //  With a noisy sensor (the observer knows its own: DetectorOptions::sensor), steps 1-6 pool the
 //     evidence instead (internal/detector_impl.h, pooled_measure.cc): segmentation on the image
 //     box-filtered at the scale the noise needs, and the cap fitted to all raw pixels' coverages, whose
@@ -105,6 +108,38 @@ struct DetectorOptions {
   double degraded_inflation = 2.0;  // factor on the sigmas of a cut or smeared ball (hidden: / sqrt(seen))
   double max_smear = 3.0;           // streak longer than this many ball diameters: no measurement
   double smear_above = 0.6;         // streak (in diameters) beyond which the blob counts as smeared
+  // The clean measurement's calibration (clean_measure.cc; the pooled one shares the fit's tolerance,
+  // the border's and the sweep's), each with what it decides:
+  double fit_tolerance_px = 0.005;  // the cap fit stops on a step below this (local pixels)
+  // A cap with less than this of it inside the image is cut by the border (at_border); only one with
+  // more is checked for occlusion (and an arc's refit must keep more).
+  double border_inside_fraction = 0.995;
+  // The outline the arc search reads: edge-band pixels of coverage strictly between these.
+  double outline_coverage_min = 0.15, outline_coverage_max = 0.85;
+  double smear_pixelisation_px = 2.0;  // elongation up to this (local pixels) is the pixel grid's, no streak
+  double occluded_sigmas = 3.0;        // a whole ball's seen fraction may fall this many sigmas short of 1
+  // The arc search runs also on a blob elongated beyond this share of smear_above (a hidden disc looks
+  // elongated too).
+  double occlusion_smear_share = 0.5;
+  // More inner rays than arc_subsample_above are thinned to about arc_subsample_to (a subsample keeps
+  // circles from cutting the blob as well as all of them).
+  int arc_subsample_above = 96, arc_subsample_to = 64;
+  // The arc's cap may be at most arc_max_cap_factor / min_visible_fraction times the seen solid angle.
+  double arc_max_cap_factor = 4.0;
+  double arc_tolerance_px = 0.75;   // an outline ray this close to a circle (local pixels) lies on it
+  double arc_band_px = 2.5;         // the refit's pixels: this many footprints' reach from the arc's circle
+  // The arc's refit is taken when it sees at least this much less of its cap than the whole fit does.
+  double arc_refit_margin = 0.03;
+  // A sweep (the eye's, or a streak's length L) inflates the sigmas: rho by streak_rho_share L, the
+  // direction by streak_across_share L every way, and a smeared ball's along the sweep by
+  // streak_along_share L (streak_along_unstamped L without the efference copy, which leaves the
+  // measurement at the frame's instant, half a streak from mid-exposure); a smeared ball's rho (its
+  // width) by smeared_rho_share of it.
+  double streak_rho_share = 0.3;
+  double streak_across_share = 0.1;
+  double streak_along_share = 0.25;
+  double streak_along_unstamped = 0.5;
+  double smeared_rho_share = 0.1;
   NoiseModel noise_model = NoiseModel::kImage;
   NeuralNoiseOptions neural;
   // image: the observer's acuity still limits direction: noise of this spread across the line of sight,

@@ -316,8 +316,7 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
   double rho = std::acos(std::clamp(1.0 - omega / (2.0 * kPi), -1.0, 1.0));
   const double pixel = camera_.PixelAngularSize(blob.centroid);
   const internal::PooledStreak streak = frame.exposure_s > 0 ? BlobStreak(comps, blob, axis, k) : internal::PooledStreak{};
-  CapFitOptions fit_options = o_.fit;
-  fit_options.tolerance_rad = 0.005 * pixel;
+  CapFitOptions fit_options = FitOptions(pixel);
   // The pixels follow the cap: a fragment of a large ball's pooled blob grows to the whole ball.
   thread_local internal::PooledPass pass;
   std::optional<CapFit> fit;
@@ -443,8 +442,11 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   }
   const double cap = 2.0 * kPi * (1.0 - std::cos(fit.rho));
   det->inside_fraction = CapInsideImage(fit.axis, fit.rho, pixel) ? 1.0 : std::min(1.0, PredictedInImage(fit.axis, fit.rho) / cap);
-  // The ring and the pooling reach k + 5 pixels past the edge: they must find the image there too.
-  if (det->inside_fraction >= 0.995 && !CapInsideImage(fit.axis, fit.rho + (k + 4) * pixel, pixel)) det->inside_fraction = 0.99;
+  // The ring and the pooling reach k + 5 pixels past the edge: they must find the image there too
+  // (else the cap counts as cut, reported as 0.99 inside).
+  const bool ring_cut =
+      det->inside_fraction >= o_.border_inside_fraction && !CapInsideImage(fit.axis, fit.rho + (k + 4) * pixel, pixel);
+  if (ring_cut) det->inside_fraction = 0.99;
 
   // The covariance: the residual noise, once where the sensor explains it, correlated beyond.
   const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
@@ -461,15 +463,18 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   cov *= o_.covariance_scale * o_.covariance_scale;
   // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
   // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
-  // and grows with it: a quarter of the streak along it, a tenth across, 0.3 of it on rho.
+  // and grows with it: as the clean path's, streak_rho_share of it on rho, streak_across_share across,
+  // and streak_along_share along it (every way when the streak's direction is unknown).
   const double sweep = std::max(EyeSweep(frame, fit.axis), streak.length);
   det->smear = sweep / (2.0 * fit.rho);
-  cov(2, 2) += std::pow(0.3 * sweep, 2);
-  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.1 * sweep, 2);
-  cov.topLeftCorner<2, 2>() += std::pow(0.25 * sweep, 2) * streak.major * streak.major.transpose();
-  if (streak.length == 0.0) cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(0.25 * sweep, 2);
+  cov(2, 2) += std::pow(o_.streak_rho_share * sweep, 2);
+  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(o_.streak_across_share * sweep, 2);
+  cov.topLeftCorner<2, 2>() += std::pow(o_.streak_along_share * sweep, 2) * streak.major * streak.major.transpose();
+  if (streak.length == 0.0) {
+    cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(o_.streak_along_share * sweep, 2);
+  }
   double inflate = 1.0;
-  if (det->inside_fraction < 0.995) {
+  if (det->inside_fraction < o_.border_inside_fraction || ring_cut) {
     // The pooling and the ring reach past the border, where the model of neither holds.
     det->reason = Reason::kAtBorder;
     return;

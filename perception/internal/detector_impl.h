@@ -1,8 +1,10 @@
 #pragma once
 // The detector's private state and steps, shared by its implementation files: ball_detector.cc (the
-// search, the choice of blob, and the measurement of a clean image) and pooled_measure.cc (the
-// measurement when the observer's own sensor is too noisy for one pixel to tell ball from background).
+// search and the choice of blob), clean_measure.cc (the measurement of a clean image, steps 3-6 of
+// ball_detector.h), pooled_measure.cc (the measurement when the observer's own sensor is too noisy for
+// one pixel to tell ball from background) and cap_in_image.cc (how much of a cap the image holds).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -12,7 +14,10 @@
 #include <Eigen/Core>
 
 #include "perception/ball_detector.h"
+#include "perception/cap_fit.h"
+#include "perception/internal/arc_search.h"
 #include "perception/internal/chroma_classifier.h"
+#include "perception/internal/edge_coverage.h"
 
 namespace eyecatch::perception {
 namespace internal {
@@ -39,6 +44,92 @@ struct Components {
   Window labelled;  // the box (image coordinates) holding the window's ball-coloured pixels
   cv::Mat labels;   // labelled-sized, CV_32S; 0 = not ball-coloured (valid until the next Label)
   std::vector<Blob> blobs;
+};
+
+// Each covered pixel's share of the second moments in the tangent plane at the mean ray (clean_measure.cc).
+struct ElongationTerms {
+  std::vector<double> t00, t01, t11;
+};
+
+// The pixels the coverage covers, as planes for the elongation kernel: sized for the box up front and
+// written by index (a push_back per plane and pixel would check fifteen capacities each time).
+struct CoveredPixels {
+  std::array<std::vector<float>, 9> plane;  // ray, d_du, d_dv: x, y, z of each
+  std::vector<double> alpha, wa;            // alpha, alpha Omega
+  std::vector<double> omega2;               // Omega^2 in the edge band, else 0
+  std::vector<int> u, v;                    // image coordinates
+  std::size_t n = 0;
+  void Start(std::size_t capacity) {
+    n = 0;
+    if (wa.size() >= capacity) return;
+    for (auto& p : plane) p.resize(capacity);
+    alpha.resize(capacity), wa.resize(capacity), omega2.resize(capacity), u.resize(capacity), v.resize(capacity);
+  }
+  std::size_t size() const { return n; }
+  void Add(const PixelGeometry& g, float a, int x, int y, bool in_band) {
+    for (int c = 0; c < 3; ++c) plane[c][n] = g.ray[c], plane[3 + c][n] = g.d_du[c], plane[6 + c][n] = g.d_dv[c];
+    alpha[n] = a, wa[n] = static_cast<double>(a) * g.solid_angle;
+    omega2[n] = in_band ? static_cast<double>(g.solid_angle) * g.solid_angle : 0.0;
+    u[n] = x, v[n] = y;
+    ++n;
+  }
+  // Each pixel's terms of the second moments about `axis` in the plane (t_az, t_el) at it.
+  void Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az, const Eigen::Vector3d& t_el,
+                  ElongationTerms* t) const;
+};
+
+// The clean measurement's pixels around the chosen blob (clean_measure.cc), from one step to the next;
+// kept per thread across detections (a detection measures a few hundred pixels: allocating for them
+// would cost a tenth of it).
+struct CleanPass {
+  // Step 3: the region of interest at (x0, y0), w x h (image coordinates), the chosen blob's and the
+  // other blobs' masks over it, and the coverage there.
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<std::uint8_t> in_blob, other;
+  EdgeCoverage coverage;
+  // The box of the band: the region's pixels within 2 px of the blob, [bx0, bx1) x [by0, by1) in
+  // region coordinates (empty: bx0 >= bx1).
+  int bx0 = 0, by0 = 0, bx1 = 0, by1 = 0;
+  // Step 4, from one pass over the box in its row order (which fixes the order of every sum): the
+  // covered pixels, the fit's pixels (within 2 px of the edge either side), the outline (edge-band
+  // pixels of partial coverage) and the inner ring (2 px inside the edge).
+  CoveredPixels covered;
+  std::vector<CoverageSample> samples;
+  std::vector<OutlineRay> outline, inner;
+  ElongationTerms terms;
+};
+
+// The coverage's moments (step 4): the seen solid angle and area, the centroid's sums, and the first
+// cap (the mean ray; rho from the solid angle, Omega = 2 pi (1 - cos rho)).
+struct CleanMoments {
+  double omega = 0.0;                           // sum of alpha Omega (sr)
+  double area = 0.0;                            // sum of alpha (pixels)
+  Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();  // sum of alpha (u, v)
+  Eigen::Vector3d axis0 = Eigen::Vector3d::UnitX();
+  double rho0 = 0.0;
+};
+
+// The coverage's elongation about the mean ray (step 4): the second moments' eigenvalues in the
+// tangent plane (rad^2), the streak length they show, sqrt(12 (lmax - lmin)), along major_E, and the
+// sum of the edge pixels' squared solid angles (the seen area's noise).
+struct CleanElongation {
+  double lmin = 0.0, lmax = 0.0, sweep = 0.0;
+  Eigen::Vector3d major_E = Eigen::Vector3d::UnitY();
+  double edge_omega2 = 0.0;
+};
+
+// How much of a fitted cap the image holds (inside) and, of that, how much is seen (visible), with
+// what a whole ball's seen fraction could miss by chance (visible_sigma).
+struct SeenFractions {
+  double inside = 0.0, visible = 0.0, visible_sigma = 0.0;
+};
+
+// The cap the clean measurement settles on: the fit to the whole blob, or to its largest arc when that
+// explains the blob as a hidden disc (occluded).
+struct CleanCap {
+  CapFit fit;
+  SeenFractions seen;
+  bool occluded = false;
 };
 
 // The pooled measurement's pixels around a cap (pooled_measure.cc): each one's coverage, debiased
@@ -92,8 +183,27 @@ class BallDetector::Impl {
   void PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw, cv::Mat* pooled) const;
   // How far to pool for a gate (or none): the noise's need, capped by the ball's predicted size.
   int PoolingRadius(const std::optional<Gate>& gate) const;
+  // clean_measure.cc: the measurement of a clean image (steps 3-6), in the order of the calls.
   void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
                const FrameInfo& frame, Detection* det) const;
+  // (3) The region of interest around the blob, widened while a streak's tail reaches its edge, and
+  // the coverage over it.
+  void MeasureRegion(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
+                     const FrameInfo& frame, internal::CleanPass* pass) const;
+  // (4) The pixels of the band's box: covered, the fit's, the outline and the inner ring.
+  void CollectPixels(internal::CleanPass* pass) const;
+  // The fitted cap's inside and seen fractions, given the seen solid angle and its edge noise.
+  internal::SeenFractions Fractions(const CapFit& fit, double omega, double edge_omega2, double pixel) const;
+  // (6) The occlusion check: the cap refitted to the largest circular arc of the outline, taken (into
+  // *cap, occluded) when it explains the blob as a hidden disc.
+  void RefitToLargestArc(const internal::CleanMoments& moments, double edge_omega2, const CapFitOptions& fit_options,
+                         double pixel, internal::CleanPass* pass, internal::CleanCap* cap) const;
+  // (5) The covariance of (t_az, t_el, rho) from the fit, its floors and a sweep of `streak` rad.
+  Eigen::Matrix3d CleanCovariance(const CapFit& fit, double pixel, double streak) const;
+  // (6) The honest-failure verdict: the reason, and the measurement with the covariance inflated, or none.
+  void CleanVerdict(const internal::CleanMoments& moments, const internal::CleanElongation& elongation,
+                    const internal::CleanCap& cap, double occluded_below, double eye_sweep, const FrameInfo& frame,
+                    Eigen::Matrix3d cov, Detection* det) const;
   // pooled_measure.cc: the cap fitted to every pixel's coverage, unmixed from the raw (noisy) pixels
   // between the ball's and the background's mean colours, with the noise the sensor model predicts.
   void MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
@@ -109,6 +219,8 @@ class BallDetector::Impl {
                      const FrameInfo& frame, int k, const internal::PooledStreak& streak, Detection* det) const;
   // With an exposure: the pooled blob's elongation beyond the box filter's own spread.
   internal::PooledStreak BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis, int k) const;
+  // The cap fit's options for a blob whose local pixel is `pixel` rad (both measurements').
+  CapFitOptions FitOptions(double pixel) const;
   // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).
   double EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const;
   // The measurement from the cone (axis, rho) with the covariance of (t_az, t_el, rho): stamped at
