@@ -76,7 +76,7 @@ std::optional<std::string> FindChromium() {
 // The page opened with ?selftest in headless Chromium: the JSON its script wrote into <pre id="selftest">.
 nlohmann::json SelfTest(const std::string& chromium, const fs::path& page, const fs::path& profile) {
   const RunResult r = eyecatch::testing::RunCommand(
-      chromium + " --headless=new --no-sandbox --disable-gpu --no-first-run --no-default-browser-check --user-data-dir=" +
+      chromium + " --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run --no-default-browser-check --user-data-dir=" +
       profile.string() + " --virtual-time-budget=5000 --dump-dom 'file://" + page.string() + "?selftest'");
   EXPECT_EQ(r.code, 0) << r.err;
   std::smatch m;
