@@ -173,7 +173,9 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
         from ? Eigen::Quaterniond(RotationFromAzEl(from->az_el->x(), from->az_el->y())) : q_close;
     auto eye_at = [&](double f) {  // f: fraction of the exposure, 1 at close
       Eigen::Isometry3d X = body.X_WE;
-      X.linear() = q_open.slerp(f, q_close).toRotationMatrix();
+      // Without a saccade the eye stays put, exactly: a quaternion round trip would move it by 1e-17,
+      // and the renderer would take the camera as moving (every pixel fully sampled).
+      if (from) X.linear() = q_open.slerp(f, q_close).toRotationMatrix();
       return X;
     };
     e.X_WC_close = body.X_WE;
