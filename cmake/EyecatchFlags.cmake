@@ -50,3 +50,18 @@ function(eyecatch_module name)
   set_target_properties(eyecatch_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(eyecatch_${name} PUBLIC eyecatch::flags ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
+
+# eyecatch_fast_compile(<target> [HEADER ...]): for code that is glue around the optimised libraries
+# (the tests, the command line), where compiling is most of the cost: -O1 in optimised builds (half the
+# compile time of -O3 there; results are the same at any level, as contraction and fast-math are off),
+# and, for a target of three sources or more, the heavy headers they all include precompiled once.
+function(eyecatch_fast_compile target)
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+  get_target_property(sources ${target} SOURCES)
+  list(LENGTH sources n)
+  if(n GREATER_EQUAL 3)
+    target_precompile_headers(${target} PRIVATE <Eigen/Core> <Eigen/Geometry> <filesystem> <string> <vector> ${ARGN})
+  endif()
+endfunction()

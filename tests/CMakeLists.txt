@@ -1,16 +1,22 @@
 include(GoogleTest)
 
-# eyecatch_test(<name> SOURCES ... DEPS ... [WHOLE] [TIMEOUT s] [COST s]): one GoogleTest binary per
-# module. Unit tests are discovered one by one; WHOLE registers the binary as one test (suites sharing
-# an expensive fixture, such as closed-loop trials, run it once). COST (about the seconds a test takes
-# under the sanitizers) lets ctest start the long ones first even without the timings of a previous
-# run (a clean clone), so that the suite does not end on one long test and one idle core.
+# eyecatch_test(<name> SOURCES ... DEPS ... [WHOLE] [HEAVY] [TIMEOUT s] [COST s]): one GoogleTest binary
+# per module. Unit tests are discovered one by one; WHOLE registers the binary as one test (suites sharing
+# an expensive fixture, such as closed-loop trials, run it once). HEAVY: many closed-loop trials or a
+# grid of rendered frames through code the other tests already run under the sanitizers; built and run
+# in the optimised builds only (under ASan they would cost minutes of the suite and find nothing new).
+# COST (about the seconds a test takes) lets ctest start the long ones first even without the timings
+# of a previous run (a clean clone), so that the suite does not end on one long test and one idle core.
 function(eyecatch_test name)
-  cmake_parse_arguments(T "WHOLE" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE;HEAVY" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
+  if(T_HEAVY AND EYECATCH_SANITIZE)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} eyecatch::flags GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     EYECATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EYECATCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  eyecatch_fast_compile(${name} <gtest/gtest.h> <gmock/gmock.h>)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
@@ -58,7 +64,7 @@ eyecatch_test(motor_test SOURCES
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(perception_grid_test COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(human_comparison_test COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
+eyecatch_test(human_comparison_test HEAVY COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
 # The command line's own pieces that need no program run.
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
@@ -70,8 +76,11 @@ eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
 eyecatch_test(disk_full_test SOURCES e2e/disk_full_test.cc DEPS eyecatch::core)
 eyecatch_test(regress_test COST 30 SOURCES e2e/regress_test.cc DEPS eyecatch::core eyecatch::render)
 # eyecatch report's pages in headless Chromium (skipped without it), and catch's motion.bvh.
-eyecatch_test(report_test WHOLE COST 25 SOURCES e2e/report_test.cc DEPS eyecatch::scenes nlohmann_json::nlohmann_json)
+eyecatch_test(report_test HEAVY WHOLE COST 25 SOURCES e2e/report_test.cc DEPS eyecatch::scenes nlohmann_json::nlohmann_json)
 foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test report_test)
+  if(NOT TARGET ${t})  # a HEAVY test under the sanitizers
+    continue()
+  endif()
   add_dependencies(${t} eyecatch)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
 endforeach()

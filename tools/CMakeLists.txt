@@ -6,6 +6,8 @@ add_executable(eyecatch
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
 target_sources(eyecatch PRIVATE eyecatch/coco_results.cc)  # detect --format coco
+# Every command includes CLI11 (header-only: about half of each file's compile time).
+eyecatch_fast_compile(eyecatch <CLI/CLI.hpp> <nlohmann/json.hpp>)
 
 # Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path.
 foreach(script plot_trial.py plot_batch.py plot_sweep.py plot_decomposition.py)

@@ -21,7 +21,6 @@
 
 #include "scenes/humanoid.h"
 #include "tests/e2e/run_eyecatch.h"
-#include "tests/sanitizer.h"
 #include "tests/sim/bvh_reader.h"
 
 namespace {
@@ -120,12 +119,9 @@ std::vector<std::string> CheckLinks(const fs::path& page) {
 
 class Report : public ::testing::Test {
  protected:
-  // Under the sanitizers a catch and a batch cost a minute and a half; the pages are strings, and the
-  // BVH writer has its own sanitizer tests (MotionBvh), so the release suite checks the pages alone.
+  // A HEAVY test (not built under the sanitizers: the pages are strings, and the BVH writer has its
+  // own sanitizer tests, MotionBvh).
   static void SetUpTestSuite() {
-#ifdef EYECATCH_UNDER_ASAN
-    return;
-#endif
     root_ = fs::temp_directory_path() / ("eyecatch_report_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
@@ -133,11 +129,6 @@ class Report : public ::testing::Test {
     ASSERT_EQ(r.code, 0) << r.err;
     r = RunEyecatch("batch " + kScene + " --trials 2 --jobs 2 --frames --no-plots --quiet --out " + (root_ / "batch").string());
     ASSERT_EQ(r.code, 0) << r.err;
-  }
-  void SetUp() override {
-#ifdef EYECATCH_UNDER_ASAN
-    GTEST_SKIP() << "a catch and a batch under the sanitizers; the release suite runs these";
-#endif
   }
   static void TearDownTestSuite() {
     if (!root_.empty()) fs::remove_all(root_);

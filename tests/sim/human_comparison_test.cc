@@ -10,17 +10,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "tests/sanitizer.h"
-
 namespace eyecatch::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
 TEST(HumanComparison, EveryFindingHoldsAndTheReadmesTableIsTheCommands) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "156 closed-loop trials under the sanitizers; the release suite runs them";
-#endif
   const fs::path dir = fs::temp_directory_path() / ("eyecatch_human_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   HumanComparisonOptions o;
