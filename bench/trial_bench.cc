@@ -2,15 +2,22 @@
 // fraction of the tick each stage takes, from the loop's own stage timers). BM_AdaptivePairedTrial runs
 // the default trial with full sampling and with adaptive sampling (the default) alternately: ticks per
 // second of each, their ratio (the median over pairs) and the eye frames' rays per frame.
+// BM_CatchOutputsPaired runs the default trial with catch's outputs (eye PNGs, the third-person video)
+// alternately written on the loop's thread after each tick (the previous path) and by the writer thread:
+// times real time of each (simulated / wall seconds, outputs included), their ratio, and the seconds
+// the outputs added to the trial (timing.output_s).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "scenes/scene_loader.h"
 #include "sim/closed_loop.h"
+#include "sim/trial_runner.h"
 
 namespace {
 
@@ -73,5 +80,39 @@ void BM_AdaptivePairedTrial(benchmark::State& state) {
   state.counters["shadow_per_frame_adaptive"] = static_cast<double>(a.result.rays.shadow) / frames;
 }
 BENCHMARK(BM_AdaptivePairedTrial)->Unit(benchmark::kMillisecond)->Iterations(4);
+
+void BM_CatchOutputsPaired(benchmark::State& state) {
+  eyecatch::scenes::Scene scene = eyecatch::scenes::DefaultScene();
+  scene.output.plots = false;  // drawn by catch after the trial, by Python
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "eyecatch_bench_catch_outputs";
+  std::vector<double> ratios;
+  double realtime[2] = {0, 0}, output_s[2] = {0, 0}, writer_s[2] = {0, 0};
+  for (auto _ : state) {
+    double wall[2];
+    for (int k = 0; k < 2; ++k) {
+      std::filesystem::remove_all(dir);
+      eyecatch::sim::RunOptions o;
+      o.out_dir = dir.string();
+      o.writer_queue = k == 0 ? 0 : 8;
+      const eyecatch::sim::TrialResult r = eyecatch::sim::RunTrial(scene, o);
+      wall[k] = r.wall_s;
+      realtime[k] += r.sim_time_s / r.wall_s;
+      output_s[k] += r.timing.output_s;
+      const auto& w = r.timing.writer;
+      writer_s[k] += w.third_person_s + w.video_s + w.png_s + w.exr_s + w.labels_s;
+    }
+    ratios.push_back(wall[0] / wall[1]);
+  }
+  std::filesystem::remove_all(dir);
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  const double n = static_cast<double>(state.iterations());
+  state.counters["x_realtime_before"] = realtime[0] / n;
+  state.counters["x_realtime_writer"] = realtime[1] / n;
+  state.counters["writer_speedup"] = ratios[ratios.size() / 2];
+  state.counters["output_s_before"] = output_s[0] / n;
+  state.counters["output_s_writer"] = output_s[1] / n;
+  state.counters["outputs_work_s"] = (writer_s[0] + writer_s[1]) / (2 * n);
+}
+BENCHMARK(BM_CatchOutputsPaired)->Unit(benchmark::kSecond)->Iterations(4);
 
 }  // namespace

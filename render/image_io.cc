@@ -23,13 +23,16 @@ std::string TempPath(const std::string& path) {
 }
 
 void Write(const std::string& path, int width, int height, int channels, OIIO::TypeDesc type, const void* pixels,
-           const Attributes& attributes, bool exr, const char* channel = nullptr) {
+           const Attributes& attributes, Compression compression, bool exr, const char* channel = nullptr) {
   OIIO::ImageSpec spec(width, height, channels, type);
   if (channel) spec.channelnames = {channel};
   for (const auto& [key, value] : attributes) spec.attribute(key, value);
+  const bool fast = compression == Compression::kFast;
   if (exr) {
-    spec.attribute("compression", "zip");
+    spec.attribute("compression", fast ? "zip:1" : "zip");
     spec.attribute("DateTime", "1970:01:01 00:00:00");  // a fixed stamp keeps files byte-identical
+  } else if (fast) {
+    spec.attribute("png:compressionLevel", 1);
   }
   const std::string tmp = TempPath(path);
   auto out = OIIO::ImageOutput::create(path);
@@ -79,23 +82,25 @@ ImageF ReadChannel(const std::string& path, const std::string& name, Attributes*
 
 }  // namespace
 
-void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes) {
-  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT8, image.data(), attributes, false);
+void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes, Compression compression) {
+  Write(path, image.width(), image.height(), image.channels(), OIIO::TypeDesc::UINT8, image.data(), attributes,
+        compression, false);
 }
 
-void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes) {
+void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes, Compression compression) {
   EYECATCH_CHECK(depth.channels() == 1, "depth AOV has one channel");
-  Write(path, depth.width(), depth.height(), 1, OIIO::TypeDesc::FLOAT, depth.data(), attributes, true, "Z");
+  Write(path, depth.width(), depth.height(), 1, OIIO::TypeDesc::FLOAT, depth.data(), attributes, compression, true, "Z");
 }
 
-void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes) {
+void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes,
+                Compression compression) {
   EYECATCH_CHECK(ids.channels() == 1, "id AOV has one channel");
   ImageF f(ids.width(), ids.height(), 1);
   for (std::size_t i = 0; i < ids.size(); ++i) {
     EYECATCH_CHECK(ids.data()[i] < (1u << 24), "ids are exact in float");
     f.data()[i] = static_cast<float>(ids.data()[i]);
   }
-  Write(path, ids.width(), ids.height(), 1, OIIO::TypeDesc::FLOAT, f.data(), attributes, true, "Y");
+  Write(path, ids.width(), ids.height(), 1, OIIO::TypeDesc::FLOAT, f.data(), attributes, compression, true, "Y");
 }
 
 ImageF ReadDepthExr(const std::string& path, Attributes* attributes) { return ReadChannel(path, "Z", attributes); }

@@ -14,9 +14,18 @@
 
 namespace eyecatch::render {
 
-void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes);
-void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes);
-void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes);
+// How hard the encoders work. Both are lossless: a file reads back to the same pixels either way.
+enum class Compression {
+  kSmall,  // PNG deflate level 6 (libpng's default), EXR zip (OpenImageIO's default level): smaller files
+  kFast,   // PNG deflate level 1, EXR zip level 1: datasets, where encoding is a large share of a frame
+};
+
+void WritePng(const std::string& path, const ImageRgb8& image, const Attributes& attributes,
+              Compression compression = Compression::kSmall);
+void WriteDepthExr(const std::string& path, const ImageF& depth, const Attributes& attributes,
+                   Compression compression = Compression::kSmall);
+void WriteIdExr(const std::string& path, const Image<std::uint32_t>& ids, const Attributes& attributes,
+                Compression compression = Compression::kSmall);
 
 // The inverses. Throw InputError naming the path when the file is unreadable or lacks the channel (Z,
 // or Y of whole numbers); an id EXR from before the float channel (uint32 Y) is read too.

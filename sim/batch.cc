@@ -121,6 +121,8 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
         run.timing_in_trial_json = false;
         run.dataset = o.dataset;
         run.dataset_every = o.dataset_every;
+        run.writer_queue = o.writer_queue;
+        run.compression = o.compression;
         single.execute([&] { RunTrial(TrialScene(base, i, o.eye_frames), run); });
         fs::rename(partial, trials_dir / TrialName(i));
       } catch (...) {

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "render/image_io.h"
 #include "scenes/scene.h"
 
 namespace eyecatch::sim {
@@ -42,6 +43,10 @@ struct BatchOptions {
   bool eye_frames = false;  // also write each trial's eye frames
   bool dataset = false;     // eye frames with AOVs and labels (sim/dataset.h)
   int dataset_every = 1;
+  // For each trial (sim/trial_runner.h): the writer thread's queue (0: no writer thread) and the
+  // images' compression.
+  int writer_queue = 8;
+  render::Compression compression = render::Compression::kSmall;
   // Called as trials finish (or are found finished) with (done, total) of this shard.
   std::function<void(int, int)> progress;
   // Writes more index files at the top of DIR (a dataset's labels), after the trials and before the

@@ -603,17 +603,25 @@ FrameMetadata ClosedLoop::eye_metadata() const {
 }
 
 render::Frame ClosedLoop::RenderThirdPerson() {
+  return sim::RenderThirdPerson(impl_->renderer_, impl_->scene_.third_person, third_person_shot());
+}
+
+ThirdPersonShot ClosedLoop::third_person_shot() const {
   const auto& tp = impl_->scene_.third_person;
-  const PinholeCamera camera = render::ThirdPersonCamera(tp);
   // The state of the last tick (t_prev_), which is what eye_frame() shows.
   render::SceneState state = impl_->SceneStateAt(std::min(impl_->t_prev_, impl_->t_));
   state.ball_visible = true;
-  const render::Exposure e = render::Exposure::Still(render::ThirdPersonPose(tp), state);
-  render::FrameRequest r;
-  r.view = render::View::kThirdPerson;
-  r.samples_per_pixel = tp.samples_per_pixel;
-  r.frame_index = (1ull << 40) + impl_->frame_index_;
-  return impl_->renderer_.Render(camera, e, r);
+  ThirdPersonShot shot;
+  shot.exposure = render::Exposure::Still(render::ThirdPersonPose(tp), state);
+  shot.request.view = render::View::kThirdPerson;
+  shot.request.samples_per_pixel = tp.samples_per_pixel;
+  shot.request.frame_index = (1ull << 40) + impl_->frame_index_;
+  return shot;
+}
+
+render::Frame RenderThirdPerson(render::Renderer& renderer, const scenes::ThirdPersonOptions& third_person,
+                                const ThirdPersonShot& shot) {
+  return renderer.Render(render::ThirdPersonCamera(third_person), shot.exposure, shot.request);
 }
 
 }  // namespace eyecatch::sim

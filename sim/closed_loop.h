@@ -41,6 +41,12 @@
 
 namespace eyecatch::sim {
 
+// One third-person frame's scene state and request.
+struct ThirdPersonShot {
+  render::Exposure exposure;
+  render::FrameRequest request;
+};
+
 class ClosedLoop {
  public:
   explicit ClosedLoop(const scenes::Scene& scene);
@@ -61,8 +67,11 @@ class ClosedLoop {
   const render::Frame& eye_frame() const;
   const TickRecord& last_tick() const;
   FrameMetadata eye_metadata() const;
-  // A third-person frame of the current state.
+  // A third-person frame of the current state (the last tick's, which eye_frame() shows), on the
+  // loop's own renderer; or what that frame shows, for a renderer of its own on another thread
+  // (RenderThirdPerson below gives the same bytes).
   render::Frame RenderThirdPerson();
+  ThirdPersonShot third_person_shot() const;
 
   // The summary so far (complete once done()).
   TrialResult Result() const;
@@ -72,5 +81,9 @@ class ClosedLoop {
   class Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Renders `shot` on `renderer`, which must be built from the same scene (render::Renderer(scene, body)).
+render::Frame RenderThirdPerson(render::Renderer& renderer, const scenes::ThirdPersonOptions& third_person,
+                                const ThirdPersonShot& shot);
 
 }  // namespace eyecatch::sim

@@ -21,6 +21,7 @@ void RunDataset(const scenes::Scene& base, const DatasetOptions& o) {
   BatchOptions b = o.batch;
   b.dataset = true;
   b.dataset_every = o.every;
+  b.compression = o.compression;
   const bool coco = o.coco;
   b.write_index = [coco](const std::string& dir) { WriteDatasetIndex(dir, coco); };
   RunBatch(base, b);

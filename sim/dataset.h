@@ -16,9 +16,12 @@
 namespace eyecatch::sim {
 
 struct DatasetOptions {
-  BatchOptions batch;  // out_dir, trials, jobs, shard, progress
+  BatchOptions batch;  // out_dir, trials, jobs, shard, progress, writer_queue
   int every = 1;       // keep every k-th frame
   bool coco = false;
+  // The frames' PNG and EXR compression (both lossless): fast by default, since encoding is a large
+  // share of a dataset frame's cost.
+  render::Compression compression = render::Compression::kFast;
 };
 
 void RunDataset(const scenes::Scene& base, const DatasetOptions& options);

@@ -77,8 +77,19 @@ struct ObserverStats {
   double gaze_error_after_blank_deg = kNaN;  // gaze to ball when the ball reappears after a blank
 };
 
+// Seconds the writer thread (sim/output_queue.h) spent on each kind of output, overlapping the loop.
+struct WriterTiming {
+  double third_person_s = 0;  // rendering the video's frames
+  double video_s = 0;         // encoding them (H.264) and finishing the file
+  double png_s = 0, exr_s = 0, labels_s = 0;  // eye frames, a dataset's AOVs, its labels
+};
+
 struct StageTiming {
-  double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0, output_s = 0;
+  double render_s = 0, perception_s = 0, estimator_s = 0, motor_s = 0;
+  // Wall seconds the outputs added on the loop's thread: copying frames to the writer thread, waiting
+  // for it (a full queue, and the frames still queued when the loop ends), and the trial's own files.
+  double output_s = 0;
+  WriterTiming writer;
 };
 
 // Rays the eye frames traced (render::Frame's counts, summed): primary and shadow rays, and the

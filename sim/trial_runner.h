@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "render/image_io.h"
 #include "scenes/scene.h"
 #include "sim/trial_result.h"
 
@@ -24,6 +25,16 @@ struct RunOptions {
   int dataset_every = 1;
   // For tests of the numerical guards: "STAGE@T" (ClosedLoop::InjectFault); empty: none.
   std::string inject_fault;
+  // The eye frames, AOVs, labels and the video's third-person frames are rendered, encoded and
+  // written on a writer thread (sim/output_queue.h) while the loop runs, holding at most this many
+  // frames; 0: on the loop's thread after each tick (the previous path, for benches and tests). The
+  // files are the same bytes either way.
+  int writer_queue = 8;
+  render::Compression compression = render::Compression::kSmall;  // of the PNGs and EXRs
+  // Called once after the loop, on the caller's thread, with the result (all but its timing) and the
+  // number of outputs still queued, before waiting for them: work that needs only the result (catch's
+  // hand decomposition) overlaps the writer thread's last frames.
+  std::function<void(const TrialResult&, int)> finishing;
 };
 
 TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options);

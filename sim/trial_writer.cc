@@ -32,7 +32,10 @@ ordered_json Vec(const Eigen::Vector3d& v) { return ordered_json::array({Num(v.x
 ordered_json Timing(const TrialResult& r) {
   return {{"render_s", Num(r.timing.render_s)},       {"perception_s", Num(r.timing.perception_s)},
           {"estimator_s", Num(r.timing.estimator_s)}, {"motor_s", Num(r.timing.motor_s)},
-          {"output_s", Num(r.timing.output_s)}};
+          {"output_s", Num(r.timing.output_s)},
+          {"writer", {{"third_person_s", Num(r.timing.writer.third_person_s)}, {"video_s", Num(r.timing.writer.video_s)},
+                      {"png_s", Num(r.timing.writer.png_s)}, {"exr_s", Num(r.timing.writer.exr_s)},
+                      {"labels_s", Num(r.timing.writer.labels_s)}}}};
 }
 
 }  // namespace

@@ -62,8 +62,9 @@ eyecatch_test(human_comparison_test COST 60 TIMEOUT 900 SOURCES sim/human_compar
 # The command line's own pieces that need no program run.
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
-eyecatch_test(sim_test WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc
+eyecatch_test(sim_test WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc
+  sim/trial_writer_thread_test.cc DEPS eyecatch::sim TBB::tbb)
+eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc e2e/catch_outputs_test.cc
               DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json opencv_videoio)
 eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS eyecatch::render nlohmann_json::nlohmann_json)
 eyecatch_test(bad_input_test SOURCES e2e/bad_input_test.cc DEPS eyecatch::core)
@@ -77,6 +78,7 @@ foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test rep
 endforeach()
 eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
   sim/frame_label_test.cc sim/bvh_writer_test.cc
+  sim/output_queue_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)
 
 # A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root).

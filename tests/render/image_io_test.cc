@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -91,6 +92,36 @@ TEST_F(ImageIo, UnwritableDirectoryIsAnInputErrorAndLeavesNothing) {
   EXPECT_THROW(WritePng((dir_ / "missing" / "a.png").string(), img, {}), InputError);
   EXPECT_THROW(ReadRgb8((dir_ / "nothing.png").string(), nullptr), InputError);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 0);
+}
+
+// Compression::kFast is a throughput setting, never a loss: the pixels (the sky's +inf depths too) read
+// back exactly as kSmall's do, while the files differ (it is another setting, not the same one).
+TEST_F(ImageIo, FastCompressionIsLossless) {
+  ImageRgb8 rgb(64, 48, 3);
+  ImageF depth(64, 48, 1);
+  Image<std::uint32_t> ids(64, 48, 1);
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * 64 + x;
+      for (int c = 0; c < 3; ++c) rgb.data()[3 * i + c] = static_cast<std::uint8_t>((x * 5 + y * 3 + c * 40 + (x * y) % 7) & 255);
+      depth.data()[i] = y < 10 ? INFINITY : 1.0f + 0.013f * x + 0.0007f * static_cast<float>(x * y);
+      ids.data()[i] = static_cast<std::uint32_t>((x / 9 + y / 11) % 4);
+    }
+  }
+  const Attributes attrs = {{"eyecatch:seed", "3"}};
+  for (const Compression c : {Compression::kSmall, Compression::kFast}) {
+    const std::string stem = (dir_ / (c == Compression::kFast ? "fast" : "small")).string();
+    WritePng(stem + ".png", rgb, attrs, c);
+    WriteDepthExr(stem + "_depth.exr", depth, attrs, c);
+    WriteIdExr(stem + "_ids.exr", ids, attrs, c);
+    EXPECT_TRUE(ReadRgb8(stem + ".png", nullptr) == rgb);
+    const ImageF d = ReadDepthExr(stem + "_depth.exr", nullptr);
+    EXPECT_EQ(0, std::memcmp(d.data(), depth.data(), depth.size() * sizeof(float)));
+    EXPECT_TRUE(ReadIdExr(stem + "_ids.exr", nullptr) == ids);
+  }
+  const std::string small = (dir_ / "small").string(), fast = (dir_ / "fast").string();
+  EXPECT_NE(Bytes(small + ".png"), Bytes(fast + ".png"));
+  EXPECT_NE(Bytes(small + "_depth.exr"), Bytes(fast + "_depth.exr"));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include "sim/trial_files.h"
@@ -49,13 +51,26 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
     sim::RunOptions options;
     options.out_dir = args->out;
     options.inject_fault = args->inject_fault;
-    if (!args->quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
+    const bool quiet = args->quiet;
+    if (!quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
+    // After the loop the writer thread finishes the queued frames while this one fits the hand.
+    std::optional<HandDecomposition> hand;
+    options.finishing = [&](const sim::TrialResult& r, int queued) {
+      if (!quiet) {
+        std::string what = "simulated";
+        if (queued > 0) what += "; writing the last " + std::to_string(queued) + " queued outputs";
+        if (scene.output.plots) what += queued > 0 ? " while fitting the hand's submovements" : "; fitting the hand's submovements";
+        progress.Step(what);
+      }
+      if (scene.output.plots) hand = FitHandDecomposition(r);
+    };
     const sim::TrialResult r = sim::RunTrial(scene, options);
-    progress.Finish();
     if (scene.output.plots) {
-      WriteHandDecomposition(r, args->out);
+      if (hand) WriteHandDecomposition(*hand, args->out);
+      if (!quiet) progress.Step("plotting trial.png");
       RunPlotScript("plot_trial.py", {args->out});
     }
+    progress.Finish();
     if (r.outcome == "numerical_failure") {
       std::printf("numerical failure: %s -> %s\n", r.outcome_reason.c_str(), args->out.c_str());
       exit_code = 1;  // a failed run

@@ -103,7 +103,7 @@ void WriteDecomposition(const RecordedProfile& profile, const motor::Decompositi
   sim::WriteFileAtomic(dir + "/" + stem + ".json", j.dump(2) + "\n");
 }
 
-void WriteHandDecomposition(const sim::TrialResult& trial, const std::string& dir) {
+std::optional<HandDecomposition> FitHandDecomposition(const sim::TrialResult& trial) {
   const double end = std::isfinite(trial.contact_time_s) ? trial.contact_time_s : INFINITY;
   RecordedProfile profile;
   profile.source = "timeline.csv";
@@ -119,11 +119,15 @@ void WriteHandDecomposition(const sim::TrialResult& trial, const std::string& di
   for (const auto& h : trial.hand_submovements) planned += h.onset_s < end ? 1 : 0;
   motor::DecompositionOptions options;
   options.submovements = std::max(1, planned);
-  if (static_cast<int>(profile.t.size()) < 3 * options.submovements + 1) return;
+  if (static_cast<int>(profile.t.size()) < 3 * options.submovements + 1) return std::nullopt;
   profile.values.resize(static_cast<Eigen::Index>(p.size()), 3);
   for (std::size_t k = 0; k < p.size(); ++k) profile.values.row(k) = p[k].transpose();
-  const motor::Decomposition d = Decompose(profile, options);
-  WriteDecomposition(profile, options, d, dir, "hand_decomposition");
+  motor::Decomposition d = Decompose(profile, options);
+  return HandDecomposition{std::move(profile), options, std::move(d)};
+}
+
+void WriteHandDecomposition(const HandDecomposition& fit, const std::string& dir) {
+  WriteDecomposition(fit.profile, fit.options, fit.decomposition, dir, "hand_decomposition");
 }
 
 }  // namespace eyecatch::tools

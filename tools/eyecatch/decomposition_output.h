@@ -5,6 +5,7 @@
 // atomically. The plot
 // is tools/plots/plot_decomposition.py's (DIR/<stem>.png).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,15 @@ void WriteDecomposition(const RecordedProfile& profile, const motor::Decompositi
                         const motor::Decomposition& d, const std::string& dir, const std::string& stem);
 
 // The trial's palm trajectory up to contact (the hand holds still after it), fitted as positions with
-// as many submovements as the hand controller planned then: DIR/hand_decomposition.{json,csv}, which
-// the trial plot draws over the palm speed. Nothing when too few ticks.
-void WriteHandDecomposition(const sim::TrialResult& trial, const std::string& dir);
+// as many submovements as the hand controller planned then (nothing when too few ticks), and its
+// files DIR/hand_decomposition.{json,csv}, which the trial plot draws over the palm speed. Apart, so
+// that catch fits while its last frames are written and writes the files only once the trial's are.
+struct HandDecomposition {
+  RecordedProfile profile;
+  motor::DecompositionOptions options;
+  motor::Decomposition decomposition;
+};
+std::optional<HandDecomposition> FitHandDecomposition(const sim::TrialResult& trial);
+void WriteHandDecomposition(const HandDecomposition& fit, const std::string& dir);
 
 }  // namespace eyecatch::tools

@@ -29,6 +29,13 @@ void Progress::Update(double done, double total, const char* unit) {
 
 void Progress::Finish() {
   if (drawn_ && tty_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+void Progress::Step(const std::string& what) {
+  Finish();
+  std::fprintf(stderr, "%s: %s\n", label_.c_str(), what.c_str());
+  std::fflush(stderr);
 }
 
 }  // namespace eyecatch::tools

@@ -13,6 +13,8 @@ class Progress {
   // rate counts from the first update's `done`, so work a resumed run found finished does not count.
   void Update(double done, double total, const char* unit);
   void Finish();
+  // A step after the bar (post-processing): "<label>: <what>" on a line of its own.
+  void Step(const std::string& what);
 
  private:
   std::string label_;
