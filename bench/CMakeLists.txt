@@ -6,7 +6,7 @@ function(eyecatch_bench name)
   target_link_libraries(${name} PRIVATE ${B_DEPS} eyecatch::flags benchmark::benchmark benchmark::benchmark_main)
 endfunction()
 
-eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim)
+eyecatch_bench(trial_bench SOURCES trial_bench.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_bench(batch_bench SOURCES batch_bench.cc DEPS eyecatch::sim)
 eyecatch_bench(filter_bench SOURCES filter_bench.cc DEPS eyecatch::estimator)
 eyecatch_bench(motor_bench SOURCES motor_bench.cc DEPS eyecatch::motor)

@@ -8,10 +8,12 @@
 // the outputs added to the trial (timing.output_s).
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,9 @@ void BM_AdaptivePairedTrial(benchmark::State& state) {
 BENCHMARK(BM_AdaptivePairedTrial)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 void BM_CatchOutputsPaired(benchmark::State& state) {
+  // Arg: the threads the loop may use (0: all cores, as catch; 1: as each trial of a batch).
+  std::optional<tbb::global_control> limit;
+  if (state.range(0) > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, state.range(0));
   eyecatch::scenes::Scene scene = eyecatch::scenes::DefaultScene();
   scene.output.plots = false;  // drawn by catch after the trial, by Python
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "eyecatch_bench_catch_outputs";
@@ -113,6 +118,6 @@ void BM_CatchOutputsPaired(benchmark::State& state) {
   state.counters["output_s_writer"] = output_s[1] / n;
   state.counters["outputs_work_s"] = (writer_s[0] + writer_s[1]) / (2 * n);
 }
-BENCHMARK(BM_CatchOutputsPaired)->Unit(benchmark::kSecond)->Iterations(4);
+BENCHMARK(BM_CatchOutputsPaired)->Arg(0)->Arg(1)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(3);
 
 }  // namespace

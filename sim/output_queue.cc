@@ -36,6 +36,7 @@ void OutputQueue::Run() {
     tasks_.pop_front();
     running_task_ = true;
     lock.unlock();
+    changed_.notify_all();  // a place in the queue is free
     const auto t0 = Clock::now();
     std::exception_ptr failure;
     try {
