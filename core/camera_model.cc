@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
@@ -18,11 +19,11 @@ double CameraDescription::Get(const std::string& name) const {
   for (const auto& [key, value] : params) {
     if (key == name) return value;
   }
-  throw InputError("camera description", name, "missing parameter of a '" + model + "' camera");
+  throw InputError("camera description", name, "missing parameter of a '" + eyecatch::ToString(model) + "' camera");
 }
 
 std::string CameraDescription::ToString() const {
-  std::string s = model;
+  std::string s = eyecatch::ToString(model);
   char buf[64];
   for (const auto& [key, value] : params) {
     std::snprintf(buf, sizeof buf, "%.17g", value);  // round-trips doubles exactly
@@ -34,7 +35,14 @@ std::string CameraDescription::ToString() const {
 CameraDescription CameraDescription::Parse(const std::string& text) {
   CameraDescription d;
   std::istringstream in(text);
-  if (!(in >> d.model)) throw InputError("camera description", "", "is empty");
+  std::string model;
+  if (!(in >> model)) throw InputError("camera description", "", "is empty");
+  const std::optional<CameraKind> kind = eyecatch::Parse<CameraKind>(model);
+  if (!kind) {
+    throw InputError("camera description", "model",
+                     "unknown camera model '" + model + "' (" + ChoiceList<CameraKind>() + ")");
+  }
+  d.model = *kind;
   std::string item;
   while (in >> item) {
     const auto eq = item.find('=');
@@ -96,20 +104,19 @@ double AsPositive(const CameraDescription& d, const char* name) {
 }  // namespace
 
 std::unique_ptr<CameraModel> MakeCamera(const CameraDescription& d) {
-  if (d.model == "foveated") {
-    return std::make_unique<FoveatedCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "mar0_rad"),
-                                            AsPositive(d, "e2_rad"));
+  switch (d.model) {
+    case CameraKind::kFoveated:
+      return std::make_unique<FoveatedCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "mar0_rad"),
+                                              AsPositive(d, "e2_rad"));
+    case CameraKind::kPinhole:
+      return std::make_unique<PinholeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
+                                             AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
+    case CameraKind::kFisheye:
+      return std::make_unique<FisheyeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
+                                             AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
   }
-  if (d.model == "pinhole") {
-    return std::make_unique<PinholeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
-                                           AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
-  }
-  if (d.model == "fisheye") {
-    return std::make_unique<FisheyeCamera>(AsSize(d, "width"), AsSize(d, "height"), AsPositive(d, "fx"),
-                                           AsPositive(d, "fy"), d.Get("cx"), d.Get("cy"));
-  }
-  throw InputError("camera description", "model",
-                   "unknown camera model '" + d.model + "' (foveated | pinhole | fisheye)");
+  EYECATCH_CHECK(false, "unknown camera kind");
+  return nullptr;
 }
 
 }  // namespace eyecatch

@@ -16,17 +16,20 @@
 
 #include <Eigen/Core>
 
+#include "core/choices.h"
+
 namespace eyecatch {
 
 // A camera model's kind and parameters as name/value pairs: what image metadata carries so anyone can
 // rebuild the model (MakeCamera) and turn pixels back into rays.
 struct CameraDescription {
-  std::string model;                                  // "foveated" | "pinhole" | "fisheye"
+  CameraKind model = CameraKind::kFoveated;
   std::vector<std::pair<std::string, double>> params; // model-specific, SI units, radians
 
   double Get(const std::string& name) const;          // throws InputError when absent
   std::string ToString() const;                       // "foveated width=256 height=256 mar0_rad=..."
   static CameraDescription Parse(const std::string& text);  // inverse of ToString; throws InputError
+                                                           // (also on an unknown model)
 };
 
 class CameraModel {
@@ -72,7 +75,7 @@ class CameraModel {
   virtual bool AllPixelsValid() const { return true; }
 };
 
-// Rebuilds a camera model from its description; throws InputError on an unknown model or bad params.
+// Rebuilds a camera model from its description; throws InputError on bad params.
 std::unique_ptr<CameraModel> MakeCamera(const CameraDescription& description);
 
 }  // namespace eyecatch

@@ -60,7 +60,7 @@ double FisheyeCamera::PixelAngularSize(const Eigen::Vector2d& uv) const {
 double FisheyeCamera::HalfFieldOfView() const { return (0.5 * width_) / fx_; }
 
 CameraDescription FisheyeCamera::Describe() const {
-  return {"fisheye",
+  return {CameraKind::kFisheye,
           {{"width", width_}, {"height", height_}, {"fx", fx_}, {"fy", fy_}, {"cx", cx_}, {"cy", cy_}}};
 }
 

@@ -162,7 +162,7 @@ double FoveatedCamera::PixelAngularSize(const Eigen::Vector2d& uv) const {
 }
 
 CameraDescription FoveatedCamera::Describe() const {
-  return {"foveated",
+  return {CameraKind::kFoveated,
           {{"width", width_}, {"height", height_}, {"mar0_rad", mar0_}, {"e2_rad", e2_}}};
 }
 

@@ -61,7 +61,7 @@ double PinholeCamera::PixelAngularSize(const Eigen::Vector2d& uv) const {
 double PinholeCamera::HalfFieldOfView() const { return std::atan2(0.5 * width_, fx_); }
 
 CameraDescription PinholeCamera::Describe() const {
-  return {"pinhole",
+  return {CameraKind::kPinhole,
           {{"width", width_}, {"height", height_}, {"fx", fx_}, {"fy", fy_}, {"cx", cx_}, {"cy", cy_}}};
 }
 

@@ -27,7 +27,6 @@ bool TrackerOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (filter != "ukf" && filter != "ekf" && filter != "kf") return fail("filter must be ukf, ekf or kf");
   if (!UkfOptions{ukf_alpha, ukf_beta, ukf_kappa, update_iterations}.IsValid(6, why)) return false;
   if (!(accel_noise_psd >= 0 && std::isfinite(accel_noise_psd))) return fail("accel_noise_psd must be >= 0");
   if (!(initial_velocity_sigma_mps > 0 && std::isfinite(initial_velocity_sigma_mps))) {

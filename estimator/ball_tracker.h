@@ -28,6 +28,7 @@
 
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
+#include "core/choices.h"
 #include "core/measurement.h"
 
 namespace eyecatch::estimator {
@@ -37,7 +38,7 @@ class BallFilter;
 }
 
 struct TrackerOptions {
-  std::string filter = "ukf";             // ukf | ekf | kf
+  FilterKind filter = FilterKind::kUkf;
   double ukf_alpha = 1.0, ukf_beta = 2.0, ukf_kappa = 0.0;  // sigma points (estimator/unscented_kalman_filter.h)
   // Updates per measurement: 1 is the standard UKF / EKF; 2 or more iterate the linearisation at the
   // posterior (UKF: posterior linearisation, EKF: Gauss-Newton). The first steps after the start, when

@@ -56,6 +56,7 @@
 #include <Eigen/Geometry>
 
 #include "core/camera_model.h"
+#include "core/choices.h"
 #include "core/image.h"
 #include "core/measurement.h"
 #include "perception/cap_fit.h"
@@ -64,9 +65,6 @@
 #include "perception/sensor_model.h"
 
 namespace eyecatch::perception {
-
-enum class NoiseModel { kImage, kNeural };
-const char* NoiseModelName(NoiseModel model);  // "image" | "neural"
 
 struct DetectorOptions {
   // What the observer knows in advance: the ball's nominal colour and size and, when trials draw them

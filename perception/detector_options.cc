@@ -1,12 +1,10 @@
-// DetectorOptions' checks, and the names of the noise models and of the reasons (ball_detector.h).
+// DetectorOptions' checks, and the names of the reasons (ball_detector.h).
 
 #include <string>
 
 #include "perception/ball_detector.h"
 
 namespace eyecatch::perception {
-
-const char* NoiseModelName(NoiseModel model) { return model == NoiseModel::kNeural ? "neural" : "image"; }
 
 bool DetectorOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* m) {

@@ -65,12 +65,12 @@ struct Column {
   Kind kind;
   double (*number)(const TickRecord&) = nullptr;
   bool (*flag)(const TickRecord&) = nullptr;
-  const std::string& (*text)(const TickRecord&) = nullptr;
+  std::string (*text)(const TickRecord&) = nullptr;
 };
 
 Column Num(const char* name, double (*f)(const TickRecord&)) { return {name, Kind::kNumber, f, nullptr, nullptr}; }
 Column Flag(const char* name, bool (*f)(const TickRecord&)) { return {name, Kind::kFlag, nullptr, f, nullptr}; }
-Column Text(const char* name, const std::string& (*f)(const TickRecord&)) {
+Column Text(const char* name, std::string (*f)(const TickRecord&)) {
   return {name, Kind::kString, nullptr, nullptr, f};
 }
 
@@ -78,8 +78,8 @@ Column Text(const char* name, const std::string& (*f)(const TickRecord&)) {
 const std::vector<Column>& TimelineColumns() {
   static const std::vector<Column> columns = {
       Num("t_s", [](const TickRecord& t) { return t.t_s; }),
-      Text("phase", [](const TickRecord& t) -> const std::string& { return t.phase; }),
-      Text("hand_phase", [](const TickRecord& t) -> const std::string& { return t.hand_phase; }),
+      Text("phase", [](const TickRecord& t) { return eyecatch::ToString(t.phase); }),
+      Text("hand_phase", [](const TickRecord& t) { return eyecatch::ToString(t.hand_phase); }),
       Num("ball_x", [](const TickRecord& t) { return t.ball_W.x(); }),
       Num("ball_y", [](const TickRecord& t) { return t.ball_W.y(); }),
       Num("ball_z", [](const TickRecord& t) { return t.ball_W.z(); }),
@@ -90,7 +90,7 @@ const std::vector<Column>& TimelineColumns() {
       Num("est_err_m", [](const TickRecord& t) { return t.est_error_m; }),
       Num("nees", [](const TickRecord& t) { return t.nees; }),
       Flag("meas", [](const TickRecord& t) { return t.meas; }),
-      Text("meas_reason", [](const TickRecord& t) -> const std::string& { return t.meas_reason; }),
+      Text("meas_reason", [](const TickRecord& t) { return t.meas_reason; }),
       Num("nis", [](const TickRecord& t) { return t.nis; }),
       Num("meas_t_s", [](const TickRecord& t) { return t.meas_t_s; }),
       Flag("ball_visible", [](const TickRecord& t) { return t.ball_visible; }),
@@ -418,8 +418,8 @@ PYBIND11_MODULE(_eyecatch, m) {
 
   py::class_<TrialResult>(m, "TrialResult", "A trial's summary (trial.json)")
       .def_readonly("caught", &TrialResult::caught)
-      .def_readonly("outcome", &TrialResult::outcome)
-      .def_readonly("outcome_reason", &TrialResult::outcome_reason)
+      .def_property_readonly("outcome", [](const TrialResult& r) { return eyecatch::ToString(r.outcome); })
+      .def_property_readonly("outcome_reason", &eyecatch::sim::OutcomeReasonText)
       .def_readonly("catch_time_s", &TrialResult::catch_time_s)
       .def_readonly("contact_time_s", &TrialResult::contact_time_s)
       .def_readonly("decision_time_s", &TrialResult::decision_time_s)

@@ -7,11 +7,13 @@
 namespace eyecatch::render {
 
 std::unique_ptr<CameraModel> MakeEyeCamera(const scenes::EyeOptions& eye) {
-  if (eye.camera == "pinhole") {
-    return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
-  }
-  if (eye.camera == "fisheye") {
-    return std::make_unique<FisheyeCamera>(FisheyeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+  switch (eye.camera) {
+    case CameraKind::kPinhole:
+      return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+    case CameraKind::kFisheye:
+      return std::make_unique<FisheyeCamera>(FisheyeCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg)));
+    case CameraKind::kFoveated:
+      break;
   }
   return std::make_unique<FoveatedCamera>(eye.width, eye.height, eye.mar0_arcmin * kArcminToRad, DegToRad(eye.e2_deg));
 }

@@ -38,8 +38,6 @@ enum Link : int { kPelvis, kTorso, kHead, kRUpperArm, kRForearm, kRHand, kLUpper
 Link ParentLink(Link link);
 const char* LinkName(Link link);
 
-enum class Side { kRight, kLeft };
-
 enum class Material : int { kShirt, kSkin, kTrousers };
 
 struct Capsule {

@@ -12,7 +12,12 @@
 
 #include <Eigen/Core>
 
+#include "core/choices.h"
+
 namespace eyecatch::scenes {
+
+// Which side of the body: the catching hand, and the humanoid's arms (scenes/humanoid.h).
+enum class Side { kRight, kLeft };
 
 struct Interval {
   double from_s = 0.0;
@@ -39,7 +44,7 @@ struct BallOptions {
 struct CharacterOptions {
   Eigen::Vector3d position{0.0, 0.0, 0.0};  // feet, on the ground
   double yaw_deg = 0.0;                     // 0 = facing +x
-  std::string hand = "right";               // right | left: the catching hand
+  Side hand = Side::kRight;                 // the catching hand
   // Where the eye looks before the throw (the thrower's hand); defaults to the launch position.
   std::optional<Eigen::Vector3d> initial_fixation;
   Eigen::Vector3d shirt_color{0.18, 0.25, 0.45};
@@ -47,7 +52,7 @@ struct CharacterOptions {
 };
 
 struct EyeOptions {
-  std::string camera = "foveated";  // foveated | pinhole | fisheye
+  CameraKind camera = CameraKind::kFoveated;
   int width = 256, height = 256;    // eye.image_size
   int samples_per_pixel = 4;
   bool adaptive_sampling = true;    // all samples only near edges of the one-sample image
@@ -65,7 +70,7 @@ struct PerceptionOptions {
   double acuity_arcmin = 1.0;       // MAR0 of the modelled observer
   std::vector<Interval> occlusions; // the ball is not visible in these windows
   int min_blob_px = 3;              // smaller blobs give no measurement
-  std::string noise_model = "neural"; // neural (a person: the report's Eq. 1 on top) | image
+  NoiseModel noise_model = NoiseModel::kNeural;  // a person: the report's Eq. 1 on top of the image's
   double coverage_noise = 0.1;      // image: prior noise of one pixel's ball coverage (0..1)
   double depth_weber = 0.002;       // image: floor of the relative depth error
   double chroma_tolerance = 0.07;   // chromaticity distance that still counts as the ball's colour
@@ -78,7 +83,7 @@ struct PerceptionOptions {
 };
 
 struct EstimatorOptions {
-  std::string filter = "ukf";              // ukf | ekf | kf
+  FilterKind filter = FilterKind::kUkf;
   double accel_noise_psd = 0.05;           // m^2/s^3: continuous white acceleration
   double initial_velocity_sigma_mps = 4.0; // velocity prior before the first measurements
   double ukf_alpha = 1.0, ukf_beta = 2.0, ukf_kappa = 0.0;  // scaled sigma points
@@ -209,3 +214,10 @@ struct Scene {
 };
 
 }  // namespace eyecatch::scenes
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<scenes::Side> {
+  static constexpr std::array<std::string_view, 2> kNames{"right", "left"};
+};
+}  // namespace eyecatch

@@ -151,7 +151,7 @@ void Resolve(Binder& b) {
   // Eye: two of image_size, fov_deg and mar0_arcmin fix the third.
   EyeOptions& eye = s.eye;
   if (eye.mar0_arcmin > 0.0) {
-    if (eye.camera != "foveated") throw InputError(file, "eye.mar0_arcmin", "applies to the foveated camera only");
+    if (eye.camera != CameraKind::kFoveated) throw InputError(file, "eye.mar0_arcmin", "applies to the foveated camera only");
     const double mar0 = eye.mar0_arcmin * kArcminToRad, e2 = DegToRad(eye.e2_deg);
     if (given("eye.image_size") && given("eye.fov_deg")) {
       throw InputError(file, "eye.mar0_arcmin", "give two of eye.image_size, eye.fov_deg and eye.mar0_arcmin");
@@ -169,7 +169,7 @@ void Resolve(Binder& b) {
       // Keep mar0 exact: the field of view follows from the rounded size.
       eye.fov_deg = RadToDeg(2.0 * FoveatedCamera(n, n, mar0, e2).HalfFieldOfView());
     }
-  } else if (eye.camera == "foveated") {
+  } else if (eye.camera == CameraKind::kFoveated) {
     const auto cam = FoveatedCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg), DegToRad(eye.e2_deg));
     eye.mar0_arcmin = cam.mar0_rad() / kArcminToRad;
     s.derived.push_back("eye.mar0_arcmin");

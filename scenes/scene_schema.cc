@@ -106,23 +106,18 @@ KeyEntry Bool(std::string path, std::string doc, Get get) {
   return e;
 }
 
-template <typename Get>
-KeyEntry Choice(std::string path, std::vector<std::string> choices, std::string doc, Get get) {
-  std::string type;
-  for (const auto& c : choices) type += (type.empty() ? "" : " | ") + c;
+// One of an enum's names (core/choice.h), in the order the enum declares them.
+template <typename E, typename Get>
+KeyEntry Choice(std::string path, std::string doc, Get get) {
+  const std::string type = ChoiceList<E>();
   KeyEntry e{path, type, std::move(doc), nullptr, nullptr};
-  e.bind = [path, choices, type, get](Scene& s, const YAML::Node& n, Src src) {
+  e.bind = [path, type, get](Scene& s, const YAML::Node& n, Src src) {
     const std::string w = WhereOf(n, src);
-    if (!n.IsScalar()) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
-    for (const auto& c : choices) {
-      if (n.Scalar() == c) {
-        get(s) = c;
-        return;
-      }
-    }
-    throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+    const std::optional<E> choice = n.IsScalar() ? Parse<E>(n.Scalar()) : std::nullopt;
+    if (!choice) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+    get(s) = *choice;
   };
-  e.show = [get](const Scene& s) { return get(const_cast<Scene&>(s)); };
+  e.show = [get](const Scene& s) { return ToString(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -345,8 +340,8 @@ std::vector<KeyEntry> BuildKeys() {
                    [](Scene& s) -> Eigen::Vector3d& { return s.character.position; }));
   k.push_back(Number("character.yaw_deg", Closed(-360.0, 360.0), "facing; 0 = +x",
                      [](Scene& s) -> double& { return s.character.yaw_deg; }));
-  k.push_back(Choice("character.hand", {"right", "left"}, "the catching hand",
-                     [](Scene& s) -> std::string& { return s.character.hand; }));
+  k.push_back(Choice<Side>("character.hand", "the catching hand",
+                           [](Scene& s) -> Side& { return s.character.hand; }));
   k.push_back(OptionalVec3("character.initial_fixation", Closed(-100.0, 100.0),
                            "where the eye looks before the throw; null = the launch position",
                            [](Scene& s) -> std::optional<Eigen::Vector3d>& { return s.character.initial_fixation; }));
@@ -355,8 +350,8 @@ std::vector<KeyEntry> BuildKeys() {
   k.push_back(Vec3("character.skin_color", Closed(0.0, 1.0), "linear RGB of head, forearms and hands",
                    [](Scene& s) -> Eigen::Vector3d& { return s.character.skin_color; }));
   // Eye.
-  k.push_back(Choice("eye.camera", {"foveated", "pinhole", "fisheye"}, "eye camera model (fisheye: equidistant)",
-                     [](Scene& s) -> std::string& { return s.eye.camera; }));
+  k.push_back(Choice<CameraKind>("eye.camera", "eye camera model (fisheye: equidistant)",
+                                 [](Scene& s) -> CameraKind& { return s.eye.camera; }));
   {
     KeyEntry e = Size2("eye.image_size", 8, 4096, "eye image size in pixels (with mar0_arcmin: derived)",
                        [](Scene& s) { return IntPairRef{s.eye.width, s.eye.height}; });
@@ -396,10 +391,10 @@ std::vector<KeyEntry> BuildKeys() {
                         [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
   k.push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
                       [](Scene& s) -> int& { return s.perception.min_blob_px; }));
-  k.push_back(Choice("perception.noise_model", {"neural", "image"},
+  k.push_back(Choice<NoiseModel>("perception.noise_model",
                      "neural: a person, the report's eye-frame noise (Eq. 1) on top of the image's; image: "
                      "what the image shows, blurred by the acuity only",
-                     [](Scene& s) -> std::string& { return s.perception.noise_model; }));
+                     [](Scene& s) -> NoiseModel& { return s.perception.noise_model; }));
   k.push_back(Number("perception.coverage_noise", Positive(1.0), "image: prior noise of a pixel's ball coverage",
                      [](Scene& s) -> double& { return s.perception.coverage_noise; }));
   k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "image: floor of the relative depth error",
@@ -424,9 +419,9 @@ std::vector<KeyEntry> BuildKeys() {
                      "... to this long after its end (Burr, Morrone & Ross 1994: to ~50 ms after)",
                      [](Scene& s) -> double& { return s.perception.suppression_after_s; }));
   // Estimator.
-  k.push_back(Choice("estimator.filter", {"ukf", "ekf", "kf"},
+  k.push_back(Choice<FilterKind>("estimator.filter",
                      "ukf; ekf (autodiff Jacobians); kf (Cartesian conversion, gravity only: Yeo et al.)",
-                     [](Scene& s) -> std::string& { return s.estimator.filter; }));
+                     [](Scene& s) -> FilterKind& { return s.estimator.filter; }));
   k.push_back(Number("estimator.accel_noise_psd", NonNegative(100.0), "white acceleration density (m^2/s^3)",
                      [](Scene& s) -> double& { return s.estimator.accel_noise_psd; }));
   k.push_back(Number("estimator.initial_velocity_sigma_mps", Positive(100.0), "velocity prior",

@@ -38,6 +38,15 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+HandPhase LoggedPhase(motor::HandPhase phase) {
+  switch (phase) {
+    case motor::HandPhase::kRest: return HandPhase::kRest;
+    case motor::HandPhase::kReactive: return HandPhase::kReactive;
+    case motor::HandPhase::kProactive: return HandPhase::kProactive;
+  }
+  return HandPhase::kRest;
+}
+
 }  // namespace
 
 class ClosedLoop::Impl {
@@ -101,7 +110,7 @@ class ClosedLoop::Impl {
 
   bool eye_aovs_ = false;
   std::string numerical_failure_;                      // why the trial stopped, when it did
-  std::optional<std::pair<std::string, double>> fault_;  // InjectFault: (stage, time)
+  std::optional<std::pair<FaultStage, double>> fault_;  // InjectFault: (stage, time)
   bool failed() const { return !numerical_failure_.empty(); }
   void Fail(double t, const std::string& what);
   // Saccadic suppression: the frame of time t (its whole exposure) falls near a saccade known by now.
@@ -140,8 +149,8 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       tracker_(TrackerOptionsFor(scene)),
       gaze_ctl_(motor::GazeOptions::FromScene(scene.motor)),
       head_ctl_(motor::HeadOptions::FromScene(scene.motor)),
-      hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == "right")),
-      side_(scene.character.hand == "right" ? scenes::Side::kRight : scenes::Side::kLeft),
+      hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == scenes::Side::kRight)),
+      side_(scene.character.hand),
       judge_(ContactOptions::FromScene(scene.motor, hand_ctl_.options().reach_m)) {
   ik_.damping = scene.motor.ik_damping;
   ik_.blend = scene.motor.ik_blend;
@@ -413,8 +422,10 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
   const Eigen::Vector3d p_WEye = now.X_WE.translation();
   const Eigen::Vector3d palm_now = body_.PalmPosition_W(now.pose, side_);
   const auto& est = tracker_.estimate();
-  rec.phase = gaze_ctl_.InSaccade(gaze_, t) ? "saccade" : gaze_ctl_.PursuitBegun(gaze_, t) ? "pursuit" : "fixation";
-  rec.hand_phase = caught_ && t >= catch_t_ ? "holding" : motor::HandPhaseName(hand_.phase);
+  rec.phase = gaze_ctl_.InSaccade(gaze_, t)      ? GazePhase::kSaccade
+              : gaze_ctl_.PursuitBegun(gaze_, t) ? GazePhase::kPursuit
+                                                 : GazePhase::kFixation;
+  rec.hand_phase = caught_ && t >= catch_t_ ? HandPhase::kHolding : LoggedPhase(hand_.phase);
   rec.ball_W = BallAt(t);
   rec.ball_visible = BallVisible(t);
   if (est) {
@@ -492,8 +503,10 @@ void ClosedLoop::Impl::Fail(double t, const std::string& what) {
 void ClosedLoop::Impl::InjectFaults(double t, motor::PalmTarget* target) {
   if (!fault_ || t < fault_->second - 1e-9) return;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (fault_->first == "hand_target") target->p_W.x() = nan;
-  if (fault_->first == "gaze") gaze_.pursuit_velocity.x() = nan;
+  switch (fault_->first) {
+    case FaultStage::kHandTarget: target->p_W.x() = nan; break;
+    case FaultStage::kGaze: gaze_.pursuit_velocity.x() = nan; break;
+  }
   fault_.reset();
 }
 
@@ -520,8 +533,9 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.throw_.ball_color = scene_.ball.color;
   r.throw_.sun_intensity = scene_.light.sun_intensity;
   r.caught = caught_;
-  r.outcome = failed() ? "numerical_failure" : OutcomeName(judge_.outcome());
-  r.outcome_reason = failed() ? numerical_failure_ : judge_.reason();
+  r.outcome = failed() ? Outcome::kNumericalFailure : judge_.outcome();
+  r.outcome_reason = failed() ? OutcomeReason::kNone : judge_.reason();
+  r.failure = numerical_failure_;
   r.catch_time_s = catch_t_;
   r.contact_time_s = judge_.contact_time_s();
   r.contact_distance_m = judge_.contact_distance_m();
@@ -577,12 +591,7 @@ bool ClosedLoop::done() const { return impl_->done_; }
 double ClosedLoop::t_s() const { return impl_->t_; }
 const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
 void ClosedLoop::set_eye_aovs(bool on) { impl_->eye_aovs_ = on; }
-void ClosedLoop::InjectFault(const std::string& stage, double t_s) {
-  if (stage != "hand_target" && stage != "gaze") {
-    throw InputError("argument --inject-fault", "", "unknown stage '" + stage + "' (hand_target | gaze)");
-  }
-  impl_->fault_ = std::make_pair(stage, t_s);
-}
+void ClosedLoop::InjectFault(FaultStage stage, double t_s) { impl_->fault_ = std::make_pair(stage, t_s); }
 const TickRecord& ClosedLoop::last_tick() const { return impl_->timeline_.back(); }
 const StageTiming& ClosedLoop::timing() const { return impl_->timing_; }
 TrialResult ClosedLoop::Result() const { return impl_->Result(); }

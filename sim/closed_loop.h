@@ -34,12 +34,16 @@
 #include <optional>
 #include <string>
 
+#include "core/choice.h"
 #include "core/frame_metadata.h"
 #include "render/eye_renderer.h"
 #include "scenes/scene.h"
 #include "sim/trial_result.h"
 
 namespace eyecatch::sim {
+
+// The stages ClosedLoop::InjectFault can turn NaN.
+enum class FaultStage { kHandTarget, kGaze };
 
 class ClosedLoop {
  public:
@@ -53,10 +57,9 @@ class ClosedLoop {
 
   // Eye frames also carry depth and object-id AOVs (datasets).
   void set_eye_aovs(bool on);
-  // For tests of the numerical guards: from time t_s on, `stage` (hand_target | gaze) turns NaN once.
-  // The loop must then end the trial with outcome numerical_failure and a reason, never move on
-  // garbage. Throws InputError for an unknown stage.
-  void InjectFault(const std::string& stage, double t_s);
+  // For tests of the numerical guards: from time t_s on, `stage` turns NaN once. The loop must then
+  // end the trial with outcome numerical_failure and a reason, never move on garbage.
+  void InjectFault(FaultStage stage, double t_s);
   // The last tick's eye frame, its metadata, and its record (truth included: for labels and scores).
   const render::Frame& eye_frame() const;
   const TickRecord& last_tick() const;
@@ -74,3 +77,10 @@ class ClosedLoop {
 };
 
 }  // namespace eyecatch::sim
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<sim::FaultStage> {
+  static constexpr std::array<std::string_view, 2> kNames{"hand_target", "gaze"};
+};
+}  // namespace eyecatch

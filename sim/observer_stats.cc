@@ -28,7 +28,10 @@ double PursuitGain(const std::vector<TickRecord>& tl) {
   std::vector<double> gains;
   for (std::size_t i = 1; i < tl.size(); ++i) {
     const TickRecord &a = tl[i - 1], &b = tl[i];
-    if (a.phase != "pursuit" || b.phase != "pursuit" || !a.ball_visible || b.hand_phase == "holding") continue;
+    if (a.phase != GazePhase::kPursuit || b.phase != GazePhase::kPursuit || !a.ball_visible ||
+        b.hand_phase == HandPhase::kHolding) {
+      continue;
+    }
     const double dt = b.t_s - a.t_s;
     const double ball = AngleBetween(Ball(a), Ball(b)) / dt, gaze = AngleBetween(Gaze(a), Gaze(b)) / dt;
     if (ball > DegToRad(5.0)) gains.push_back(gaze / ball);
@@ -51,7 +54,7 @@ ObserverStats MeasureObserver(const std::vector<TickRecord>& tl, const std::vect
   }
   s.visual_delay_s = Median(delays);
   for (const auto& r : tl) {
-    if (r.phase != "saccade" || !r.ball_visible) continue;
+    if (r.phase != GazePhase::kSaccade || !r.ball_visible) continue;
     ++s.saccade_frames;
     s.saccade_frames_used += used.count(Key(r.t_s)) ? 1 : 0;
   }
@@ -66,7 +69,7 @@ ObserverStats MeasureObserver(const std::vector<TickRecord>& tl, const std::vect
   // The first frame after each blank in flight (the ball hidden, then seen again before the catch).
   std::vector<double> after_blank;
   for (std::size_t i = 1; i < tl.size(); ++i) {
-    if (!tl[i - 1].ball_visible && tl[i].ball_visible && tl[i].hand_phase != "holding") {
+    if (!tl[i - 1].ball_visible && tl[i].ball_visible && tl[i].hand_phase != HandPhase::kHolding) {
       after_blank.push_back(RadToDeg(AngleBetween(Gaze(tl[i]), Ball(tl[i]))));
     }
   }

@@ -104,9 +104,9 @@ struct Rig {
 
 Rig MakeRig(const scenes::Scene& base, const PerceptionGridOptions& o) {
   Rig rig;
-  for (const std::string& name : o.cameras) {
+  for (const CameraKind kind : o.cameras) {
     scenes::EyeOptions eye = base.eye;
-    eye.camera = name;
+    eye.camera = kind;
     eye.width = eye.height = o.image_size;
     // The size and the field of view fix the foveated retina's MAR0, as the scene loader derives it.
     eye.mar0_arcmin = FoveatedCamera::FromFieldOfView(eye.width, eye.height, DegToRad(eye.fov_deg), DegToRad(eye.e2_deg))
@@ -125,7 +125,7 @@ Rig MakeRig(const scenes::Scene& base, const PerceptionGridOptions& o) {
       // What the image shows: the image-limited observer, its acuity off (a person's noise on top is
       // Gaussian by construction and would only blur the score).
       perception::DetectorOptions options = DetectorOptionsFor(s);
-      options.noise_model = perception::NoiseModel::kImage;
+      options.noise_model = NoiseModel::kImage;
       options.image_acuity_rad = 0.0;
       for (const auto& camera : rig.cameras) {
         rig.detectors.push_back(std::make_unique<perception::BallDetector>(*camera, options));
@@ -273,7 +273,7 @@ std::string GridCsv(const std::vector<GridCell>& cells) {
   char b[256];
   for (const GridCell& c : cells) {
     std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,", c.light_level, c.exposure.exposure_s,
-                  EyeMotionName(c.exposure.motion), c.camera.c_str(), c.color.x(), c.color.y(), c.color.z(), c.frames, c.measured, Share(c.measured, c.frames),
+                  EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(), c.color.z(), c.frames, c.measured, Share(c.measured, c.frames),
                   Share(c.direction_inside, c.measured), Share(c.range_inside, c.measured), c.median_direction_arcmin,
                   c.median_direction_px, c.median_range_percent);
     out += b + Reasons(c) + "\n";
@@ -289,7 +289,7 @@ std::string GridFramesCsv(const std::vector<GridCell>& cells) {
   for (const GridCell& c : cells) {
     for (const GridFrame& f : c.frame_results) {
       std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
-                    c.exposure.exposure_s, EyeMotionName(c.exposure.motion), c.camera.c_str(), c.color.x(), c.color.y(),
+                    c.exposure.exposure_s, EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(),
                     c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, f.reason.c_str(), f.radius_px, f.snr,
                     f.direction_md, f.range_z, f.direction_arcmin, f.range_percent, f.direction_sigma_arcmin,
                     f.range_sigma_percent, f.rho_arcmin);
@@ -306,7 +306,7 @@ std::string GridMarkdown(const std::vector<GridCell>& cells) {
   char b[320];
   for (const GridCell& c : cells) {
     std::snprintf(b, sizeof b, "| %s | %s | %s | %.2f %.2f %.2f | %d of %d | %.0f%%, %.0f%% | %.2f arcmin, %.2f%% | %s |\n",
-                  LightName(c.light_level).c_str(), ExposureName(c.exposure).c_str(), c.camera.c_str(), c.color.x(),
+                  LightName(c.light_level).c_str(), ExposureName(c.exposure).c_str(), ToString(c.camera).c_str(), c.color.x(),
                   c.color.y(), c.color.z(), c.measured,
                   c.frames, 100 * Share(c.direction_inside, c.measured), 100 * Share(c.range_inside, c.measured),
                   c.median_direction_arcmin, c.median_range_percent, Reasons(c).c_str());

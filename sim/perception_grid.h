@@ -38,7 +38,7 @@ struct PerceptionGridOptions {
   std::vector<ExposureCase> exposures{{0.0, EyeMotion::kStill},    {0.005, EyeMotion::kPursuit},
                                       {0.01, EyeMotion::kPursuit}, {0.02, EyeMotion::kPursuit},
                                       {0.01, EyeMotion::kSaccade}, {0.02, EyeMotion::kSaccade}};
-  std::vector<std::string> cameras{"foveated", "pinhole", "fisheye"};
+  std::vector<CameraKind> cameras{CameraKind::kFoveated, CameraKind::kPinhole, CameraKind::kFisheye};
   // The ball's colours, taken in turn: the scene's orange and a yellow-green tennis ball.
   std::vector<Eigen::Vector3d> colors{{1.0, 0.45, 0.05}, {0.55, 0.75, 0.08}};
   int frames_per_cell = 16;
@@ -71,7 +71,7 @@ struct GridFrame {
 struct GridCell {
   double light_level = 0.0;
   ExposureCase exposure;
-  std::string camera;
+  CameraKind camera = CameraKind::kFoveated;
   Eigen::Vector3d color = Eigen::Vector3d::Zero();
   int frames = 0;              // ball wholly visible and inside the image
   int measured = 0;

@@ -319,7 +319,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
     variant(s);
     const TrialResult r = RunTrial(s, RunOptions{});
     const std::string subset = TimelineSubset(TimelineCsv(r));
-    ordered_json summary = {{"outcome", r.outcome}, {"saccades", r.saccades.size()},
+    ordered_json summary = {{"outcome", ToString(r.outcome)}, {"saccades", r.saccades.size()},
                             {"catch_time_s", std::isfinite(r.catch_time_s) ? ordered_json(r.catch_time_s) : ordered_json()},
                             {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
     out_json["trials"][name] = summary;
@@ -332,7 +332,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
       std::string why;
       const auto& ref = ref_json["trials"][name];
       if (ref["outcome"] != summary["outcome"] || ref["saccades"] != summary["saccades"]) {
-        why = "outcome " + r.outcome + " with " + std::to_string(r.saccades.size()) + " saccades, was " +
+        why = "outcome " + ToString(r.outcome) + " with " + std::to_string(r.saccades.size()) + " saccades, was " +
               ref["outcome"].get<std::string>() + " with " + std::to_string(ref["saccades"].get<int>());
       }
       for (const char* k : {"catch_time_s", "decision_time_s"}) {

@@ -20,12 +20,12 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   o.depth_weber = s.perception.depth_weber;
   o.chroma_tolerance = s.perception.chroma_tolerance;
   o.gate_sigmas = s.perception.gate_sigmas;
-  o.noise_model = s.perception.noise_model == "neural" ? perception::NoiseModel::kNeural : perception::NoiseModel::kImage;
+  o.noise_model = s.perception.noise_model;
   o.neural.acuity_rad = s.perception.acuity_arcmin * kArcminToRad;
   o.neural.e2_rad = DegToRad(s.perception.neural_e2_deg);
   o.neural.depth_weber = s.perception.neural_depth_weber;
   o.neural.seed = s.seed;
-  if (o.noise_model == perception::NoiseModel::kImage) o.image_acuity_rad = o.neural.acuity_rad;
+  if (o.noise_model == NoiseModel::kImage) o.image_acuity_rad = o.neural.acuity_rad;
   return o;
 }
 

@@ -20,23 +20,13 @@ ContactOptions ContactOptions::FromScene(const scenes::MotorOptions& m, double r
   return o;
 }
 
-const char* OutcomeName(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kRunning: return "running";
-    case Outcome::kCaught: return "caught";
-    case Outcome::kDropped: return "touched_but_dropped";
-    case Outcome::kMissed: return "missed";
-  }
-  return "?";
-}
-
 ContactJudge::ContactJudge(const ContactOptions& options) : options_(options) {
   options_.touch_radius_m = std::max(options_.touch_radius_m, options_.capture_radius_m);
 }
 
-void ContactJudge::Decide(Outcome outcome, std::string reason) {
+void ContactJudge::Decide(Outcome outcome, OutcomeReason reason) {
   outcome_ = outcome;
-  reason_ = std::move(reason);
+  reason_ = reason;
 }
 
 bool ContactJudge::Observe(const ContactSample& s) {
@@ -59,20 +49,20 @@ bool ContactJudge::Observe(const ContactSample& s) {
                                                : 0.0;
     }
   } else if (touching_) {
-    Decide(Outcome::kDropped, "wrong_place");  // a glancing touch: it never got into the hand
+    Decide(Outcome::kDropped, OutcomeReason::kWrongPlace);  // a glancing touch: it never got into the hand
     return true;
   }
   if (d >= options_.capture_radius_m) return false;
 
   // In the hand: held if the palm faces the ball and the grasp is closing on it.
   if (contact_attack_ > options_.palm_attack_tolerance_rad) {
-    Decide(Outcome::kDropped, "palm_turned_away");
+    Decide(Outcome::kDropped, OutcomeReason::kPalmTurnedAway);
   } else if (s.t_s < s.grasp_closed_s - options_.grasp_duration_s) {
-    Decide(Outcome::kDropped, "late");
+    Decide(Outcome::kDropped, OutcomeReason::kLate);
   } else if (s.t_s > s.grasp_closed_s + options_.grasp_tolerance_s) {
-    Decide(Outcome::kDropped, "early");
+    Decide(Outcome::kDropped, OutcomeReason::kEarly);
   } else {
-    Decide(Outcome::kCaught, "");
+    Decide(Outcome::kCaught, OutcomeReason::kNone);
     held_offset_ = s.ball_W - s.palm_W;
   }
   return true;
@@ -81,7 +71,7 @@ bool ContactJudge::Observe(const ContactSample& s) {
 void ContactJudge::Finish() {
   if (decided()) return;
   if (touching_) {
-    Decide(Outcome::kDropped, "wrong_place");
+    Decide(Outcome::kDropped, OutcomeReason::kWrongPlace);
     return;
   }
   // Did the palm pass where the ball went, only at the wrong time? The pair closest in time wins.
@@ -95,11 +85,11 @@ void ContactJudge::Finish() {
     }
   }
   if (std::isfinite(best_dt)) {
-    Decide(Outcome::kMissed, best_dt > 0 ? "late" : "early");
+    Decide(Outcome::kMissed, best_dt > 0 ? OutcomeReason::kLate : OutcomeReason::kEarly);
   } else if (closest_to_shoulder_ > options_.reach_m + options_.capture_radius_m) {
-    Decide(Outcome::kMissed, "out_of_reach");
+    Decide(Outcome::kMissed, OutcomeReason::kOutOfReach);
   } else {
-    Decide(Outcome::kMissed, "wrong_place");
+    Decide(Outcome::kMissed, OutcomeReason::kWrongPlace);
   }
 }
 

@@ -17,11 +17,11 @@
 //   when the path never came within the arm's reach of the shoulder; wrong_place otherwise.
 
 #include <limits>
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/choice.h"
 #include "scenes/scene.h"
 
 namespace eyecatch::sim {
@@ -49,8 +49,11 @@ struct ContactSample {
   double grasp_closed_s = std::numeric_limits<double>::infinity();  // when the planned grasp shuts
 };
 
-enum class Outcome { kRunning, kCaught, kDropped, kMissed };
-const char* OutcomeName(Outcome outcome);  // running | caught | touched_but_dropped | missed
+// A trial's end. The judge decides caught, dropped or missed; the loop's numerical guards
+// (sim/closed_loop.h) end a trial as numerical_failure.
+enum class Outcome { kRunning, kCaught, kDropped, kMissed, kNumericalFailure };
+// Why a ball was dropped or missed (the header's list); none when caught or still running.
+enum class OutcomeReason { kNone, kLate, kEarly, kWrongPlace, kPalmTurnedAway, kOutOfReach };
 
 class ContactJudge {
  public:
@@ -62,7 +65,7 @@ class ContactJudge {
   void Finish();
 
   Outcome outcome() const { return outcome_; }
-  const std::string& reason() const { return reason_; }
+  OutcomeReason reason() const { return reason_; }
   bool decided() const { return outcome_ != Outcome::kRunning; }
   double contact_time_s() const { return contact_t_; }
   double contact_distance_m() const { return contact_d_; }
@@ -73,11 +76,11 @@ class ContactJudge {
   const Eigen::Vector3d& held_offset_W() const { return held_offset_; }
 
  private:
-  void Decide(Outcome outcome, std::string reason);
+  void Decide(Outcome outcome, OutcomeReason reason);
 
   ContactOptions options_;
   Outcome outcome_ = Outcome::kRunning;
-  std::string reason_;
+  OutcomeReason reason_ = OutcomeReason::kNone;
   double contact_t_ = std::numeric_limits<double>::quiet_NaN();
   double contact_d_ = std::numeric_limits<double>::quiet_NaN();
   double contact_attack_ = std::numeric_limits<double>::quiet_NaN();
@@ -91,3 +94,16 @@ class ContactJudge {
 };
 
 }  // namespace eyecatch::sim
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<sim::Outcome> {
+  static constexpr std::array<std::string_view, 5> kNames{"running", "caught", "touched_but_dropped", "missed",
+                                                          "numerical_failure"};
+};
+template <>
+struct ChoiceNames<sim::OutcomeReason> {
+  static constexpr std::array<std::string_view, 6> kNames{"", "late", "early", "wrong_place", "palm_turned_away",
+                                                          "out_of_reach"};
+};
+}  // namespace eyecatch

@@ -10,8 +10,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/choices.h"
 #include "core/measurement.h"
 #include "scenes/humanoid.h"
+#include "sim/trial_outcome.h"
 
 namespace eyecatch::sim {
 
@@ -24,11 +26,16 @@ inline LinkPoses IdentityLinkPoses() {
   return X;
 }
 
+// The gaze's phase at a tick: before pursuit begins, in a saccade, or pursuing.
+enum class GazePhase { kFixation, kSaccade, kPursuit };
+// The hand's: the hand controller's (motor::HandPhase), or holding the ball once it is caught.
+enum class HandPhase { kRest, kReactive, kProactive, kHolding };
+
 // One row of timeline.csv: the tick at time t_s, after its estimate and plans.
 struct TickRecord {
   double t_s = 0.0;
-  std::string phase;        // gaze: fixation | saccade | pursuit
-  std::string hand_phase;   // rest | reactive | proactive | holding
+  GazePhase phase = GazePhase::kFixation;
+  HandPhase hand_phase = HandPhase::kRest;
   Eigen::Vector3d ball_W = Eigen::Vector3d::Zero();      // truth
   bool has_estimate = false;
   Eigen::Vector3d est_W = Eigen::Vector3d::Constant(kNaN);
@@ -102,8 +109,9 @@ struct TrialResult {
   std::uint64_t seed = 0;
   ThrowRecord throw_;
   bool caught = false;
-  std::string outcome;         // caught | touched_but_dropped | missed (sim/trial_outcome.h)
-  std::string outcome_reason;  // late | early | wrong_place | palm_turned_away | out_of_reach; empty if caught
+  Outcome outcome = Outcome::kRunning;                  // sim/trial_outcome.h
+  OutcomeReason outcome_reason = OutcomeReason::kNone;  // none if caught or a numerical failure
+  std::string failure;  // a numerical failure's stage and time (sim/closed_loop.h), else empty
   double catch_time_s = kNaN;
   double contact_time_s = kNaN;            // the ball met the hand (NaN: never touched)
   double contact_distance_m = kNaN;        // palm centre to ball centre then
@@ -115,7 +123,7 @@ struct TrialResult {
   double closest_palm_ball_m = kNaN;
   std::vector<Interval> saccades, head_submovements, hand_submovements;
   // Estimator, over the flight (until the catch).
-  std::string filter;                        // ukf | ekf | kf
+  FilterKind filter = FilterKind::kUkf;
   double position_rmse_m = kNaN;
   double nees_mean = kNaN;
   double nis_mean = kNaN;                    // over the measurements applied
@@ -138,4 +146,20 @@ struct TrialResult {
   std::vector<BallMeasurement> delivered;
 };
 
+// trial.json's outcome_reason: the reason's name, or what a numerical failure was.
+inline std::string OutcomeReasonText(const TrialResult& r) {
+  return r.outcome == Outcome::kNumericalFailure ? r.failure : ToString(r.outcome_reason);
+}
+
 }  // namespace eyecatch::sim
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<sim::GazePhase> {
+  static constexpr std::array<std::string_view, 3> kNames{"fixation", "saccade", "pursuit"};
+};
+template <>
+struct ChoiceNames<sim::HandPhase> {
+  static constexpr std::array<std::string_view, 4> kNames{"rest", "reactive", "proactive", "holding"};
+};
+}  // namespace eyecatch

@@ -33,7 +33,12 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
     const std::optional<double> t =
         at == std::string::npos ? std::nullopt : ParseDouble(std::string_view(options.inject_fault).substr(at + 1));
     if (!t || !std::isfinite(*t)) throw InputError("argument --inject-fault", "", "expected STAGE@T, e.g. gaze@0.5");
-    loop.InjectFault(options.inject_fault.substr(0, at), *t);
+    const std::string name = options.inject_fault.substr(0, at);
+    const std::optional<FaultStage> stage = Parse<FaultStage>(name);
+    if (!stage) {
+      throw InputError("argument --inject-fault", "", "unknown stage '" + name + "' (" + ChoiceList<FaultStage>() + ")");
+    }
+    loop.InjectFault(*stage, *t);
   }
   if (write) {
     EnsureDirectory(dir);

@@ -55,8 +55,8 @@ std::string TrialJson(const TrialResult& r, bool timing) {
                 {"ball_color", Vec(r.throw_.ball_color)},
                 {"sun_intensity", Num(r.throw_.sun_intensity)}};
   j["caught"] = r.caught;
-  j["outcome"] = r.outcome;
-  j["outcome_reason"] = r.outcome_reason;
+  j["outcome"] = ToString(r.outcome);
+  j["outcome_reason"] = OutcomeReasonText(r);
   j["catch_time_s"] = Num(r.catch_time_s);
   j["contact_time_s"] = Num(r.contact_time_s);
   j["contact_distance_m"] = Num(r.contact_distance_m);
@@ -69,7 +69,7 @@ std::string TrialJson(const TrialResult& r, bool timing) {
   j["saccades"] = Intervals(r.saccades, true, false);
   j["head_submovements"] = Intervals(r.head_submovements, true, false);
   j["hand_submovements"] = Intervals(r.hand_submovements, false, true);
-  j["estimator"] = {{"filter", r.filter},
+  j["estimator"] = {{"filter", ToString(r.filter)},
                     {"position_rmse_m", Num(r.position_rmse_m)},
                     {"nees_mean", Num(r.nees_mean)},
                     {"nis_mean", Num(r.nis_mean)},
@@ -115,7 +115,7 @@ std::string TimelineCsv(const TrialResult& r) {
   for (const auto& t : r.timeline) {
     std::snprintf(buf, sizeof buf, "%.6f", t.t_s);
     out += buf;
-    out += "," + t.phase + "," + t.hand_phase;
+    out += "," + ToString(t.phase) + "," + ToString(t.hand_phase);
     for (int k = 0; k < 3; ++k) num(t.ball_W[k]);
     for (int k = 0; k < 3; ++k) num(t.est_W[k]);
     num(t.est_sigma_m);

@@ -30,7 +30,7 @@ endfunction()
 find_package(OpenCV REQUIRED COMPONENTS core calib3d videoio)
 eyecatch_test(core_test SOURCES
   core/abi_check_test.cc core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
-  core/parse_number_test.cc
+  core/parse_number_test.cc core/choice_test.cc
   DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc

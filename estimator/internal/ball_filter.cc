@@ -84,18 +84,20 @@ class ConvertedKf final : public BallFilter {
 
 }  // namespace
 
-std::unique_ptr<BallFilter> MakeBallFilter(const std::string& name, const UkfOptions& ukf, const BallisticParams& model,
+std::unique_ptr<BallFilter> MakeBallFilter(FilterKind kind, const UkfOptions& ukf, const BallisticParams& model,
                                            double accel_noise_psd) {
-  if (name == "ukf") {
-    return std::make_unique<ModelFilter<UnscentedKalmanFilter<6, 3>>>(UnscentedKalmanFilter<6, 3>(ukf), model,
-                                                                     accel_noise_psd);
+  switch (kind) {
+    case FilterKind::kUkf:
+      return std::make_unique<ModelFilter<UnscentedKalmanFilter<6, 3>>>(UnscentedKalmanFilter<6, 3>(ukf), model,
+                                                                       accel_noise_psd);
+    case FilterKind::kEkf:
+      return std::make_unique<ModelFilter<ExtendedKalmanFilter<6, 3>>>(
+          ExtendedKalmanFilter<6, 3>(ukf.update_iterations), model, accel_noise_psd);
+    case FilterKind::kKf:
+      return std::make_unique<ConvertedKf>(model, accel_noise_psd);
   }
-  if (name == "ekf") {
-    return std::make_unique<ModelFilter<ExtendedKalmanFilter<6, 3>>>(ExtendedKalmanFilter<6, 3>(ukf.update_iterations), model,
-                                                                     accel_noise_psd);
-  }
-  EYECATCH_CHECK(name == "kf", "unknown filter " + name);
-  return std::make_unique<ConvertedKf>(model, accel_noise_psd);
+  EYECATCH_CHECK(false, "unknown filter kind");
+  return nullptr;
 }
 
 }  // namespace eyecatch::estimator::internal

@@ -8,10 +8,10 @@
 
 #include <memory>
 #include <optional>
-#include <string>
 
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
+#include "core/choices.h"
 #include "core/measurement.h"
 #include "estimator/innovation.h"
 #include "estimator/unscented_kalman_filter.h"
@@ -30,9 +30,8 @@ class BallFilter {
   virtual int repairs() const { return 0; }
 };
 
-// `name` is ukf | ekf | kf (checked by TrackerOptions::IsValid); the EKF takes its update iterations
-// from ukf.update_iterations, the KF (linear) needs none.
-std::unique_ptr<BallFilter> MakeBallFilter(const std::string& name, const UkfOptions& ukf, const BallisticParams& model,
+// The EKF takes its update iterations from ukf.update_iterations, the KF (linear) needs none.
+std::unique_ptr<BallFilter> MakeBallFilter(FilterKind kind, const UkfOptions& ukf, const BallisticParams& model,
                                            double accel_noise_psd);
 
 }  // namespace eyecatch::estimator::internal

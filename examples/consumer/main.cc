@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     }
     const eyecatch::sim::TrialResult r = loop.Result();
     if (r.caught) std::printf("caught at %.3f s", r.catch_time_s);
-    else std::printf("%s (%s)", r.outcome.c_str(), r.outcome_reason.c_str());
+    else std::printf("%s (%s)", eyecatch::ToString(r.outcome).c_str(), eyecatch::sim::OutcomeReasonText(r).c_str());
     std::printf(" | %zu saccades | est. RMSE %.4f m | %d frames | sizeof(BallMeasurement) %zu\n", r.saccades.size(),
                 r.position_rmse_m, r.frames, sizeof(eyecatch::BallMeasurement));
     if (argc > 1) {

@@ -294,7 +294,7 @@ TEST_F(Cli, RenderWritesAFrameAndItsAovsWithMetadata) {
   eyecatch::Attributes attributes;
   const eyecatch::ImageRgb8 image = eyecatch::render::ReadRgb8(png.string(), &attributes);
   const eyecatch::FrameMetadata md = eyecatch::FrameMetadata::FromAttributes(attributes, png.string());
-  EXPECT_EQ(md.camera.model, "foveated");
+  EXPECT_EQ(md.camera.model, eyecatch::CameraKind::kFoveated);
   EXPECT_EQ(md.embree_isa, eyecatch::render::internal::ChosenIsa());  // the best this CPU runs, or the pinned one
   EXPECT_DOUBLE_EQ(md.t_s, 0.4);
   // The fovea sees the orange ball.

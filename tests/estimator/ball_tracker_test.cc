@@ -30,7 +30,7 @@ void ExpectSameBelief(const BallEstimate& a, const BallEstimate& b, double tol) 
   EXPECT_LE((a.P - b.P).cwiseAbs().maxCoeff(), tol);
 }
 
-class EveryFilter : public ::testing::TestWithParam<const char*> {};
+class EveryFilter : public ::testing::TestWithParam<FilterKind> {};
 
 TEST_P(EveryFilter, InitialisesFromTheFirstMeasurementAndConverges) {
   TrackerOptions o;
@@ -52,7 +52,7 @@ TEST_P(EveryFilter, InitialisesFromTheFirstMeasurementAndConverges) {
   EXPECT_LT((e.p_W() - th.truth.back().x.head<3>()).norm(), 0.05);
   EXPECT_LT((e.v_W() - th.truth.back().x.tail<3>()).norm(), 0.5);
 }
-INSTANTIATE_TEST_SUITE_P(Filters, EveryFilter, ::testing::Values("ukf", "ekf", "kf"));
+INSTANTIATE_TEST_SUITE_P(Filters, EveryFilter, ::testing::Values(FilterKind::kUkf, FilterKind::kEkf, FilterKind::kKf));
 
 TEST(BallTracker, WithoutMeasurementsItOnlyPredictsAndGrowsUncertain) {
   BallTracker tracker{TrackerOptions{}};
@@ -188,10 +188,6 @@ TEST(BallTracker, OptionsAreChecked) {
   std::string why;
   TrackerOptions o;
   EXPECT_TRUE(o.IsValid(&why));
-  o.filter = "pf";
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("filter"), std::string::npos);
-  o = TrackerOptions{};
   o.gate_probability = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
   o = TrackerOptions{};

@@ -30,7 +30,7 @@ struct MonteCarlo {
 MonteCarlo RunMonteCarlo(const Scenario& s, const std::string& filter, int iterations = 2) {
   TrackerOptions o;
   o.update_iterations = iterations;
-  o.filter = filter;
+  o.filter = Parse<FilterKind>(filter).value();
   o.model = s.model;
   o.accel_noise_psd = s.q;
   const std::vector<double> times = FrameTimes(s);

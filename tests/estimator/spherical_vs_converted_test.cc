@@ -56,7 +56,7 @@ Result Simulate(const Scenario& s, const TrackerOptions& o, int runs, bool r_at_
 
 Result RunFilter(const Scenario& s, const char* filter, int runs, bool r_at_measured) {
   TrackerOptions o;
-  o.filter = filter;
+  o.filter = Parse<FilterKind>(filter).value();
   o.model = s.model;
   o.accel_noise_psd = s.q;
   return Simulate(s, o, runs, r_at_measured);

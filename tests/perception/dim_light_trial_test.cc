@@ -25,9 +25,9 @@ TEST(DimLightTrial, TheDefaultThrowIsCaughtAt40Electrons) {
   }
   const sim::TrialResult r = loop.Result();
   std::printf("%s at %.3f s, %zu saccades (first at %.3f s), %d measurements, position RMSE %.3f m, mean NIS %.2f\n",
-              r.outcome.c_str(), r.catch_time_s, r.saccades.size(), r.saccades.empty() ? NAN : r.saccades[0].onset_s,
+              ToString(r.outcome).c_str(), r.catch_time_s, r.saccades.size(), r.saccades.empty() ? NAN : r.saccades[0].onset_s,
               r.measurements, r.position_rmse_m, r.nis_mean);
-  EXPECT_TRUE(r.caught) << r.outcome << ": " << r.outcome_reason;
+  EXPECT_TRUE(r.caught) << ToString(r.outcome) << ": " << OutcomeReasonText(r);
   ASSERT_FALSE(r.saccades.empty());
   // The first estimate comes with the first measurement, a visual delay after its frame.
   EXPECT_LE(r.saccades[0].onset_s, scene.perception.latency_s + scene.motor.saccade_max_wait_s + 0.02);

@@ -13,17 +13,17 @@ namespace {
 TEST(EyeCamera, FollowsTheSceneKeys) {
   scenes::Scene scene = scenes::DefaultScene();
   const auto foveated = MakeEyeCamera(scene.eye);
-  ASSERT_EQ(foveated->Describe().model, "foveated");
+  ASSERT_EQ(foveated->Describe().model, CameraKind::kFoveated);
   EXPECT_NEAR(foveated->Describe().Get("mar0_rad"), scene.eye.mar0_arcmin * kArcminToRad, 1e-15);
   EXPECT_NEAR(2 * foveated->HalfFieldOfView(), DegToRad(scene.eye.fov_deg), 1e-9);  // the loader derived MAR0
-  for (const char* model : {"pinhole", "fisheye"}) {
+  for (const CameraKind model : {CameraKind::kPinhole, CameraKind::kFisheye}) {
     scene.eye.camera = model;
     scene.eye.width = 200, scene.eye.height = 150;
     const auto camera = MakeEyeCamera(scene.eye);
     EXPECT_EQ(camera->Describe().model, model);
     EXPECT_EQ(camera->width(), 200);
     EXPECT_EQ(camera->height(), 150);
-    EXPECT_NEAR(2 * camera->HalfFieldOfView(), DegToRad(scene.eye.fov_deg), 1e-12) << model;
+    EXPECT_NEAR(2 * camera->HalfFieldOfView(), DegToRad(scene.eye.fov_deg), 1e-12) << ToString(model);
   }
 }
 

@@ -173,7 +173,7 @@ TEST(Renderer, SameBytesWithOneOrTwoThreads) {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
       two = renderer.Render(*camera, e, r);
     }
-    EXPECT_TRUE(one.rgb == two.rgb) << camera->Describe().model;
+    EXPECT_TRUE(one.rgb == two.rgb) << ToString(camera->Describe().model);
     EXPECT_TRUE(one.depth == two.depth);
     EXPECT_TRUE(one.ids == two.ids);
   }
@@ -229,7 +229,7 @@ TEST(AdaptiveSampling, RefinedPixelsAreFullSamplingsToTheBitAndTheRaysAreCounted
           for (int c = 0; c < 3; ++c) ASSERT_EQ(adaptive.rgb.at(x, y, c), full.rgb.at(x, y, c)) << x << " " << y;
         }
       }
-      const std::string name = camera->Describe().model;
+      const std::string name = ToString(camera->Describe().model);
       EXPECT_GT(refined, 0) << name;
       EXPECT_GT(single, valid / 4) << name;  // most of the frame is wall, ground and sky
       EXPECT_EQ(adaptive.primary_rays, samples);
@@ -349,7 +349,7 @@ TEST(AdaptiveSampling, SameBytesWithOneOrTwoThreads) {
       tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
       two = renderer.Render(*camera, e, AdaptiveRequest(true));
     }
-    EXPECT_TRUE(one.rgb == two.rgb) << camera->Describe().model;
+    EXPECT_TRUE(one.rgb == two.rgb) << ToString(camera->Describe().model);
     EXPECT_TRUE(one.samples == two.samples);
     EXPECT_EQ(one.primary_rays, two.primary_rays);
     EXPECT_EQ(one.shadow_rays, two.shadow_rays);

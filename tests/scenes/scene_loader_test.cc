@@ -28,7 +28,7 @@ TEST(SceneLoader, DefaultSceneHasTheDesignKeys) {
   const Scene s = DefaultScene();
   EXPECT_EQ(s.name, "underhand-toss");
   EXPECT_EQ(s.ball.radius_m, 0.035);
-  EXPECT_EQ(s.eye.camera, "foveated");
+  EXPECT_EQ(s.eye.camera, CameraKind::kFoveated);
   EXPECT_EQ(s.eye.width, 256);
   ASSERT_TRUE(s.ball.launch.velocity.has_value());
   EXPECT_TRUE(s.ball.launch.target.has_value());    // the velocity is derived from it

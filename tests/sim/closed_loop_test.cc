@@ -55,8 +55,8 @@ const TickRecord& AtOrAfter(const TrialResult& r, double t) {
 
 TEST(ClosedLoop, DefaultTrialCatchesTheBall) {
   const TrialResult& r = Default();
-  EXPECT_TRUE(r.caught) << r.outcome_reason << " closest " << r.closest_palm_ball_m;
-  EXPECT_EQ(r.outcome, "caught");
+  EXPECT_TRUE(r.caught) << OutcomeReasonText(r) << " closest " << r.closest_palm_ball_m;
+  EXPECT_EQ(ToString(r.outcome), "caught");
   EXPECT_GT(r.catch_time_s, 1.0);
   EXPECT_LT(r.catch_time_s, 1.25);
   EXPECT_FALSE(r.saccades.empty());
@@ -85,7 +85,7 @@ TEST(ClosedLoop, PursuitIsVelocityLimited) {
   const TrialResult& r = Default();
   for (std::size_t i = 1; i < r.timeline.size(); ++i) {
     const auto &a = r.timeline[i - 1], &b = r.timeline[i];
-    if (a.phase != "pursuit" || b.phase != "pursuit" || (r.caught && b.t_s > r.catch_time_s)) continue;
+    if (a.phase != GazePhase::kPursuit || b.phase != GazePhase::kPursuit || (r.caught && b.t_s > r.catch_time_s)) continue;
     const double speed = std::hypot((b.gaze_az_deg - a.gaze_az_deg) * std::cos(b.gaze_el_deg * M_PI / 180),
                                     b.gaze_el_deg - a.gaze_el_deg) / (b.t_s - a.t_s);
     EXPECT_LT(speed, 80.0 * 1.05) << b.t_s;  // head rotation is compensated: this is gaze in the world
@@ -214,7 +214,7 @@ TEST(ClosedLoop, DecomposedReactivePalmSubmovementsBeginWithSaccades) {
 TEST(ClosedLoop, DefaultCatchIsInThePalmFacingTheBallWithTheGraspClosing) {
   const TrialResult& r = Default();
   const scenes::MotorOptions m;
-  ASSERT_EQ(r.outcome, "caught") << r.outcome_reason;
+  ASSERT_EQ(ToString(r.outcome), "caught") << OutcomeReasonText(r);
   EXPECT_EQ(r.contact_time_s, r.catch_time_s);
   EXPECT_LT(r.contact_distance_m, m.capture_radius_m);
   EXPECT_LT(r.contact_attack_error_deg, m.palm_attack_tolerance_deg);
@@ -228,8 +228,8 @@ TEST(ClosedLoop, DefaultCatchIsInThePalmFacingTheBallWithTheGraspClosing) {
 TEST(ClosedLoop, ABallOutOfReachIsMissedAndSaysSo) {
   const TrialResult& r = Trial({"ball.launch.target=[0.3,1.8,1.15]", "eye.samples_per_pixel=1"});
   EXPECT_FALSE(r.caught);
-  EXPECT_EQ(r.outcome, "missed");
-  EXPECT_EQ(r.outcome_reason, "out_of_reach");
+  EXPECT_EQ(ToString(r.outcome), "missed");
+  EXPECT_EQ(ToString(r.outcome_reason), "out_of_reach");
   EXPECT_TRUE(std::isnan(r.contact_time_s));
   EXPECT_GT(r.closest_palm_ball_m, 0.5);
 }
@@ -261,7 +261,7 @@ TEST(ClosedLoop, SameOutputWithAnyThreadCount) {
 // all the trial's measurements, which sees the future too) well below the causal filter's error.
 TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
   const TrialResult& r = Default();
-  EXPECT_EQ(r.filter, "ukf");
+  EXPECT_EQ(r.filter, FilterKind::kUkf);
   EXPECT_TRUE(std::isfinite(r.nees_mean));
   EXPECT_TRUE(std::isfinite(r.nis_mean));
   EXPECT_LE(r.rejected_measurements, r.measurements / 10);  // the gate rejects outliers, not the track
@@ -312,7 +312,7 @@ TEST(ClosedLoop, VisualLatencyDeliversMeasurementsLateStampedWithTheirOwnTime) {
 TEST(ClosedLoop, ThePersonSeesLateAndNotAroundSaccades) {
   const scenes::Scene scene = scenes::DefaultScene();
   const TrialResult r = RunTrial(scene, RunOptions{});
-  EXPECT_TRUE(r.caught) << r.outcome_reason;
+  EXPECT_TRUE(r.caught) << OutcomeReasonText(r);
   const auto& p = scene.perception;
   ASSERT_GT(p.latency_s, 0.0);
   int used = 0, suppressed = 0;
@@ -367,7 +367,7 @@ TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
   std::vector<scenes::Override> overrides;
   for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
   const TrialResult r = RunTrial(scenes::DefaultScene(overrides), RunOptions{});
-  EXPECT_EQ(r.outcome, "caught") << r.outcome_reason;
+  EXPECT_EQ(ToString(r.outcome), "caught") << OutcomeReasonText(r);
   ASSERT_GT(r.measurements, 10);
   EXPECT_LT(r.nis_mean, 3.0 + 1.96 * std::sqrt(6.0 / r.measurements));
   EXPECT_LT(r.nees_mean, 12.0);

@@ -36,7 +36,7 @@ struct Replay {
 // The filter's position error at each measurement of the flight, updated in delivery order.
 Replay ReplayThrough(const scenes::Scene& scene, const TrialResult& r, const std::string& filter) {
   estimator::TrackerOptions o = TrackerOptionsFor(scene);
-  o.filter = filter;
+  o.filter = Parse<FilterKind>(filter).value();
   estimator::BallTracker tracker(o);
   const scenes::BallFlight flight(scene.ball, scene.duration_s + 1.0);
   const double end = std::isfinite(r.contact_time_s) ? r.contact_time_s : r.sim_time_s;

@@ -27,7 +27,7 @@ TEST(PerceptionGrid, TheSameSeedGivesTheSameTableWithAnyThreadCount) {
   PerceptionGridOptions o;
   o.light_levels = {40.0};
   o.exposures = {{0.01, EyeMotion::kPursuit}};
-  o.cameras = {"foveated"};
+  o.cameras = {CameraKind::kFoveated};
   o.frames_per_cell = 4;
   const std::string many = GridCsv(RunPerceptionGrid(scenes::DefaultScene(), o));
   std::string one;
@@ -58,7 +58,7 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
   for (const GridCell& c : cells) {
     // Sub-pixel: the median direction error of a still frame below a local pixel.
     if (c.exposure.exposure_s == 0.0 && c.measured > 0) {
-      EXPECT_LT(c.median_direction_px, 1.0) << c.camera;
+      EXPECT_LT(c.median_direction_px, 1.0) << ToString(c.camera);
     }
     for (const auto& [reason, n] : c.reasons) {
       EXPECT_TRUE(reason.empty() || reason == "too_small" || reason == "no_blob" || reason == "smeared" ||

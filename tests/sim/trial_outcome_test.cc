@@ -32,40 +32,40 @@ TEST(ContactJudge, BallIntoAFacingClosingPalmIsCaught) {
   const ContactOptions o;
   const ContactJudge j = RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, 1.02);
   EXPECT_EQ(j.outcome(), Outcome::kCaught);
-  EXPECT_EQ(j.reason(), "");
+  EXPECT_EQ(ToString(j.reason()), "");
   // In the hand at 7 cm from the palm centre, 14 ms before it passes the centre.
   EXPECT_NEAR(j.contact_time_s(), 1.0 - o.capture_radius_m / 5, 0.0011);
   EXPECT_LT(j.contact_distance_m(), o.capture_radius_m);
   EXPECT_NEAR(j.contact_attack_error_rad(), 0.0, 1e-12);  // a 90 degree angle of attack
   EXPECT_NEAR((j.held_offset_W() - Eigen::Vector3d(j.contact_distance_m(), 0, 0)).norm(), 0.0, 1e-12);
-  EXPECT_STREQ(OutcomeName(j.outcome()), "caught");
+  EXPECT_EQ(ToString(j.outcome()), "caught");
 }
 
 TEST(ContactJudge, PalmTurnedAwayDropsTheBall) {
   const ContactJudge j = RunJudge(ContactOptions{}, Eigen::Vector3d::Zero(), {0, 0, 1}, 1.02);  // 90 degrees off
   EXPECT_EQ(j.outcome(), Outcome::kDropped);
-  EXPECT_EQ(j.reason(), "palm_turned_away");
+  EXPECT_EQ(ToString(j.reason()), "palm_turned_away");
   EXPECT_NEAR(RadToDeg(j.contact_attack_error_rad()), 90.0, 1e-9);
-  EXPECT_STREQ(OutcomeName(j.outcome()), "touched_but_dropped");
+  EXPECT_EQ(ToString(j.outcome()), "touched_but_dropped");
 }
 
 TEST(ContactJudge, GraspTimingDecidesLateAndEarly) {
   const ContactOptions o;
   // The grasp would begin closing only at 1.2 s: the ball came first, the hand was late.
-  EXPECT_EQ(RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, 1.2 + o.grasp_duration_s).reason(), "late");
+  EXPECT_EQ(ToString(RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, 1.2 + o.grasp_duration_s).reason()), "late");
   // It had shut at 0.9 s: too early.
-  EXPECT_EQ(RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, 0.9).reason(), "early");
+  EXPECT_EQ(ToString(RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, 0.9).reason()), "early");
   // No decision, no grasp: late.
   const ContactJudge never = RunJudge(o, Eigen::Vector3d::Zero(), {1, 0, 0}, INFINITY);
   EXPECT_EQ(never.outcome(), Outcome::kDropped);
-  EXPECT_EQ(never.reason(), "late");
+  EXPECT_EQ(ToString(never.reason()), "late");
 }
 
 TEST(ContactJudge, AGlancingTouchIsDroppedInTheWrongPlace) {
   const ContactOptions o;
   const ContactJudge j = RunJudge(o, Eigen::Vector3d(0, 0.09, 0), {1, 0, 0}, 1.02);  // between capture and touch radius
   EXPECT_EQ(j.outcome(), Outcome::kDropped);
-  EXPECT_EQ(j.reason(), "wrong_place");
+  EXPECT_EQ(ToString(j.reason()), "wrong_place");
   EXPECT_NEAR(j.contact_time_s(), 1.0, 0.0011);  // the closest moment of the touch
   EXPECT_NEAR(j.contact_distance_m(), 0.09, 1e-3);
 }
@@ -75,11 +75,11 @@ TEST(ContactJudge, MissesSayWhy) {
   // 30 cm away: the palm was never where the ball went; within the arm's reach of the shoulder.
   const ContactJudge wrong = RunJudge(o, Eigen::Vector3d(0, 0.3, 0), {1, 0, 0}, 1.02);
   EXPECT_EQ(wrong.outcome(), Outcome::kMissed);
-  EXPECT_EQ(wrong.reason(), "wrong_place");
+  EXPECT_EQ(ToString(wrong.reason()), "wrong_place");
   EXPECT_TRUE(std::isnan(wrong.contact_time_s()));
   EXPECT_NEAR(wrong.closest_m(), 0.3, 1e-9);
   // 1.5 m away from the shoulder: out of reach.
-  EXPECT_EQ(RunJudge(o, Eigen::Vector3d(0, 1.5, 0), {1, 0, 0}, 1.02).reason(), "out_of_reach");
+  EXPECT_EQ(ToString(RunJudge(o, Eigen::Vector3d(0, 1.5, 0), {1, 0, 0}, 1.02).reason()), "out_of_reach");
 
   // The palm arrives at the ball's path only after the ball has gone by: late.
   ContactJudge late(o);
@@ -95,7 +95,7 @@ TEST(ContactJudge, MissesSayWhy) {
   }
   late.Finish();
   EXPECT_EQ(late.outcome(), Outcome::kMissed);
-  EXPECT_EQ(late.reason(), "late");
+  EXPECT_EQ(ToString(late.reason()), "late");
 }
 
 }  // namespace

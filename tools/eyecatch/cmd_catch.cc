@@ -56,14 +56,14 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
       WriteHandDecomposition(r, args->out);
       RunPlotScript("plot_trial.py", {args->out});
     }
-    if (r.outcome == "numerical_failure") {
-      std::printf("numerical failure: %s -> %s\n", r.outcome_reason.c_str(), args->out.c_str());
+    if (r.outcome == sim::Outcome::kNumericalFailure) {
+      std::printf("numerical failure: %s -> %s\n", r.failure.c_str(), args->out.c_str());
       exit_code = 1;  // a failed run
       return;
     }
     if (r.caught) std::printf("caught at %.3f s", r.catch_time_s);
-    else if (r.outcome == "touched_but_dropped") std::printf("dropped at %.3f s (%s)", r.contact_time_s, r.outcome_reason.c_str());
-    else std::printf("missed (%s, closest %.3f m)", r.outcome_reason.c_str(), r.closest_palm_ball_m);
+    else if (r.outcome == sim::Outcome::kDropped) std::printf("dropped at %.3f s (%s)", r.contact_time_s, ToString(r.outcome_reason).c_str());
+    else std::printf("missed (%s, closest %.3f m)", ToString(r.outcome_reason).c_str(), r.closest_palm_ball_m);
     std::printf(" | %zu saccades", r.saccades.size());
     if (std::isfinite(r.decision_time_s)) std::printf(" | decision %.3f s (apex %.3f s)", r.decision_time_s, r.apex_time_s);
     std::printf(" | est. RMSE %.3f m | %d frames | %.2f s wall (render %.2f s) -> %s\n", r.position_rmse_m, r.frames,

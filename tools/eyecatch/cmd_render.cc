@@ -257,9 +257,9 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
       std::printf(visible ? "outside the image" : "occluded");
     }
     std::printf(", %.1f deg off the visual axis, %.2f m | %s %dx%d over %.1f deg", RadToDeg(AngleBetween(p_E, Eigen::Vector3d::UnitX())),
-                p_E.norm(), md.camera.model.c_str(), camera->width(), camera->height(),
+                p_E.norm(), ToString(md.camera.model).c_str(), camera->width(), camera->height(),
                 RadToDeg(2 * camera->HalfFieldOfView()));
-    if (md.camera.model == "foveated") std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
+    if (md.camera.model == CameraKind::kFoveated) std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
     std::printf(", %d spp, exposure %.4f s | isa %s -> %s\n", scene.eye.samples_per_pixel, exposure_s,
                 renderer.isa().c_str(), args->out.c_str());
     exit_code = 0;
