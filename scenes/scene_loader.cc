@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/foveated_camera.h"
 #include "core/units.h"
@@ -82,6 +83,17 @@ struct Binder {
     }
   }
 };
+
+// "ball.launch.position" -> {"ball", "launch", "position"}.
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  for (std::size_t a = 0, b; a <= path.size(); a = b + 1) {
+    b = path.find('.', a);
+    if (b == std::string::npos) b = path.size();
+    parts.push_back(path.substr(a, b - a));
+  }
+  return parts;
+}
 
 // Flow-collection nesting is parsed recursively by yaml-cpp; refuse absurd depths before it does.
 void CheckNestingDepth(const std::string& text, const std::string& where) {
@@ -228,33 +240,37 @@ std::string DescribeKeys() {
   const Scene defaults;
   std::string out;
   for (const auto& e : SceneKeys()) {
-    out += e.path + "\n    " + e.type + "; default " + e.show(defaults) + "\n    " + e.doc + "\n";
+    out += e.path + "\n    " + e.type + "; default " + internal::Show(e, defaults) + "\n    " + e.doc + "\n";
   }
   return out;
 }
 
 std::string ToYaml(const Scene& scene) {
-  std::string out = "# resolved scene: every key; derived values as comments\n";
-  std::vector<std::string> open;  // current section path
+  YAML::Emitter out;
+  internal::ConfigureEmitter(out);
+  out << YAML::Comment("resolved scene: every key; derived values as comments") << YAML::BeginMap;
+  std::vector<std::string> open;  // the sections (maps) being written
   for (const auto& e : SceneKeys()) {
-    std::vector<std::string> parts;
-    for (std::size_t a = 0, b; a <= e.path.size(); a = b + 1) {
-      b = e.path.find('.', a);
-      if (b == std::string::npos) b = e.path.size();
-      parts.push_back(e.path.substr(a, b - a));
-    }
+    const std::vector<std::string> parts = SplitPath(e.path);
     std::size_t common = 0;
     while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
+    for (; open.size() > common; open.pop_back()) out << YAML::EndMap;
     for (std::size_t i = common; i + 1 < parts.size(); ++i) {
-      out += std::string(2 * i, ' ') + parts[i] + ":\n";
+      out << YAML::Key << parts[i] << YAML::Value << YAML::BeginMap;
       open.push_back(parts[i]);
     }
-    const bool derived = std::find(scene.derived.begin(), scene.derived.end(), e.path) != scene.derived.end();
-    out += std::string(2 * (parts.size() - 1), ' ') + (derived ? "# " : "") + parts.back() + ": " + e.show(scene) +
-           (derived ? "  # derived" : "") + "\n";
+    // A derived key is echoed as a comment: given, it would over-determine the scene on reload.
+    if (std::find(scene.derived.begin(), scene.derived.end(), e.path) != scene.derived.end()) {
+      out << YAML::Newline << YAML::Comment(parts.back() + ": " + internal::Show(e, scene) + "  # derived");
+    } else {
+      out << YAML::Key << parts.back() << YAML::Value;
+      e.emit(out, scene);
+    }
   }
-  return out;
+  for (; !open.empty(); open.pop_back()) out << YAML::EndMap;
+  out << YAML::EndMap;
+  EYECATCH_CHECK(out.good(), "cannot write the scene as YAML: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace eyecatch::scenes

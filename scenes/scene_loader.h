@@ -28,8 +28,9 @@ const std::string& DefaultSceneText();
 
 // One line per key: path, type and range, default, documentation.
 std::string DescribeKeys();
-// The fully resolved scene as YAML: every key, with derived values written as comments, so that it
-// loads back to the same scene. It is what a trial ran.
+// The fully resolved scene as YAML (yaml-cpp's emitter, so any text reads back as it was): every key,
+// with derived values written as comments, so that it loads back to the same scene. It is what a
+// trial ran.
 std::string ToYaml(const Scene& scene);
 
 }  // namespace eyecatch::scenes

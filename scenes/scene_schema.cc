@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/parse_number.h"
 
@@ -70,7 +71,7 @@ KeyEntry Number(std::string path, Range range, std::string doc, Get get) {
     range.Check(x, w, path);
     get(s) = x;
   };
-  e.show = [get](const Scene& s) { return Num(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << Num(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -87,7 +88,7 @@ KeyEntry Integer(std::string path, long lo, long hi, std::string doc, Get get) {
     }
     get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(x);
   };
-  e.show = [get](const Scene& s) { return std::to_string(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << std::to_string(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -102,7 +103,7 @@ KeyEntry Bool(std::string path, std::string doc, Get get) {
     }
     get(s) = b;
   };
-  e.show = [get](const Scene& s) { return std::string(get(const_cast<Scene&>(s)) ? "true" : "false"); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << get(const_cast<Scene&>(s)); };
   return e;
 }
 
@@ -117,7 +118,7 @@ KeyEntry Choice(std::string path, std::string doc, Get get) {
     if (!choice) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
     get(s) = *choice;
   };
-  e.show = [get](const Scene& s) { return ToString(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << ToString(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -129,14 +130,8 @@ KeyEntry Text(std::string path, std::string doc, Get get) {
     if (!n.IsScalar()) throw InputError(w, path, "expected text, got " + Describe(n));
     get(s) = n.Scalar();
   };
-  e.show = [get](const Scene& s) {
-    std::string out = "\"";
-    for (char c : get(const_cast<Scene&>(s))) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    return out + "\"";
-  };
+  // Double-quoted, so that any text (newlines, colons, quotes, leading spaces) reads back as it was.
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << YAML::DoubleQuoted << get(const_cast<Scene&>(s)); };
   return e;
 }
 
@@ -151,8 +146,8 @@ Eigen::Vector3d ParseVec3(const YAML::Node& n, Src src, const std::string& path,
   return v;
 }
 
-std::string ShowVec3(const Eigen::Vector3d& v) {
-  return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
+void EmitVec3(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq << Num(v.x()) << Num(v.y()) << Num(v.z()) << YAML::EndSeq;
 }
 
 template <typename Get>
@@ -160,7 +155,7 @@ KeyEntry Vec3(std::string path, Range range, std::string doc, Get get) {
   KeyEntry e{path, "[x, y, z], each in " + range.Text(), std::move(doc), nullptr, nullptr};
   e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
     const std::string w = WhereOf(n, src); get(s) = ParseVec3(n, src, path, range); };
-  e.show = [get](const Scene& s) { return ShowVec3(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { EmitVec3(out, get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -175,9 +170,13 @@ KeyEntry OptionalVec3(std::string path, Range range, std::string doc, Get get) {
       get(s) = ParseVec3(n, src, path, range);
     }
   };
-  e.show = [get](const Scene& s) {
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
     const auto& v = get(const_cast<Scene&>(s));
-    return v ? ShowVec3(*v) : std::string("null");
+    if (v) {
+      EmitVec3(out, *v);
+    } else {
+      out << YAML::Null;
+    }
   };
   return e;
 }
@@ -198,9 +197,9 @@ KeyEntry Size2(std::string path, int lo, int hi, std::string doc, Get get) {
       (i == 0 ? get(s).first : get(s).second) = static_cast<int>(x);
     }
   };
-  e.show = [get](const Scene& s) {
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
     auto [a, b] = get(const_cast<Scene&>(s));
-    return "[" + std::to_string(a) + ", " + std::to_string(b) + "]";
+    out << YAML::Flow << YAML::BeginSeq << std::to_string(a) << std::to_string(b) << YAML::EndSeq;
   };
   return e;
 }
@@ -231,12 +230,10 @@ KeyEntry Intervals(std::string path, std::string doc, Get get) {
     }
     get(s) = std::move(out);
   };
-  e.show = [get](const Scene& s) {
-    std::string t = "[";
-    for (const auto& iv : get(const_cast<Scene&>(s))) {
-      t += (t.size() > 1 ? ", [" : "[") + Num(iv.from_s) + ", " + Num(iv.to_s) + "]";
-    }
-    return t + "]";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& iv : get(const_cast<Scene&>(s))) out << YAML::BeginSeq << Num(iv.from_s) << Num(iv.to_s) << YAML::EndSeq;
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -258,9 +255,10 @@ KeyEntry RangeKey(std::string path, Range range, std::string doc, Get get) {
     if (v.size() == 2 && v[0] > v[1]) throw InputError(w, path, "min must not exceed max");
     get(s) = std::move(v);
   };
-  e.show = [get](const Scene& s) {
-    const auto& v = get(const_cast<Scene&>(s));
-    return v.empty() ? std::string("[]") : "[" + Num(v[0]) + ", " + Num(v[1]) + "]";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (double x : get(const_cast<Scene&>(s))) out << Num(x);
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -297,13 +295,16 @@ KeyEntry Distractors(std::string path, std::string doc, Get get) {
     }
     get(s) = std::move(out);
   };
-  e.show = [get](const Scene& s) {
-    std::string t = "[";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
     for (const auto& d : get(const_cast<Scene&>(s))) {
-      t += std::string(t.size() > 1 ? ", " : "") + "{position: " + ShowVec3(d.position) + ", radius_m: " + Num(d.radius_m) +
-           ", color: " + ShowVec3(d.color) + "}";
+      out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+      EmitVec3(out, d.position);
+      out << YAML::Key << "radius_m" << YAML::Value << Num(d.radius_m) << YAML::Key << "color" << YAML::Value;
+      EmitVec3(out, d.color);
+      out << YAML::EndMap;
     }
-    return t + "]";
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -605,6 +606,16 @@ bool IsSection(const std::string& path) {
     return s;
   }();
   return sections.count(path) > 0;
+}
+
+void ConfigureEmitter(YAML::Emitter& out) { out.SetNullFormat(YAML::LowerNull); }
+
+std::string Show(const KeyEntry& entry, const Scene& scene) {
+  YAML::Emitter out;
+  ConfigureEmitter(out);
+  entry.emit(out, scene);
+  EYECATCH_CHECK(out.good(), "cannot write " + entry.path + " as YAML: " + out.GetLastError());
+  return out.c_str();
 }
 
 std::string WhereOf(const YAML::Node& node, const Source& source) {

@@ -1,6 +1,6 @@
 #pragma once
 // The table of scene keys: for each leaf key its type, range, documentation, how to bind a YAML node
-// to the Scene field and how to print the field back. Private to scenes/ (it speaks yaml-cpp).
+// to the Scene field and how to write the field back. Private to scenes/ (it speaks yaml-cpp).
 
 #include <functional>
 #include <string>
@@ -27,9 +27,14 @@ struct KeyEntry {
   std::string doc;
   // Binds `node` to the field; throws InputError(WhereOf(node), path, ...) on a bad value.
   std::function<void(Scene&, const YAML::Node& node, const Source& source)> bind;
-  // The field as YAML flow text ("null" for an unset optional).
-  std::function<std::string(const Scene&)> show;
+  // Writes the field's value (flow style for lists and maps; null for an unset optional).
+  std::function<void(YAML::Emitter&, const Scene&)> emit;
 };
+
+// The emitter settings every scene writer uses (null as `null`).
+void ConfigureEmitter(YAML::Emitter& out);
+// The field as YAML flow text, e.g. "[5, 0.2, 1.4]", "\"default\"", "null".
+std::string Show(const KeyEntry& entry, const Scene& scene);
 
 const std::vector<KeyEntry>& SceneKeys();
 const KeyEntry* FindKey(const std::string& path);

@@ -155,6 +155,55 @@ TEST(SceneLoader, ResolvedSceneReloadsToTheSameScene) {
   EXPECT_FALSE(DescribeKeys().empty());
 }
 
+// Text that YAML would read differently if it were written as it is: each survives ToYaml and a reload.
+TEST(SceneLoader, TextSurvivesASaveAndReload) {
+  for (const std::string name : {"two\nlines", "key: value", "say \"hi\" and 'bye'", "  leading space", "trailing  ",
+                                 "# not a comment", "[not, a, list]", "null", "true", "back\\slash", "tab\there",
+                                 "d\xc3\xa9j\xc3\xa0 vu", ""}) {
+    Scene s = DefaultScene();
+    s.name = name;
+    const std::string yaml = ToYaml(s);
+    const Scene again = LoadSceneText(yaml, "echo.yaml");
+    EXPECT_EQ(again.name, name) << yaml.substr(0, yaml.find("seed:"));
+    EXPECT_EQ(ToYaml(again), yaml);
+  }
+}
+
+// Every kind of value, away from its default, reloads to the same scene.
+TEST(SceneLoader, NonDefaultValuesSurviveASaveAndReload) {
+  const Scene s = LoadSceneText(
+      "name: 'odd: \"scene\"'\n"
+      "character: {hand: left, initial_fixation: [1, 2, 1.5]}\n"
+      "eye: {camera: fisheye, image_size: [64, 48], fov_deg: 120}\n"
+      "perception: {noise_model: image, occlusions: [[0.3, 0.6], [1, 1.25]]}\n"
+      "estimator: {filter: kf}\n"
+      "ball: {launch: {target: [0.3, -0.2, 1.1], flight_time_s: 0.9}}\n"
+      "world: {distractors: [{position: [3, 1, 1.5], radius_m: 0.05, color: [0.1, 0.2, 0.3]}]}\n"
+      "vary: {flight_time_s: [0.8, 1.1], ball_color_jitter: 0.05}\n"
+      "output: {video: false}\n",
+      "odd.yaml");
+  const std::string yaml = ToYaml(s);
+  const Scene again = LoadSceneText(yaml, "echo.yaml");
+  EXPECT_EQ(ToYaml(again), yaml);
+  EXPECT_EQ(again.name, "odd: \"scene\"");
+  EXPECT_EQ(again.character.hand, Side::kLeft);
+  EXPECT_EQ(again.character.initial_fixation, Eigen::Vector3d(1, 2, 1.5));
+  EXPECT_EQ(again.eye.camera, CameraKind::kFisheye);
+  EXPECT_EQ(again.eye.width, 64);
+  EXPECT_EQ(again.eye.height, 48);
+  EXPECT_EQ(again.perception.noise_model, NoiseModel::kImage);
+  ASSERT_EQ(again.perception.occlusions.size(), 2u);
+  EXPECT_EQ(again.perception.occlusions[1].to_s, 1.25);
+  EXPECT_EQ(again.estimator.filter, FilterKind::kKf);
+  EXPECT_EQ(*again.ball.launch.velocity, *s.ball.launch.velocity);  // derived from the target, bit for bit
+  ASSERT_EQ(again.world.distractors.size(), 1u);
+  EXPECT_EQ(again.world.distractors[0].color, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(again.vary.flight_time_s, (std::vector<double>{0.8, 1.1}));
+  EXPECT_FALSE(again.output.video);
+  // The derived velocity is echoed as a comment, not a key (with the target it would over-determine the throw).
+  EXPECT_NE(yaml.find("# velocity: ["), std::string::npos) << yaml;
+}
+
 // Inputs the fuzzer found or that probe the parser's limits: each loads or is an InputError.
 TEST(SceneLoader, FuzzRegressionsLoadOrFailCleanly) {
   int n = 0;
