@@ -7,23 +7,6 @@
 
 namespace eyecatch::motor {
 
-GazeOptions GazeOptions::FromScene(const scenes::MotorOptions& m) {
-  GazeOptions o;
-  o.saccades = m.saccades;
-  o.pursuit = m.pursuit;
-  o.sigma_threshold_m = m.saccade_sigma_threshold_m;
-  o.max_wait_s = m.saccade_max_wait_s;
-  o.cycle_s = m.visuomotor_cycle_s;
-  o.min_amplitude_rad = DegToRad(m.saccade_min_amplitude_deg);
-  o.max_amplitude_rad = DegToRad(m.saccade_max_amplitude_deg);
-  o.s_per_rad = m.saccade_ms_per_deg * 1e-3 / kDegToRad;
-  o.intercept_s = m.saccade_intercept_ms * 1e-3;
-  o.pursuit_gain = m.pursuit_gain;
-  o.pursuit_position_gain = m.pursuit_position_gain;
-  o.pursuit_max_speed_rad_s = DegToRad(m.pursuit_max_speed_deg_s);
-  return o;
-}
-
 namespace {
 // a - b with the azimuth difference wrapped.
 Eigen::Vector2d AngleDiff(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {

@@ -29,8 +29,8 @@
 
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
+#include "core/units.h"
 #include "motor/submovement.h"
-#include "scenes/scene.h"
 
 namespace eyecatch::motor {
 
@@ -40,16 +40,14 @@ struct GazeOptions {
   double sigma_threshold_m = 0.25;
   double max_wait_s = 0.2;  // the first program fires at the latest this long after the first estimate
   double cycle_s = 0.2;
-  double min_amplitude_rad = 0.0175;
-  double max_amplitude_rad = 1.047;
+  double min_amplitude_rad = DegToRad(1.0);
+  double max_amplitude_rad = DegToRad(60.0);
   double s_per_rad = 2.2e-3 * 57.29577951308232;  // main sequence slope
   double intercept_s = 0.021;
   double pursuit_gain = 0.9;           // k_v
   double pursuit_position_gain = 0.0;  // k_p
-  double pursuit_max_speed_rad_s = 1.396;
+  double pursuit_max_speed_rad_s = DegToRad(80.0);
   double pursuit_update_s = 0.02;
-
-  static GazeOptions FromScene(const scenes::MotorOptions& motor);
 };
 
 struct SaccadeRecord {

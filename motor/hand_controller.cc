@@ -10,22 +10,6 @@
 
 namespace eyecatch::motor {
 
-HandOptions HandOptions::FromScene(const scenes::MotorOptions& m, bool right_hand) {
-  HandOptions o;
-  o.duration_s = m.hand_duration_s;
-  o.ready_depression_rad = DegToRad(m.ready_depression_deg);
-  o.ready_distance_m = m.ready_distance_m;
-  o.ready_lateral_m = right_hand ? -0.12 : 0.12;
-  o.ready_palm_elevation_rad = DegToRad(m.ready_palm_elevation_deg);
-  o.catch_distance_m = m.catch_distance_m;
-  o.decision_sigma_m = m.decision_sigma_m;
-  o.correction_s = m.visuomotor_cycle_s;
-  o.falling_sigmas = m.falling_sigmas;
-  o.min_final_duration_s = m.min_final_duration_s;
-  o.grasp_duration_s = m.grasp_duration_s;
-  return o;
-}
-
 const char* HandPhaseName(HandPhase phase) {
   switch (phase) {
     case HandPhase::kRest: return "rest";

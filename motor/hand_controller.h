@@ -34,9 +34,9 @@
 
 #include "core/ball_estimate.h"
 #include "core/ballistics.h"
+#include "core/units.h"
 #include "motor/rotation_submovement.h"
 #include "motor/submovement.h"
-#include "scenes/scene.h"
 
 namespace eyecatch::motor {
 
@@ -44,10 +44,10 @@ struct Interception;  // motor/interception.h
 
 struct HandOptions {
   double duration_s = 0.4;
-  double ready_depression_rad = 0.5236;
+  double ready_depression_rad = DegToRad(30.0);
   double ready_distance_m = 0.45;
   double ready_lateral_m = -0.12;        // along the eye's y (left): negative for the right hand
-  double ready_palm_elevation_rad = 0.785;  // the ready palm normal, above the visual axis
+  double ready_palm_elevation_rad = DegToRad(45.0);  // the ready palm normal, above the visual axis
   double catch_distance_m = 0.6;         // preferred interception sphere, around the shoulder
   double decision_sigma_m = 0.06;
   double falling_sigmas = 1.0;           // decide once the estimated v_z is this many sigmas below 0
@@ -57,8 +57,6 @@ struct HandOptions {
   double reach_m = 0.72;                 // from the shoulder, torso lean included
   double horizon_s = 1.5;
   double grasp_duration_s = 0.15;        // the closure at the end of the last submovement
-
-  static HandOptions FromScene(const scenes::MotorOptions& motor, bool right_hand);
 };
 
 enum class HandPhase { kRest, kReactive, kProactive };

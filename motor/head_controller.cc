@@ -10,14 +10,6 @@
 
 namespace eyecatch::motor {
 
-HeadOptions HeadOptions::FromScene(const scenes::MotorOptions& m) {
-  HeadOptions o;
-  o.enabled = m.head;
-  o.dead_zone_rad = DegToRad(m.head_dead_zone_deg);
-  o.duration_s = m.head_duration_s;
-  return o;
-}
-
 Eigen::Matrix3d HeadController::Rotation(const Eigen::Vector2d& q) { return RotZ(q.x()) * RotY(q.y()); }
 
 Eigen::Vector3d HeadController::Direction(const Eigen::Vector2d& q) { return Rotation(q) * Eigen::Vector3d::UnitX(); }

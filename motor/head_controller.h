@@ -15,7 +15,6 @@
 #include <Eigen/Core>
 
 #include "motor/submovement.h"
-#include "scenes/scene.h"
 
 namespace eyecatch::motor {
 
@@ -25,8 +24,6 @@ struct HeadOptions {
   double duration_s = 0.4;
   Eigen::Vector2d lower{-1.396, -0.873};  // neck limits on (qz, qy)
   Eigen::Vector2d upper{1.396, 1.047};
-
-  static HeadOptions FromScene(const scenes::MotorOptions& motor);
 };
 
 struct HeadSubmovementRecord {

@@ -147,11 +147,11 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       renderer_(scene_, body_),
       detector_(*camera_, DetectorOptionsFor(scene)),
       tracker_(TrackerOptionsFor(scene)),
-      gaze_ctl_(motor::GazeOptions::FromScene(scene.motor)),
-      head_ctl_(motor::HeadOptions::FromScene(scene.motor)),
-      hand_ctl_(motor::HandOptions::FromScene(scene.motor, scene.character.hand == scenes::Side::kRight)),
+      gaze_ctl_(GazeOptionsFor(scene)),
+      head_ctl_(HeadOptionsFor(scene)),
+      hand_ctl_(HandOptionsFor(scene)),
       side_(scene.character.hand),
-      judge_(ContactOptions::FromScene(scene.motor, hand_ctl_.options().reach_m)) {
+      judge_(ContactOptionsFor(scene, hand_ctl_.options().reach_m)) {
   ik_.damping = scene.motor.ik_damping;
   ik_.blend = scene.motor.ik_blend;
   q_ = body_.rest();

@@ -1,5 +1,7 @@
 #include "sim/stage_options.h"
 
+#include <algorithm>
+
 #include "core/units.h"
 #include "scenes/ball_flight.h"
 
@@ -42,6 +44,61 @@ estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& s) {
   o.gate_probability = s.estimator.gate_probability;
   o.reacquire_after = s.estimator.reacquire_after;
   o.history_s = s.estimator.history_s;
+  return o;
+}
+
+motor::GazeOptions GazeOptionsFor(const scenes::Scene& s) {
+  const scenes::MotorOptions& m = s.motor;
+  motor::GazeOptions o;
+  o.saccades = m.saccades;
+  o.pursuit = m.pursuit;
+  o.sigma_threshold_m = m.saccade_sigma_threshold_m;
+  o.max_wait_s = m.saccade_max_wait_s;
+  o.cycle_s = m.visuomotor_cycle_s;
+  o.min_amplitude_rad = DegToRad(m.saccade_min_amplitude_deg);
+  o.max_amplitude_rad = DegToRad(m.saccade_max_amplitude_deg);
+  o.s_per_rad = m.saccade_ms_per_deg * 1e-3 / kDegToRad;
+  o.intercept_s = m.saccade_intercept_ms * 1e-3;
+  o.pursuit_gain = m.pursuit_gain;
+  o.pursuit_position_gain = m.pursuit_position_gain;
+  o.pursuit_max_speed_rad_s = DegToRad(m.pursuit_max_speed_deg_s);
+  return o;
+}
+
+motor::HeadOptions HeadOptionsFor(const scenes::Scene& s) {
+  motor::HeadOptions o;
+  o.enabled = s.motor.head;
+  o.dead_zone_rad = DegToRad(s.motor.head_dead_zone_deg);
+  o.duration_s = s.motor.head_duration_s;
+  return o;
+}
+
+motor::HandOptions HandOptionsFor(const scenes::Scene& s) {
+  const scenes::MotorOptions& m = s.motor;
+  motor::HandOptions o;
+  o.duration_s = m.hand_duration_s;
+  o.ready_depression_rad = DegToRad(m.ready_depression_deg);
+  o.ready_distance_m = m.ready_distance_m;
+  o.ready_lateral_m = s.character.hand == scenes::Side::kRight ? -0.12 : 0.12;
+  o.ready_palm_elevation_rad = DegToRad(m.ready_palm_elevation_deg);
+  o.catch_distance_m = m.catch_distance_m;
+  o.decision_sigma_m = m.decision_sigma_m;
+  o.correction_s = m.visuomotor_cycle_s;
+  o.falling_sigmas = m.falling_sigmas;
+  o.min_final_duration_s = m.min_final_duration_s;
+  o.grasp_duration_s = m.grasp_duration_s;
+  return o;
+}
+
+ContactOptions ContactOptionsFor(const scenes::Scene& s, double reach_m) {
+  const scenes::MotorOptions& m = s.motor;
+  ContactOptions o;
+  o.capture_radius_m = m.capture_radius_m;
+  o.touch_radius_m = std::max(m.touch_radius_m, m.capture_radius_m);
+  o.grasp_duration_s = m.grasp_duration_s;
+  o.grasp_tolerance_s = m.grasp_tolerance_s;
+  o.palm_attack_tolerance_rad = DegToRad(m.palm_attack_tolerance_deg);
+  o.reach_m = reach_m;
   return o;
 }
 

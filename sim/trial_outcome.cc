@@ -9,17 +9,6 @@
 
 namespace eyecatch::sim {
 
-ContactOptions ContactOptions::FromScene(const scenes::MotorOptions& m, double reach_m) {
-  ContactOptions o;
-  o.capture_radius_m = m.capture_radius_m;
-  o.touch_radius_m = std::max(m.touch_radius_m, m.capture_radius_m);
-  o.grasp_duration_s = m.grasp_duration_s;
-  o.grasp_tolerance_s = m.grasp_tolerance_s;
-  o.palm_attack_tolerance_rad = DegToRad(m.palm_attack_tolerance_deg);
-  o.reach_m = reach_m;
-  return o;
-}
-
 ContactJudge::ContactJudge(const ContactOptions& options) : options_(options) {
   options_.touch_radius_m = std::max(options_.touch_radius_m, options_.capture_radius_m);
 }

@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 
 #include "core/choice.h"
-#include "scenes/scene.h"
+#include "core/units.h"
 
 namespace eyecatch::sim {
 
@@ -31,10 +31,8 @@ struct ContactOptions {
   double touch_radius_m = 0.11;  // at least the capture radius
   double grasp_duration_s = 0.15;
   double grasp_tolerance_s = 0.05;
-  double palm_attack_tolerance_rad = 1.047;
+  double palm_attack_tolerance_rad = DegToRad(60.0);
   double reach_m = 0.72;
-
-  static ContactOptions FromScene(const scenes::MotorOptions& motor, double reach_m);
 };
 
 // One instant of a contact sub-step.

@@ -26,6 +26,7 @@
 #include "render/image_io.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
+#include "sim/stage_options.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/scene_args.h"
 
@@ -75,7 +76,7 @@ struct Body {
   Eigen::Isometry3d X_WE;
 };
 Body PoseLookingAlong(const scenes::Scene& scene, const scenes::Humanoid& humanoid, const Eigen::Vector3d& dir_W) {
-  const motor::HeadOptions head = motor::HeadOptions::FromScene(scene.motor);
+  const motor::HeadOptions head = sim::HeadOptionsFor(scene);
   scenes::JointVector q = humanoid.rest();
   scenes::HumanoidPose pose = humanoid.ForwardKinematics(q);
   Eigen::Vector2d q_head = motor::HeadController::AnglesOf(pose.X_WL[scenes::kTorso].linear().transpose() * dir_W);
