@@ -10,15 +10,6 @@
 
 namespace eyecatch::motor {
 
-const char* HandPhaseName(HandPhase phase) {
-  switch (phase) {
-    case HandPhase::kRest: return "rest";
-    case HandPhase::kReactive: return "reactive";
-    case HandPhase::kProactive: return "proactive";
-  }
-  return "?";
-}
-
 HandState HandController::Initial(const Eigen::Vector3d& palm_W, const Eigen::Matrix3d& R_WH) const {
   HandState s;
   s.target = SubmovementSequence<3>(palm_W);

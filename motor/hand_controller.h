@@ -59,8 +59,8 @@ struct HandOptions {
   double grasp_duration_s = 0.15;        // the closure at the end of the last submovement
 };
 
+// The controller's phase; the loop logs it, with holding once the ball is caught (sim::HandPhase).
 enum class HandPhase { kRest, kReactive, kProactive };
-const char* HandPhaseName(HandPhase phase);
 
 struct HandSubmovementRecord {
   double onset_s = 0.0;
