@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/parse_number.h"
 
@@ -70,7 +71,7 @@ KeyEntry Number(std::string path, Range range, std::string doc, Get get) {
     range.Check(x, w, path);
     get(s) = x;
   };
-  e.show = [get](const Scene& s) { return Num(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << Num(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -87,7 +88,7 @@ KeyEntry Integer(std::string path, long lo, long hi, std::string doc, Get get) {
     }
     get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(x);
   };
-  e.show = [get](const Scene& s) { return std::to_string(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << std::to_string(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -102,27 +103,22 @@ KeyEntry Bool(std::string path, std::string doc, Get get) {
     }
     get(s) = b;
   };
-  e.show = [get](const Scene& s) { return std::string(get(const_cast<Scene&>(s)) ? "true" : "false"); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << get(const_cast<Scene&>(s)); };
   return e;
 }
 
-template <typename Get>
-KeyEntry Choice(std::string path, std::vector<std::string> choices, std::string doc, Get get) {
-  std::string type;
-  for (const auto& c : choices) type += (type.empty() ? "" : " | ") + c;
+// One of an enum's names (core/choice.h), in the order the enum declares them.
+template <typename E, typename Get>
+KeyEntry Choice(std::string path, std::string doc, Get get) {
+  const std::string type = ChoiceList<E>();
   KeyEntry e{path, type, std::move(doc), nullptr, nullptr};
-  e.bind = [path, choices, type, get](Scene& s, const YAML::Node& n, Src src) {
+  e.bind = [path, type, get](Scene& s, const YAML::Node& n, Src src) {
     const std::string w = WhereOf(n, src);
-    if (!n.IsScalar()) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
-    for (const auto& c : choices) {
-      if (n.Scalar() == c) {
-        get(s) = c;
-        return;
-      }
-    }
-    throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+    const std::optional<E> choice = n.IsScalar() ? Parse<E>(n.Scalar()) : std::nullopt;
+    if (!choice) throw InputError(w, path, "expected one of " + type + ", got " + Describe(n));
+    get(s) = *choice;
   };
-  e.show = [get](const Scene& s) { return get(const_cast<Scene&>(s)); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << ToString(get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -134,14 +130,8 @@ KeyEntry Text(std::string path, std::string doc, Get get) {
     if (!n.IsScalar()) throw InputError(w, path, "expected text, got " + Describe(n));
     get(s) = n.Scalar();
   };
-  e.show = [get](const Scene& s) {
-    std::string out = "\"";
-    for (char c : get(const_cast<Scene&>(s))) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    return out + "\"";
-  };
+  // Double-quoted, so that any text (newlines, colons, quotes, leading spaces) reads back as it was.
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { out << YAML::DoubleQuoted << get(const_cast<Scene&>(s)); };
   return e;
 }
 
@@ -156,8 +146,8 @@ Eigen::Vector3d ParseVec3(const YAML::Node& n, Src src, const std::string& path,
   return v;
 }
 
-std::string ShowVec3(const Eigen::Vector3d& v) {
-  return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
+void EmitVec3(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq << Num(v.x()) << Num(v.y()) << Num(v.z()) << YAML::EndSeq;
 }
 
 template <typename Get>
@@ -165,7 +155,7 @@ KeyEntry Vec3(std::string path, Range range, std::string doc, Get get) {
   KeyEntry e{path, "[x, y, z], each in " + range.Text(), std::move(doc), nullptr, nullptr};
   e.bind = [path, range, get](Scene& s, const YAML::Node& n, Src src) {
     const std::string w = WhereOf(n, src); get(s) = ParseVec3(n, src, path, range); };
-  e.show = [get](const Scene& s) { return ShowVec3(get(const_cast<Scene&>(s))); };
+  e.emit = [get](YAML::Emitter& out, const Scene& s) { EmitVec3(out, get(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -180,9 +170,13 @@ KeyEntry OptionalVec3(std::string path, Range range, std::string doc, Get get) {
       get(s) = ParseVec3(n, src, path, range);
     }
   };
-  e.show = [get](const Scene& s) {
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
     const auto& v = get(const_cast<Scene&>(s));
-    return v ? ShowVec3(*v) : std::string("null");
+    if (v) {
+      EmitVec3(out, *v);
+    } else {
+      out << YAML::Null;
+    }
   };
   return e;
 }
@@ -203,9 +197,9 @@ KeyEntry Size2(std::string path, int lo, int hi, std::string doc, Get get) {
       (i == 0 ? get(s).first : get(s).second) = static_cast<int>(x);
     }
   };
-  e.show = [get](const Scene& s) {
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
     auto [a, b] = get(const_cast<Scene&>(s));
-    return "[" + std::to_string(a) + ", " + std::to_string(b) + "]";
+    out << YAML::Flow << YAML::BeginSeq << std::to_string(a) << std::to_string(b) << YAML::EndSeq;
   };
   return e;
 }
@@ -236,12 +230,10 @@ KeyEntry Intervals(std::string path, std::string doc, Get get) {
     }
     get(s) = std::move(out);
   };
-  e.show = [get](const Scene& s) {
-    std::string t = "[";
-    for (const auto& iv : get(const_cast<Scene&>(s))) {
-      t += (t.size() > 1 ? ", [" : "[") + Num(iv.from_s) + ", " + Num(iv.to_s) + "]";
-    }
-    return t + "]";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& iv : get(const_cast<Scene&>(s))) out << YAML::BeginSeq << Num(iv.from_s) << Num(iv.to_s) << YAML::EndSeq;
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -263,9 +255,10 @@ KeyEntry RangeKey(std::string path, Range range, std::string doc, Get get) {
     if (v.size() == 2 && v[0] > v[1]) throw InputError(w, path, "min must not exceed max");
     get(s) = std::move(v);
   };
-  e.show = [get](const Scene& s) {
-    const auto& v = get(const_cast<Scene&>(s));
-    return v.empty() ? std::string("[]") : "[" + Num(v[0]) + ", " + Num(v[1]) + "]";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (double x : get(const_cast<Scene&>(s))) out << Num(x);
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -302,13 +295,16 @@ KeyEntry Distractors(std::string path, std::string doc, Get get) {
     }
     get(s) = std::move(out);
   };
-  e.show = [get](const Scene& s) {
-    std::string t = "[";
+  e.emit = [get](YAML::Emitter& out, const Scene& s) {
+    out << YAML::Flow << YAML::BeginSeq;
     for (const auto& d : get(const_cast<Scene&>(s))) {
-      t += std::string(t.size() > 1 ? ", " : "") + "{position: " + ShowVec3(d.position) + ", radius_m: " + Num(d.radius_m) +
-           ", color: " + ShowVec3(d.color) + "}";
+      out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+      EmitVec3(out, d.position);
+      out << YAML::Key << "radius_m" << YAML::Value << Num(d.radius_m) << YAML::Key << "color" << YAML::Value;
+      EmitVec3(out, d.color);
+      out << YAML::EndMap;
     }
-    return t + "]";
+    out << YAML::EndSeq;
   };
   return e;
 }
@@ -345,8 +341,8 @@ std::vector<KeyEntry> BuildKeys() {
                    [](Scene& s) -> Eigen::Vector3d& { return s.character.position; }));
   k.push_back(Number("character.yaw_deg", Closed(-360.0, 360.0), "facing; 0 = +x",
                      [](Scene& s) -> double& { return s.character.yaw_deg; }));
-  k.push_back(Choice("character.hand", {"right", "left"}, "the catching hand",
-                     [](Scene& s) -> std::string& { return s.character.hand; }));
+  k.push_back(Choice<Side>("character.hand", "the catching hand",
+                           [](Scene& s) -> Side& { return s.character.hand; }));
   k.push_back(OptionalVec3("character.initial_fixation", Closed(-100.0, 100.0),
                            "where the eye looks before the throw; null = the launch position",
                            [](Scene& s) -> std::optional<Eigen::Vector3d>& { return s.character.initial_fixation; }));
@@ -355,8 +351,8 @@ std::vector<KeyEntry> BuildKeys() {
   k.push_back(Vec3("character.skin_color", Closed(0.0, 1.0), "linear RGB of head, forearms and hands",
                    [](Scene& s) -> Eigen::Vector3d& { return s.character.skin_color; }));
   // Eye.
-  k.push_back(Choice("eye.camera", {"foveated", "pinhole", "fisheye"}, "eye camera model (fisheye: equidistant)",
-                     [](Scene& s) -> std::string& { return s.eye.camera; }));
+  k.push_back(Choice<CameraKind>("eye.camera", "eye camera model (fisheye: equidistant)",
+                                 [](Scene& s) -> CameraKind& { return s.eye.camera; }));
   {
     KeyEntry e = Size2("eye.image_size", 8, 4096, "eye image size in pixels (with mar0_arcmin: derived)",
                        [](Scene& s) { return IntPairRef{s.eye.width, s.eye.height}; });
@@ -396,10 +392,10 @@ std::vector<KeyEntry> BuildKeys() {
                         [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
   k.push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
                       [](Scene& s) -> int& { return s.perception.min_blob_px; }));
-  k.push_back(Choice("perception.noise_model", {"neural", "image"},
+  k.push_back(Choice<NoiseModel>("perception.noise_model",
                      "neural: a person, the report's eye-frame noise (Eq. 1) on top of the image's; image: "
                      "what the image shows, blurred by the acuity only",
-                     [](Scene& s) -> std::string& { return s.perception.noise_model; }));
+                     [](Scene& s) -> NoiseModel& { return s.perception.noise_model; }));
   k.push_back(Number("perception.coverage_noise", Positive(1.0), "image: prior noise of a pixel's ball coverage",
                      [](Scene& s) -> double& { return s.perception.coverage_noise; }));
   k.push_back(Number("perception.depth_weber", Closed(0.0, 1.0), "image: floor of the relative depth error",
@@ -424,9 +420,9 @@ std::vector<KeyEntry> BuildKeys() {
                      "... to this long after its end (Burr, Morrone & Ross 1994: to ~50 ms after)",
                      [](Scene& s) -> double& { return s.perception.suppression_after_s; }));
   // Estimator.
-  k.push_back(Choice("estimator.filter", {"ukf", "ekf", "kf"},
+  k.push_back(Choice<FilterKind>("estimator.filter",
                      "ukf; ekf (autodiff Jacobians); kf (Cartesian conversion, gravity only: Yeo et al.)",
-                     [](Scene& s) -> std::string& { return s.estimator.filter; }));
+                     [](Scene& s) -> FilterKind& { return s.estimator.filter; }));
   k.push_back(Number("estimator.accel_noise_psd", NonNegative(100.0), "white acceleration density (m^2/s^3)",
                      [](Scene& s) -> double& { return s.estimator.accel_noise_psd; }));
   k.push_back(Number("estimator.initial_velocity_sigma_mps", Positive(100.0), "velocity prior",
@@ -610,6 +606,16 @@ bool IsSection(const std::string& path) {
     return s;
   }();
   return sections.count(path) > 0;
+}
+
+void ConfigureEmitter(YAML::Emitter& out) { out.SetNullFormat(YAML::LowerNull); }
+
+std::string Show(const KeyEntry& entry, const Scene& scene) {
+  YAML::Emitter out;
+  ConfigureEmitter(out);
+  entry.emit(out, scene);
+  EYECATCH_CHECK(out.good(), "cannot write " + entry.path + " as YAML: " + out.GetLastError());
+  return out.c_str();
 }
 
 std::string WhereOf(const YAML::Node& node, const Source& source) {

@@ -36,7 +36,7 @@ endfunction()
 find_package(OpenCV REQUIRED COMPONENTS core calib3d videoio)
 eyecatch_test(core_test SOURCES
   core/abi_check_test.cc core/camera_test.cc core/random_test.cc core/ballistics_test.cc core/frame_metadata_test.cc
-  core/parse_number_test.cc
+  core/parse_number_test.cc core/choice_test.cc
   DEPS eyecatch::core opencv_core opencv_calib3d)
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
@@ -86,7 +86,7 @@ foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test rep
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
 endforeach()
 eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
-  sim/frame_label_test.cc sim/bvh_writer_test.cc
+  sim/frame_label_test.cc sim/bvh_writer_test.cc sim/stage_options_test.cc
   sim/output_queue_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)
 

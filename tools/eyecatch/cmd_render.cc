@@ -26,6 +26,7 @@
 #include "render/image_io.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
+#include "sim/stage_options.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/scene_args.h"
 
@@ -75,7 +76,7 @@ struct Body {
   Eigen::Isometry3d X_WE;
 };
 Body PoseLookingAlong(const scenes::Scene& scene, const scenes::Humanoid& humanoid, const Eigen::Vector3d& dir_W) {
-  const motor::HeadOptions head = motor::HeadOptions::FromScene(scene.motor);
+  const motor::HeadOptions head = sim::HeadOptionsFor(scene);
   scenes::JointVector q = humanoid.rest();
   scenes::HumanoidPose pose = humanoid.ForwardKinematics(q);
   Eigen::Vector2d q_head = motor::HeadController::AnglesOf(pose.X_WL[scenes::kTorso].linear().transpose() * dir_W);
@@ -257,9 +258,9 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
       std::printf(visible ? "outside the image" : "occluded");
     }
     std::printf(", %.1f deg off the visual axis, %.2f m | %s %dx%d over %.1f deg", RadToDeg(AngleBetween(p_E, Eigen::Vector3d::UnitX())),
-                p_E.norm(), md.camera.model.c_str(), camera->width(), camera->height(),
+                p_E.norm(), ToString(md.camera.model).c_str(), camera->width(), camera->height(),
                 RadToDeg(2 * camera->HalfFieldOfView()));
-    if (md.camera.model == "foveated") std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
+    if (md.camera.model == CameraKind::kFoveated) std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
     std::printf(", %d spp, exposure %.4f s | isa %s -> %s\n", scene.eye.samples_per_pixel, exposure_s,
                 renderer.isa().c_str(), args->out.c_str());
     exit_code = 0;
