@@ -30,7 +30,10 @@
 // pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
 // stretch of the edge), with floors in local pixels and in a share of rho, and a sweep's (the eye's,
 // or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
-// CoverageStreak) inflation as the clean path's.
+// CoverageStreak, both in pooled_streak.cc) inflation as the clean path's. Before the verdict, the
+// occlusion check (PooledOcclusion, pooled_occlusion.cc) reads the outline wedge by wedge and refits
+// the cap to the visible ones when a stretch is hidden: occluded, the sigmas inflated by
+// degraded_inflation / sqrt(seen share) as on a clean image, none below min_visible_fraction.
 
 #include <algorithm>
 #include <array>
@@ -138,6 +141,7 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   AzElTangents(axis, &t1, &t2);
   const Eigen::Vector3f t1f = t1.cast<float>(), t2f = t2.cast<float>();
   *out = internal::PooledPass{};
+  out->box_pixels = (2 * k + 1) * (2 * k + 1);
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, kSectors> G_sector;
   std::array<int, kSectors> n_sector{};
@@ -154,12 +158,13 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
       const double beyond = (phi - rho) / g.size;
       const bool fit = beyond <= k + 3, ring = beyond >= k + 2 && beyond <= k + 5;
       if (!fit && !ring) continue;
-      Eigen::Vector3d p, var;
+      Eigen::Vector3d p, var, box;
       for (int c = 0; c < 3; ++c) {
         const double mc = m[3 * x + c];
         const double u = unclamp_[static_cast<std::size_t>(std::lround(std::clamp(mc, 0.0, 1.0) * 4096.0))];
         p[c] = r[3 * x + c] - mc + u;
         var[c] = o_.sensor.Variance(u);
+        box[c] = u;
       }
       const double around = std::atan2(static_cast<double>(t2f.dot(g.ray)), static_cast<double>(t1f.dot(g.ray)));
       const int sec = std::clamp(static_cast<int>((around + kPi) / (2.0 * kPi) * kSectors), 0, kSectors - 1);
@@ -168,6 +173,7 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
         sector.push_back(sec);
         out->samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, 0.0f, true, g.reach});
         out->colour.push_back(p);
+        out->box.push_back(box);
         out->var.push_back(var);
       }
     }
@@ -230,39 +236,6 @@ double ScanRadius(const std::vector<CoverageSample>& samples, const Eigen::Vecto
     if (cost < best_cost) best_cost = cost, best = f * rho;
   }
   return best;
-}
-
-// The streak the unmixed coverages show around the fitted cap: their second moments in the tangent
-// plane at its axis, beyond a disc's rho^2 / 4 (the same along every direction), L^2 / 12 along the
-// sweep. Each pixel's coverage is noisy but unbiased, so the sums are too; the pooled blob (BlobStreak)
-// loses a streak's faint tail to the chroma test, these keep it.
-internal::PooledStreak CoverageStreak(const internal::PooledPass& pass, const CapFit& fit) {
-  Eigen::Vector3d t_az, t_el;
-  AzElTangents(fit.axis, &t_az, &t_el);
-  double w = 0.0, var_diff = 0.0, var_cross = 0.0;
-  Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < pass.samples.size(); ++i) {
-    const CoverageSample& px = pass.samples[i];
-    const Eigen::Vector3d r = px.ray.cast<double>();
-    const Eigen::Vector2d q(t_az.dot(r) / fit.axis.dot(r), t_el.dot(r) / fit.axis.dot(r));
-    const double a = px.alpha * px.solid_angle, v = pass.var_alpha[i] * px.solid_angle * px.solid_angle;
-    w += a, m1 += a * q, m2 += a * q * q.transpose();
-    // The noise of the moments' anisotropy (m00 - m11, 2 m01) about the cap's centre.
-    var_diff += v * std::pow(q.x() * q.x() - q.y() * q.y(), 2), var_cross += v * std::pow(2.0 * q.x() * q.y(), 2);
-  }
-  internal::PooledStreak s;
-  if (!(w > 0)) return s;
-  m1 /= w;
-  const Eigen::Matrix2d M = m2 / w - m1 * m1.transpose();
-  // lmax - lmin = |(m00 - m11, 2 m01)|: noise alone makes it positive, by about its own sigma, which
-  // is taken off.
-  const double spread = std::hypot(M(0, 0) - M(1, 1), 2.0 * M(0, 1));
-  const double noise = std::sqrt(var_diff + var_cross) / w;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
-  s.length = std::sqrt(12.0 * std::max(0.0, spread - noise));
-  s.major = eig.eigenvectors().col(1);
-  return s;
 }
 
 // The jackknife over the ring's sectors: the cap refitted without each sector's pixels in turn,
@@ -342,48 +315,19 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
   }
   internal::PooledStreak seen = streak;
   if (frame.exposure_s > 0) {
-    const internal::PooledStreak c = CoverageStreak(pass, *fit);
+    const internal::PooledStreak c = internal::CoverageStreak(pass, *fit);
     if (c.length > seen.length) seen = c;
   }
-  PooledVerdict(pass, *fit, pred_var, SectorJackknife(pass, *fit, fit_options), frame, k, seen, det);
-}
-
-internal::PooledStreak BallDetector::Impl::BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis,
-                                                      int k) const {
-  // The blob's second moments in the tangent plane at its mean ray, less the box filter's own spread
-  // (its (2k + 1)^2 pixels' footprint there): what is left beyond a disc's isotropic rho^2 / 4 is the
-  // sweep, L^2 / 12 along it.
-  Eigen::Vector3d t_az, t_el;
-  AzElTangents(axis, &t_az, &t_el);
-  const Window& lw = comps.labelled;
-  double w = 0.0;
-  Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
-  for (int y = blob.y0; y < blob.y1; ++y) {
-    const int* row = comps.labels.ptr<int>(y - lw.y);
-    for (int x = blob.x0; x < blob.x1; ++x) {
-      if (row[x - lw.x] != blob.label) continue;
-      const PixelGeometry& g = At(x, y);
-      const Eigen::Vector3d r = g.ray.cast<double>();
-      const Eigen::Vector2d q(t_az.dot(r) / axis.dot(r), t_el.dot(r) / axis.dot(r));
-      w += g.solid_angle, m1 += g.solid_angle * q, m2 += g.solid_angle * q * q.transpose();
-    }
+  // (6) The occlusion check, on a cap with image all around its ring and no sweep to explain its shape.
+  internal::PooledCap cap{*fit, 1.0, false};
+  const double sweep = std::max(EyeSweep(frame, fit->axis), seen.length);
+  if (sweep < o_.occlusion_smear_share * o_.smear_above * 2.0 * fit->rho &&
+      CapInsideImage(fit->axis, fit->rho + (k + 4) * pixel, pixel)) {
+    cap = PooledOcclusion(*fit, fit_options, pixel, &pass);
   }
-  internal::PooledStreak s;
-  if (!(w > 0)) return s;
-  m1 /= w;
-  Eigen::Matrix2d M = m2 / w - m1 * m1.transpose();
-  const auto uv = camera_.RayToPixel(axis);
-  if (uv && camera_.IsValidPixel(*uv)) {
-    const PixelGeometry& g = At(static_cast<int>(std::lround(uv->x())), static_cast<int>(std::lround(uv->y())));
-    const Eigen::Vector2d du(t_az.dot(g.d_du.cast<double>()), t_el.dot(g.d_du.cast<double>()));
-    const Eigen::Vector2d dv(t_az.dot(g.d_dv.cast<double>()), t_el.dot(g.d_dv.cast<double>()));
-    M -= (std::pow(2 * k + 1, 2) / 12.0) * (du * du.transpose() + dv * dv.transpose());
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
-  s.length = std::sqrt(12.0 * std::max(0.0, eig.eigenvalues()[1] - std::max(0.0, eig.eigenvalues()[0])));
-  s.major = eig.eigenvectors().col(1);
-  return s;
+  det->visible_fraction = cap.visible;
+  if (cap.occluded) det->reason = Reason::kOccluded;
+  PooledVerdict(pass, cap.fit, pred_var, SectorJackknife(pass, cap.fit, fit_options), frame, k, seen, det);
 }
 
 void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
@@ -409,7 +353,6 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   det->rho_rad = fit.rho;
   det->coverage_sigma = fit.sigma;
   det->fit_unit_cov = fit.unit_cov;
-  det->visible_fraction = 1.0;
   if (const auto uv = camera_.RayToPixel(fit.axis)) det->centre_px = *uv;
   det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
   const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
@@ -478,6 +421,9 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
     // The pooling and the ring reach past the border, where the model of neither holds.
     det->reason = Reason::kAtBorder;
     return;
+  } else if (det->reason == Reason::kOccluded) {
+    if (det->visible_fraction < o_.min_visible_fraction) return;
+    inflate = o_.degraded_inflation / std::sqrt(det->visible_fraction);  // as on a clean image
   } else if (det->smear > o_.smear_above) {
     det->reason = Reason::kSmeared;
     if (det->smear > o_.max_smear) return;

@@ -43,7 +43,8 @@ eyecatch_test(perception_test SOURCES
   perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
-  perception/pooled_measure_test.cc perception/hard_cases_test.cc perception/detector_options_test.cc
+  perception/pooled_measure_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
+  perception/detector_options_test.cc
   DEPS eyecatch::perception eyecatch::render)
 eyecatch_test(perception_trial_test WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
   DEPS eyecatch::sim)

@@ -141,8 +141,19 @@ struct PooledPass {
   std::vector<Eigen::Vector3d> colour, var, bg;
   std::vector<double> var_alpha;
   std::vector<int> sector;  // of each fit pixel: its sector of the ring around the cap
+  // Of each fit pixel, the colour its box of box_pixels says (the pooled mean, clamping undone).
+  std::vector<Eigen::Vector3d> box;
+  int box_pixels = 1;
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
   int ring = 0;
+};
+
+// The pooled cap after the occlusion check (pooled_occlusion.cc): the fit to the whole pass, or, when
+// a stretch of its outline is hidden (occluded), to the rest, with the share of the cap seen.
+struct PooledCap {
+  CapFit fit;
+  double visible = 1.0;
+  bool occluded = false;
 };
 
 // The streak a pooled blob shows (pooled_measure.cc): its length (rad) and long axis in the
@@ -151,6 +162,9 @@ struct PooledStreak {
   double length = 0.0;
   Eigen::Vector2d major = Eigen::Vector2d::UnitX();
 };
+
+// The streak the unmixed coverages of a pass show around its fitted cap (pooled_streak.cc).
+PooledStreak CoverageStreak(const PooledPass& pass, const CapFit& fit);
 
 }  // namespace internal
 
@@ -217,7 +231,11 @@ class BallDetector::Impl {
   // one stretch of the edge: a background the ring's mean misses, a halo on one side).
   void PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var, const Eigen::Matrix3d& jackknife,
                      const FrameInfo& frame, int k, const internal::PooledStreak& streak, Detection* det) const;
-  // With an exposure: the pooled blob's elongation beyond the box filter's own spread.
+  // (6) The occlusion check of a pooled cap (pooled_occlusion.cc): the outline read wedge by wedge, and
+  // the cap refitted without the hidden wedges' pixels (which then leave *pass) when they show it hidden.
+  internal::PooledCap PooledOcclusion(const CapFit& fit, const CapFitOptions& fit_options, double pixel,
+                                      internal::PooledPass* pass) const;
+  // With an exposure: the pooled blob's elongation beyond the box filter's own spread (pooled_streak.cc).
   internal::PooledStreak BlobStreak(const Components& comps, const Blob& blob, const Eigen::Vector3d& axis, int k) const;
   // The cap fit's options for a blob whose local pixel is `pixel` rad (both measurements').
   CapFitOptions FitOptions(double pixel) const;
