@@ -15,8 +15,8 @@
 // wedges, whose pixels leave the fit (they tell the occluder's shape, not the ball's), the cap is
 // refitted to the rest (occluded), its covariance growing as the pixels that inform it fall, and the
 // share seen is the visible wedges' coverage over the refitted cap's. No measurement (occluded, seen 0)
-// when more than a quarter of the points are off the circle, when no circle holds them all, or when more
-// is seen than the whole cap holds, by kExcessShare and 3 sigma: a foreground object whose colour lies
+// when more than a quarter of the points are off the circle, or when more is seen than the whole cap
+// holds, by kExcessShare and 3 sigma: a foreground object whose colour lies
 // between the ball's and the background's unmixes as part ball there, and the outline cannot be trusted.
 // A pixel whose box's colour is off the plane of the ball's and the background's (ForegroundPixels:
 // neither, nor a mix) counts as showing no ball and leaves the fit.
@@ -152,10 +152,11 @@ internal::PooledCap BallDetector::Impl::PooledOcclusion(const CapFit& fit, const
   std::vector<bool> all(foreground.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = !foreground[i];
   const double seen_whole = SeenShare(*pass, all, fit);
-  // No circle holds every edge point, or more is seen than the cap can hold: something beyond the
-  // ball unmixes as part of it (a foreground object whose colour lies between the ball's and the
-  // background's). The outline cannot be trusted: no measurement.
-  if (!arc || seen_whole > 1.0 + kExcessShare + 3.0 * SeenNoise(*pass, fit)) {
+  // More seen than the cap can hold: something beyond the ball unmixes as part of it (a foreground
+  // object whose colour lies between the ball's and the background's). The outline cannot be trusted:
+  // no measurement.
+  if (!arc) return cap;  // no circle holds every point: nothing to refit to (the verdict's tests stand)
+  if (seen_whole > 1.0 + kExcessShare + 3.0 * SeenNoise(*pass, fit)) {
     cap.occluded = true, cap.visible = 0.0;
     return cap;
   }
