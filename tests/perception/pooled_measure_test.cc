@@ -123,8 +123,7 @@ TEST(PooledMeasure, DimLightMeasurementsAreHonestWherePerPixelColourIsConfidentl
   }
   // Held out: another seed at 100 e-.
   const LevelStats held = RunLevel(100.0, 9300, true);
-  // (13 of 14 when written: one clear ball's wedge outline is taken as hidden, pooled_occlusion.cc.)
-  EXPECT_GE(held.clear_measured, 0.92 * held.clear);
+  EXPECT_GE(held.clear_measured, 0.95 * held.clear);
   EXPECT_GE(static_cast<double>(held.dir_in) / held.measured, 0.94);
 }
 
