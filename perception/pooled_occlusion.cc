@@ -31,7 +31,7 @@
 namespace eyecatch::perception {
 namespace {
 
-constexpr double kMinRhoPx = 4.0;    // a smaller cap (local pixels) is not checked
+constexpr double kMinRhoPx = 6.0;    // a smaller cap (local pixels) is not checked
 constexpr int kWedges = 16;          // around the cap: a stretch of the outline each
 constexpr int kMinWedgePixels = 4;   // a wedge with fewer pixels gives no edge point
 constexpr double kWedgeSigmas = 3.0; // a wedge's edge this many of its sigmas inside the circle ...
