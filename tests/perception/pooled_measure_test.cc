@@ -117,7 +117,7 @@ TEST(PooledMeasure, DimLightMeasurementsAreHonestWherePerPixelColourIsConfidentl
     EXPECT_GE(pooled.clear_measured, (level >= 100 ? 0.95 : 0.85) * pooled.clear) << level;
     for (const auto& [reason, n] : pooled.reasons) {
       EXPECT_TRUE(reason.empty() || reason == "low_snr" || reason == "too_small" || reason == "no_blob" ||
-                  reason == "at_border")
+                  reason == "at_border" || reason == "occluded")
           << reason;
     }
   }
