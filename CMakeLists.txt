@@ -28,7 +28,7 @@ find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 include(GNUInstallDirs)
 include(cmake/EyecatchFlags.cmake)
 
-# Modules, in dependency order (DESIGN.md): each is a library target eyecatch::<name>.
+# Modules, in dependency order (docs/ARCHITECTURE.md): each is a library target eyecatch::<name>.
 add_subdirectory(core)
 add_subdirectory(scenes)
 add_subdirectory(render)

@@ -1,5 +1,5 @@
 #pragma once
-// The foveated retina camera of DESIGN.md. Pixel spacing follows human acuity,
+// The foveated retina camera (README, "Frames, units and the camera"). Pixel spacing follows human acuity,
 //   MAR(e) = MAR0 (1 + e / E2),
 // so a pixel at radius r from the image centre looks along eccentricity
 //   e(r) = E2 (exp(r MAR0 / E2) - 1),          r(e) = (E2 / MAR0) log(1 + e / E2),

@@ -1,5 +1,5 @@
 #pragma once
-// trial.json and timeline.csv (DESIGN.md, "What a trial writes"). Numbers are printed with fixed
+// trial.json and timeline.csv (README, "What a trial writes"). Numbers are printed with fixed
 // precision so the same trial gives the same bytes.
 
 #include <string>

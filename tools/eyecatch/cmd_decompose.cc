@@ -32,7 +32,9 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
       ->required()
       ->delimiter(',');
   cmd->add_option("--submovements", args->submovements, "how many submovements to fit")->required()->check(CLI::Range(1, 64));
-  cmd->add_option("--kind", args->kind, "speed (amplitudes >= 0), velocity, or position (differentiated); default: speed for one column, velocity for several")
+  cmd->add_option("--kind", args->kind,
+                  "speed (amplitudes >= 0), velocity, or position (the trajectory itself is fitted, with its starting "
+                  "point: nothing is differentiated); default: speed for one column, velocity for several")
       ->check(CLI::IsMember({"speed", "velocity", "position"}));
   cmd->add_option("--time", args->time, "the time column (seconds)")->capture_default_str();
   cmd->add_option("--from", args->from, "fit samples from this time on (s)");
