@@ -111,3 +111,10 @@ if(TARGET eyecatch_python)
   set_tests_properties(python_noise_study PROPERTIES TIMEOUT 300 COST 15
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EYECATCH_NOISE_STUDY=${PROJECT_SOURCE_DIR}/examples/python/noise_study.py")
 endif()
+
+# Docs that run: every command in the README's sh blocks against the program, in a temporary directory
+# with small sizes, and the figures the README states next to them (tests/docs/readme_commands_test.py).
+# Skipped (exit 77) under the sanitizers: minutes of trials there, and the commands are the release's.
+add_test(NAME readme_commands COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_commands_test.py -v)
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 600 COST 60 SKIP_RETURN_CODE 77
+  ENVIRONMENT "EYECATCH_EXE=$<TARGET_FILE:eyecatch>;EYECATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};EYECATCH_SANITIZE=${EYECATCH_SANITIZE}")

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();
   app.set_version_flag("--version", std::string("eyecatch ") + EYECATCH_VERSION);
+  app.set_help_all_flag("--help-all", "print every command's options");
   int threads = 0;
   app.add_option("--threads", threads, "worker threads (default: all cores); outputs never depend on it")
       ->check(CLI::Range(0, 1024));
