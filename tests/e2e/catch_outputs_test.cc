@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/sanitizer.h"
 
 namespace {
 
@@ -25,6 +26,9 @@ std::map<std::string, std::string> Files(const fs::path& dir) {
 }
 
 TEST(CatchOutputs, SameBytesWithOneAndTwoThreads) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "two catches; under the sanitizers the writer thread runs in TrialWriterThread and Cli's catch";
+#endif
   const fs::path dir = fs::temp_directory_path() / ("eyecatch_catch_outputs_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::map<std::string, std::string> runs[2];

@@ -10,6 +10,7 @@
 
 #include "render/internal/embree_isa.h"
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/sanitizer.h"
 
 namespace {
 
@@ -42,6 +43,9 @@ TEST_F(Regress, TheStoredReferencesPass) {
 // The references were made under one ISA; regress compares with tolerances, not the ISA string, so
 // they pass under every ISA this CPU runs (pinned by EYECATCH_EMBREE_ISA; the best one is the test above).
 TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "the ISA is Embree's own, uninstrumented code; TheStoredReferencesPass runs ours under the sanitizers";
+#endif
   const char* saved = std::getenv("EYECATCH_EMBREE_ISA");
   const std::string restore = saved != nullptr ? saved : "";
   int runs = 0;
