@@ -74,6 +74,7 @@ SKIP = {
     "out/consumer/catch_default": "the consumer above (install_consumer runs it and compares its trial.json)",
     "build/release/bin/render_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
     "build/release/bin/trial_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
+    "build/release/bin/batch_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
     "tools/slurm/submit": "needs a Slurm cluster: ctest slurm_array starts one on localhost (as root) and runs submit",
     "eyecatch compare-human": "118 fixed trials (about 45 s with 2 jobs, no --trials); human_comparison_test runs "
                               "the same experiments and checks the README's table against them",
