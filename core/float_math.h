@@ -13,7 +13,16 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__SANITIZE_ADDRESS__)
+// Not under AddressSanitizer: with clang 14's, a CPU without AVX-512 ran the AVX-512 copy (SIGILL in
+// the renderer's tiles). GCC says it is on with __SANITIZE_ADDRESS__, clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define EYECATCH_NO_SIMD_CLONES 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define EYECATCH_NO_SIMD_CLONES 1
+#endif
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(EYECATCH_NO_SIMD_CLONES)
 #define EYECATCH_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define EYECATCH_SIMD_CLONES

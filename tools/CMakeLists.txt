@@ -6,8 +6,10 @@ add_executable(eyecatch
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
 target_sources(eyecatch PRIVATE eyecatch/coco_results.cc)  # detect --format coco
-# Every command includes CLI11 (header-only: about half of each file's compile time).
+# Every command includes CLI11 (header-only in Debian's 2.1.2; most of each file's compile time goes to
+# its inline functions): the commands compile as a few unity files, so each compiles them once.
 eyecatch_fast_compile(eyecatch <CLI/CLI.hpp> <nlohmann/json.hpp>)
+set_target_properties(eyecatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 
 # Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path.
 foreach(script plot_trial.py plot_batch.py plot_sweep.py plot_decomposition.py)

@@ -24,7 +24,7 @@
 namespace eyecatch::tools {
 namespace {
 
-struct Args {
+struct DetectArgs {
   std::vector<std::string> images;
   std::string scene;
   std::vector<std::string> sets;
@@ -33,7 +33,7 @@ struct Args {
   bool quiet = false;
 };
 
-int Run(const Args& a) {
+int Run(const DetectArgs& a) {
   if (a.require_inside >= 0 && a.labels.empty()) {
     throw InputError("argument --require-inside", "", "needs --labels to score against");
   }
@@ -73,7 +73,7 @@ int Run(const Args& a) {
 }  // namespace
 
 void AddDetectCommand(CLI::App& app, ExitCode& exit_code) {
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<DetectArgs>();
   CLI::App* cmd = app.add_subcommand("detect", "run perception on stored eye frames and print (or write) JSON");
   cmd->add_option("images", args->images, "eye frames (PNG with eyecatch metadata)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--scene", args->scene, "scene file: what the observer knows (ball colour, size, perception.*)");

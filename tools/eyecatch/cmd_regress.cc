@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-struct Args {
+struct RegressArgs {
   SceneArgs scene;
   sim::RegressOptions options;
   bool golden_given = false;
@@ -42,7 +42,7 @@ std::string ScoreText(const ordered_json& doc) {
   return buf;
 }
 
-int RunImages(const Args& a) {
+int RunImages(const RegressArgs& a) {
   const fs::path dir(a.images);
   const std::string reference = a.golden_given ? a.options.golden_dir : (dir / "eyecatch_regress.json").string();
   StoredFramesOptions o;
@@ -93,7 +93,7 @@ int RunImages(const Args& a) {
   return failures.empty() ? 0 : 1;
 }
 
-int RunReferences(const Args& a) {
+int RunReferences(const RegressArgs& a) {
   const sim::RegressResult r = sim::RunRegression(a.scene.Load(), a.options);
   if (a.options.update) {
     std::printf("references written to %s: %d frames, %d trials\n", a.options.golden_dir.c_str(), r.frames, r.trials);
@@ -108,7 +108,7 @@ int RunReferences(const Args& a) {
 }  // namespace
 
 void AddRegressCommand(CLI::App& app, ExitCode& exit_code) {
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<RegressArgs>();
   a->options.golden_dir = DefaultGoldenDir().string();
   a->options.report_dir = "out/regress";
   CLI::App* cmd = app.add_subcommand(

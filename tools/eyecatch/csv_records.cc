@@ -5,10 +5,6 @@
 namespace eyecatch::tools {
 namespace {
 
-std::string Where(const std::string& path, int line, int column) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
 
 // A cursor over the text that knows the line and column of the next character.
@@ -46,7 +42,7 @@ void ReadQuoted(Cursor& in, CsvCell& cell, const std::string& path) {
   in.Take();  // the opening quote
   while (true) {
     if (in.AtEnd()) {
-      throw InputError(Where(path, cell.line, cell.column), "", "a quoted cell is never closed (no matching '\"')");
+      throw InputError(CsvWhere(path, cell.line, cell.column), "", "a quoted cell is never closed (no matching '\"')");
     }
     const char c = in.Take();
     if (c != '"') {
@@ -59,7 +55,7 @@ void ReadQuoted(Cursor& in, CsvCell& cell, const std::string& path) {
   }
   in.SkipBlanks();
   if (!in.AtEnd() && in.Peek() != ',' && !in.AtLineBreak()) {
-    throw InputError(Where(path, in.line(), in.column()), "",
+    throw InputError(CsvWhere(path, in.line(), in.column()), "",
                      "expected a comma or the end of the line after the closing quote of the cell at " +
                          std::to_string(cell.line) + ":" + std::to_string(cell.column));
   }
@@ -71,6 +67,10 @@ void ReadUnquoted(Cursor& in, CsvCell& cell) {
 }
 
 }  // namespace
+
+std::string CsvWhere(const std::string& path, int line, int column) {
+  return path + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
 
 std::vector<CsvRecord> ParseCsv(std::string_view text, const std::string& path) {
   std::vector<CsvRecord> records;

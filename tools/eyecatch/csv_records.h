@@ -27,4 +27,7 @@ struct CsvRecord {
 // other than a comma or a line break after a closing quote.
 std::vector<CsvRecord> ParseCsv(std::string_view text, const std::string& path);
 
+// "path:line:column", as InputError's messages name a cell.
+std::string CsvWhere(const std::string& path, int line, int column);
+
 }  // namespace eyecatch::tools

@@ -12,10 +12,6 @@
 namespace eyecatch::tools {
 namespace {
 
-std::string Where(const std::string& path, int line, int column) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the file");
@@ -37,7 +33,7 @@ std::vector<std::size_t> FindColumns(const CsvRecord& header, const std::vector<
     if (found == header.cells.size()) {
       std::string have;
       for (const CsvCell& c : header.cells) have += (have.empty() ? "" : ", ") + c.text;
-      throw InputError(Where(path, header.cells[0].line, 1), name, "no such column (the header has: " + have + ")");
+      throw InputError(CsvWhere(path, header.cells[0].line, 1), name, "no such column (the header has: " + have + ")");
     }
     index.push_back(found);
   }
@@ -63,7 +59,7 @@ CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string
     bool complete = true;
     for (std::size_t k = 0; k < names.size(); ++k) {
       if (index[k] >= record.cells.size()) {
-        throw InputError(Where(path, record.end_line, record.end_column), names[k],
+        throw InputError(CsvWhere(path, record.end_line, record.end_column), names[k],
                          "the row has " + std::to_string(record.cells.size()) + " cells, the header " +
                              std::to_string(header.cells.size()));
       }
@@ -74,7 +70,7 @@ CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string
       }
       const std::optional<double> v = ParseDouble(cell.text);
       if (!v || !std::isfinite(*v)) {
-        throw InputError(Where(path, cell.line, cell.column), names[k], "'" + cell.text + "' is not a finite number");
+        throw InputError(CsvWhere(path, cell.line, cell.column), names[k], "'" + cell.text + "' is not a finite number");
       }
       row[k] = *v;
       position[k] = cell.column;
