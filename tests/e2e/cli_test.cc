@@ -18,6 +18,7 @@
 #include "render/internal/embree_isa.h"
 
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/sanitizer.h"
 #include "tests/render/video_probe.h"
 
 namespace {
@@ -104,6 +105,9 @@ long TimelineRows(const fs::path& dir) {
 }
 
 TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there";
+#endif
   const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
   const fs::path out = dir_ / "trial";
   fs::create_directories(out / "eye");
@@ -146,6 +150,9 @@ std::string ShellQuoted(const std::string& s) {
 }
 
 TEST_F(Cli, PlotsAreDrawnIntoADirectoryWhateverItsName) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there";
+#endif
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 to draw plots";
   const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
   // A name a shell would split, unquote or expand: the plot script must get it as it is.

@@ -66,6 +66,9 @@ TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
 }
 
 TEST_F(Regress, AChangedShadingConstantFailsWithTheDiffPageAndUpdateThenPasses) {
+#ifdef EYECATCH_UNDER_ASAN
+  GTEST_SKIP() << "two regressions and an update (a minute under the sanitizers); TheStoredReferencesPass runs one there";
+#endif
   const fs::path golden = dir_ / "golden", report = dir_ / "report";
   fs::copy(kGolden, golden, fs::copy_options::recursive);
   const std::string brighter = " --set light.ambient=0.35";  // 0.2 by default
