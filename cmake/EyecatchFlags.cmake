@@ -16,9 +16,12 @@ target_include_directories(eyecatch_flags INTERFACE $<BUILD_INTERFACE:${PROJECT_
                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/eyecatch>)
 
 # Sanitizers: for the whole project (third-party libraries stay uninstrumented). Any report aborts, so
-# a test that triggers one fails.
+# a test that triggers one fails. Of UndefinedBehaviorSanitizer's checks, those whose faults ASan reports
+# when the access happens (null, object-size, pointer-overflow) and vptr (a handful of virtual classes)
+# are off: they were a third of the build's compile time (Eigen's inline code is checked at every use).
 if(EYECATCH_SANITIZE)
-  set(EYECATCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  set(EYECATCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=null,object-size,pointer-overflow,vptr
+                               -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
   target_link_options(eyecatch_flags INTERFACE ${EYECATCH_SANITIZER_FLAGS})
 endif()
@@ -51,17 +54,39 @@ function(eyecatch_module name)
   target_link_libraries(eyecatch_${name} PUBLIC eyecatch::flags ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
-# eyecatch_fast_compile(<target> [HEADER ...]): for code that is glue around the optimised libraries
-# (the tests, the command line), where compiling is most of the cost: -O1 in optimised builds (half the
-# compile time of -O3 there; results are the same at any level, as contraction and fast-math are off),
-# and, for a target of three sources or more, the heavy headers they all include precompiled once.
+# eyecatch_fast_compile(<target> [NUMERIC] [PCH_FROM <other>] [HEADER ...]): for code that is glue around
+# the optimised libraries (the tests, the command line, the Python module), where compiling is most of
+# the cost: -O1 in optimised builds (half the compile time of -O3 there; results are the same at any
+# level, as contraction and fast-math are off), -O0 in the sanitizer build (half the compile time of its
+# -O1), and the heavy headers they all include precompiled once: for a target of three sources or more,
+# or reused from <other> (same headers and level; each PCH costs as much as compiling a source file).
+# NUMERIC: the target's own code does numeric work (header-only filters, loops over every pixel or
+# colour), and so do the libraries through its copies of the headers' inline functions (the linker
+# keeps the first copy): -O1 in the sanitizer build too, where -O0 made such tests several times slower.
 function(eyecatch_fast_compile target)
-  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-    target_compile_options(${target} PRIVATE -O1)
-  endif()
+  cmake_parse_arguments(F "NUMERIC" "PCH_FROM" "" ${ARGN})
+  eyecatch_glue_level(level ${F_NUMERIC})
+  target_compile_options(${target} PRIVATE ${level})
   get_target_property(sources ${target} SOURCES)
   list(LENGTH sources n)
-  if(n GREATER_EQUAL 3)
-    target_precompile_headers(${target} PRIVATE <Eigen/Core> <Eigen/Geometry> <filesystem> <string> <vector> ${ARGN})
+  if(F_PCH_FROM)
+    target_precompile_headers(${target} REUSE_FROM ${F_PCH_FROM})
+  elseif(n GREATER_EQUAL 3)
+    target_precompile_headers(${target} PRIVATE <Eigen/Core> <Eigen/Geometry> <filesystem> <string> <vector>
+                                                ${F_UNPARSED_ARGUMENTS})
   endif()
+endfunction()
+
+# eyecatch_glue_level(<out-var> <numeric>): the optimisation flag eyecatch_fast_compile gives a target.
+function(eyecatch_glue_level out numeric)
+  set(level "")
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    set(level -O1)
+  elseif(CMAKE_BUILD_TYPE STREQUAL "Asan")
+    set(level -O0)
+    if(numeric)
+      set(level -O1)
+    endif()
+  endif()
+  set(${out} "${level}" PARENT_SCOPE)
 endfunction()

@@ -8,6 +8,8 @@ set(_py_dir ${CMAKE_BINARY_DIR}/python/eyecatch)
 # NO_EXTRAS: no LTO or strip step (the libraries are not LTO objects; a 2-core machine builds it).
 pybind11_add_module(eyecatch_python MODULE NO_EXTRAS eyecatch_module.cc)
 target_link_libraries(eyecatch_python PRIVATE eyecatch::sim eyecatch::flags)
+# Glue around the optimised libraries: compiled at -O1 (cmake/EyecatchFlags.cmake).
+eyecatch_fast_compile(eyecatch_python)
 set_target_properties(eyecatch_python PROPERTIES OUTPUT_NAME _eyecatch LIBRARY_OUTPUT_DIRECTORY ${_py_dir})
 # The package's Python files, copied next to the module (and again whenever they change).
 set(EYECATCH_PYTHON_FILES eyecatch/__init__.py eyecatch/torch.py)

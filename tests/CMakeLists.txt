@@ -5,10 +5,11 @@ include(GoogleTest)
 # an expensive fixture, such as closed-loop trials, run it once). HEAVY: many closed-loop trials or a
 # grid of rendered frames through code the other tests already run under the sanitizers; built and run
 # in the optimised builds only (under ASan they would cost minutes of the suite and find nothing new).
+# NUMERIC: see eyecatch_fast_compile (cmake/EyecatchFlags.cmake).
 # COST (about the seconds a test takes) lets ctest start the long ones first even without the timings
 # of a previous run (a clean clone), so that the suite does not end on one long test and one idle core.
 function(eyecatch_test name)
-  cmake_parse_arguments(T "WHOLE;HEAVY" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE;HEAVY;NUMERIC" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
   if(T_HEAVY AND EYECATCH_SANITIZE)
     return()
   endif()
@@ -16,7 +17,27 @@ function(eyecatch_test name)
   target_link_libraries(${name} PRIVATE ${T_DEPS} eyecatch::flags GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     EYECATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EYECATCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  eyecatch_fast_compile(${name} <gtest/gtest.h> <gmock/gmock.h>)
+  # One precompiled header for every test binary of an optimisation level: the first one's.
+  set(numeric "")
+  if(T_NUMERIC)
+    set(numeric NUMERIC)
+  endif()
+  eyecatch_glue_level(level "${T_NUMERIC}")
+  get_property(pch_owner GLOBAL PROPERTY "EYECATCH_TEST_PCH${level}")
+  if(pch_owner)
+    eyecatch_fast_compile(${name} ${numeric} PCH_FROM ${pch_owner})
+  else()
+    eyecatch_fast_compile(${name} ${numeric} <gtest/gtest.h> <gmock/gmock.h>)
+    set_property(GLOBAL PROPERTY "EYECATCH_TEST_PCH${level}" ${name})
+  endif()
+  # GCC 12 at -O1 with the precompiled header reports std::string(MACRO) + "literal" as out of bounds
+  # (false positives of the family of -Wrestrict's, GCC bug 105329).
+  target_compile_options(${name} PRIVATE "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow>")
+  # Under the sanitizers the test code itself gets ASan only: UBSan's checks are for the project's code
+  # (libraries and program), and were a third of the tests' compile time.
+  if(EYECATCH_SANITIZE)
+    target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
@@ -45,7 +66,7 @@ eyecatch_test(render_test SOURCES render/eye_renderer_test.cc render/image_io_te
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   render/eye_camera_test.cc render/video_writer_test.cc
   DEPS eyecatch::render TBB::tbb opencv_videoio OpenImageIO::OpenImageIO)
-eyecatch_test(perception_test SOURCES
+eyecatch_test(perception_test NUMERIC SOURCES
   perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
@@ -54,7 +75,7 @@ eyecatch_test(perception_test SOURCES
   DEPS eyecatch::perception eyecatch::render)
 eyecatch_test(perception_trial_test WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
   DEPS eyecatch::sim)
-eyecatch_test(estimator_test SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
+eyecatch_test(estimator_test NUMERIC SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc
   estimator/spherical_vs_converted_test.cc
@@ -91,9 +112,12 @@ eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim
   sim/output_queue_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)
 
-# A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root).
-add_test(NAME slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:eyecatch> ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# A real single-node Slurm cluster on localhost (installs slurm-wlm and munge when absent; root). Not
+# under the sanitizers: it checks the cluster's integration; the sharded batch's code runs in batch_cli.
+if(NOT EYECATCH_SANITIZE)
+  add_test(NAME slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:eyecatch> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
 
 # cmake --install to a temporary prefix, the installed program, and examples/consumer built against it
 # with the default flags and -march=native. Release only (a consumer builds against the optimised

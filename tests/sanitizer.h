@@ -10,3 +10,11 @@
 #if defined(__SANITIZE_ADDRESS__) && !defined(EYECATCH_UNDER_ASAN)
 #define EYECATCH_UNDER_ASAN 1
 #endif
+
+// EYECATCH_SKIP_UNDER_ASAN(why): the rest of this test runs in the optimised builds only, for a test
+// whose code the sanitizer build already runs elsewhere (many trials or frames of it cost minutes there).
+#ifdef EYECATCH_UNDER_ASAN
+#define EYECATCH_SKIP_UNDER_ASAN(why) GTEST_SKIP() << why
+#else
+#define EYECATCH_SKIP_UNDER_ASAN(why) static_cast<void>(0)
+#endif

@@ -19,6 +19,7 @@
 
 #include "render/image_io.h"
 #include "tests/e2e/run_eyecatch.h"
+#include "tests/sanitizer.h"
 
 namespace {
 
@@ -89,6 +90,7 @@ TEST_F(BatchCli, WritesTrialsManifestSummaryAndReport) {
 }
 
 TEST_F(BatchCli, SameBytesWithOneOrTwoJobs) {
+  EYECATCH_SKIP_UNDER_ASAN("four more trials; the bytes are the release suite's to compare");
   ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 1 --out " + (root_ / "one").string()), 0);
   EXPECT_EQ(Tree(root_ / "one"), Tree(root_ / "ref"));
 }
@@ -128,6 +130,7 @@ TEST_F(BatchCli, KilledRunResumesToTheSameBytes) {
 }
 
 TEST_F(BatchCli, ShardsMergeIntoTheUnshardedBatch) {
+  EYECATCH_SKIP_UNDER_ASAN("six more trials; merging is file work the release suite checks");
   for (int s = 0; s < 3; ++s) {
     ASSERT_EQ(Eyecatch("batch " + kScene + " --trials 4 --jobs 1 --shard " + std::to_string(s) + "/3 --out " +
                   (root_ / ("shard" + std::to_string(s))).string()),
@@ -242,6 +245,7 @@ TEST_F(BatchCli, VerifyCoversADatasetsLabelsAnnotationsAndFrames) {
 }
 
 TEST_F(BatchCli, SweepSettingsShareTheirThrows) {
+  EYECATCH_SKIP_UNDER_ASAN("four more trials; the sweep's pairing is the release suite's to check");
   const fs::path dir = root_ / "sweep";
   ASSERT_EQ(Eyecatch("sweep " + kScene + " --set motor.saccades=true,false --set eye.samples_per_pixel=1 --trials 2 --jobs 2 --out " +
                 dir.string()),

@@ -26,9 +26,7 @@ std::map<std::string, std::string> Files(const fs::path& dir) {
 }
 
 TEST(CatchOutputs, SameBytesWithOneAndTwoThreads) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "two catches; under the sanitizers the writer thread runs in TrialWriterThread and Cli's catch";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("two catches; under the sanitizers the writer thread runs in TrialWriterThread and Cli's catch");
   const fs::path dir = fs::temp_directory_path() / ("eyecatch_catch_outputs_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::map<std::string, std::string> runs[2];

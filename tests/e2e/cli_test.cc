@@ -48,7 +48,8 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, CatchWritesTheTrialOutputs) {
   const fs::path out = dir_ / "trial";
-  const RunResult r = Eyecatch("catch --quiet --out " + out.string());
+  // The third-person video small: its frames are checked by count and codec, not by content.
+  const RunResult r = Eyecatch("catch --quiet --set third_person.image_size=[96,64] --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("caught at"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("saccades"), std::string::npos);
@@ -105,9 +106,7 @@ long TimelineRows(const fs::path& dir) {
 }
 
 TEST_F(Cli, CatchReplacesItsOwnPreviousOutputsAndNothingElse) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there");
   const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
   const fs::path out = dir_ / "trial";
   fs::create_directories(out / "eye");
@@ -150,9 +149,7 @@ std::string ShellQuoted(const std::string& s) {
 }
 
 TEST_F(Cli, PlotsAreDrawnIntoADirectoryWhateverItsName) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("a second full catch (two minutes under the sanitizers); CatchWritesTheTrialOutputs runs one there");
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 to draw plots";
   const std::string scene = std::string(EYECATCH_SOURCE_DIR) + "/tests/data/small_batch.yaml";
   // A name a shell would split, unquote or expand: the plot script must get it as it is.

@@ -45,9 +45,7 @@ std::string FindQemu() {
 class IsaOnAnEmulatedHaswell : public ::testing::Test {
  protected:
   void SetUp() override {
-#ifdef EYECATCH_UNDER_ASAN
-    GTEST_SKIP() << "an AddressSanitizer program does not run under qemu-user; the release suite runs this";
-#endif
+    EYECATCH_SKIP_UNDER_ASAN("an AddressSanitizer program does not run under qemu-user; the release suite runs this");
     qemu_ = FindQemu();
     if (qemu_.empty()) GTEST_SKIP() << "qemu-x86_64 not installed (apt-get install qemu-user)";
     const char* v = std::getenv("EYECATCH_EMBREE_ISA");

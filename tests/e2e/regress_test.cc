@@ -43,9 +43,7 @@ TEST_F(Regress, TheStoredReferencesPass) {
 // The references were made under one ISA; regress compares with tolerances, not the ISA string, so
 // they pass under every ISA this CPU runs (pinned by EYECATCH_EMBREE_ISA; the best one is the test above).
 TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "the ISA is Embree's own, uninstrumented code; TheStoredReferencesPass runs ours under the sanitizers";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("the ISA is Embree's own, uninstrumented code; TheStoredReferencesPass runs ours under the sanitizers");
   const char* saved = std::getenv("EYECATCH_EMBREE_ISA");
   const std::string restore = saved != nullptr ? saved : "";
   int runs = 0;
@@ -66,9 +64,7 @@ TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
 }
 
 TEST_F(Regress, AChangedShadingConstantFailsWithTheDiffPageAndUpdateThenPasses) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "two regressions and an update (a minute under the sanitizers); TheStoredReferencesPass runs one there";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("two regressions and an update (a minute under the sanitizers); TheStoredReferencesPass runs one there");
   const fs::path golden = dir_ / "golden", report = dir_ / "report";
   fs::copy(kGolden, golden, fs::copy_options::recursive);
   const std::string brighter = " --set light.ambient=0.35";  // 0.2 by default

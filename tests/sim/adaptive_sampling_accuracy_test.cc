@@ -47,9 +47,7 @@ Pooled Pool(const std::vector<GridCell>& cells, double light_level, bool all_lig
 }
 
 TEST(AdaptiveSampling, DetectionErrorsAreThoseOfFullSamplingOnTheSameFrames) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "about a thousand frames; the release suite runs it";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("about a thousand frames; the release suite runs it");
   PerceptionGridOptions o;
   o.light_levels = {0.0, 100.0};
   o.exposures = {{0.0, EyeMotion::kStill}, {0.01, EyeMotion::kStill}, {0.01, EyeMotion::kPursuit},

@@ -93,6 +93,7 @@ TEST(ClosedLoop, PursuitIsVelocityLimited) {
 }
 
 TEST(ClosedLoop, WithoutEyeMovementsTheBallLeavesTheFoveaAndIsEstimatedWorse) {
+  EYECATCH_SKIP_UNDER_ASAN("two more trials of the loop the default trial runs there");
   const TrialResult& still = Trial({"motor.saccades=false", "motor.pursuit=false"});
   const TrialResult& moving = Default();
   const double end = still.caught ? still.catch_time_s : still.sim_time_s;
@@ -180,6 +181,7 @@ TEST(ClosedLoop, ReactiveHandSubmovementsStartWithSaccadesAndTheDecisionFallsNea
 // fitted (Ceres) to the palm's trajectory over the reactive phase begin with the motor programs, and
 // every saccade there with one of them.
 TEST(ClosedLoop, DecomposedReactivePalmSubmovementsBeginWithSaccades) {
+  EYECATCH_SKIP_UNDER_ASAN("another trial and its decomposition (motor_test fits one there)");
   const TrialResult& r = Default();
   ASSERT_TRUE(std::isfinite(r.decision_time_s));
   std::vector<double> t;
@@ -287,6 +289,7 @@ TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
 // Visual latency: each measurement reaches the estimator at the first tick at least latency_s after
 // its frame, stamped with the frame's time; nothing is estimated before the first one arrives.
 TEST(ClosedLoop, VisualLatencyDeliversMeasurementsLateStampedWithTheirOwnTime) {
+  EYECATCH_SKIP_UNDER_ASAN("another trial of the loop the person's default trial runs there");
   const double latency = 0.05;
   const TrialResult& r = Trial({"perception.latency_s=0.05"});
   int delivered = 0;
@@ -337,6 +340,7 @@ TEST(ClosedLoop, ThePersonSeesLateAndNotAroundSaccades) {
 // The statistics match a frame to its measurement across an exposure (stamped at mid-exposure, half
 // the shutter before the frame); a frame taken during a saccade is never used, even with no margins.
 TEST(ClosedLoop, ObserverStatisticsCountWhatTheEstimatorUsed) {
+  EYECATCH_SKIP_UNDER_ASAN("a trial with an exposure (BallDetector measures streaks there)");
   const TrialResult& r = Default();
   ASSERT_GT(r.observer.saccade_frames, 0);
   EXPECT_EQ(r.observer.saccade_frames_used, 0);
@@ -351,6 +355,7 @@ TEST(ClosedLoop, ObserverStatisticsCountWhatTheEstimatorUsed) {
 
 // perception.acuity_arcmin acts on the image-limited observer too: a coarser eye estimates worse.
 TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
+  EYECATCH_SKIP_UNDER_ASAN("another trial of the loop the default trial runs there");
   const TrialResult& coarse = Trial({"perception.acuity_arcmin=30"});
   EXPECT_GT(coarse.position_rmse_m, 1.5 * Default().position_rmse_m);
 }
@@ -361,9 +366,7 @@ TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
 class EveryConfiguration : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "whole trials under the sanitizers (each part has its own tests there)";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("whole trials under the sanitizers (each part has its own tests there)");
   std::vector<scenes::Override> overrides;
   for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
   const TrialResult r = RunTrial(scenes::DefaultScene(overrides), RunOptions{});

@@ -73,9 +73,7 @@ void Compare(const std::vector<std::string>& observer, double* ukf, double* ekf,
 }
 
 TEST(FilterReplay, ThePersonsNoiseMakesTheFiltersAlike) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "twelve trials of numbers under the sanitizers; the release suite runs them";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("twelve trials of numbers under the sanitizers; the release suite runs them");
   double ukf, ekf, kf;
   Compare({}, &ukf, &ekf, &kf);
   std::printf("person: UKF %.1f mm, EKF %.1f mm, KF %.1f mm\n", 1e3 * ukf, 1e3 * ekf, 1e3 * kf);

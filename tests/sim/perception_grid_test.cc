@@ -69,9 +69,7 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
 }
 
 TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
-#ifdef EYECATCH_UNDER_ASAN
-  GTEST_SKIP() << "a minute of rendering under the sanitizers; the release suite checks it";
-#endif
+  EYECATCH_SKIP_UNDER_ASAN("a minute of rendering under the sanitizers; the release suite checks it");
   std::ifstream in(std::string(EYECATCH_SOURCE_DIR) + "/README.md");
   ASSERT_TRUE(in) << "README.md";
   std::stringstream text;

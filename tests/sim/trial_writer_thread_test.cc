@@ -35,6 +35,8 @@ TEST(TrialWriterThread, SameBytesAsTheLoopsOwnThread) {
   fs::remove_all(dir);
   scenes::Scene scene = scenes::DefaultScene();
   scene.output.plots = false;
+  scene.third_person.width = 96;  // the video's bytes are compared, whatever its size
+  scene.third_person.height = 64;
   std::map<std::string, std::string> runs[2];
   TrialResult results[2];
   for (int k = 0; k < 2; ++k) {
