@@ -54,18 +54,18 @@ function(eyecatch_module name)
   target_link_libraries(eyecatch_${name} PUBLIC eyecatch::flags ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
-# eyecatch_fast_compile(<target> [NUMERIC] [PCH_FROM <other>] [HEADER ...]): for code that is glue around
-# the optimised libraries (the tests, the command line, the Python module), where compiling is most of
-# the cost: -O1 in optimised builds (half the compile time of -O3 there; results are the same at any
-# level, as contraction and fast-math are off), -O0 in the sanitizer build (half the compile time of its
-# -O1), and the heavy headers they all include precompiled once: for a target of three sources or more,
-# or reused from <other> (same headers and level; each PCH costs as much as compiling a source file).
-# NUMERIC: the target's own code does numeric work (header-only filters, loops over every pixel or
-# colour), and so do the libraries through its copies of the headers' inline functions (the linker
-# keeps the first copy): -O1 in the sanitizer build too, where -O0 made such tests several times slower.
+# eyecatch_fast_compile(<target> [TEST [NUMERIC]] [PCH_FROM <other>] [HEADER ...]): for code that is glue
+# around the optimised libraries (the program, the Python module, the tests), where compiling is most of
+# the cost: -O1 (half the compile time of -O3; results are the same at any level, as contraction and
+# fast-math are off), and the heavy headers they all include precompiled once: for a target of three
+# sources or more, or reused from <other> (same headers and level; each PCH costs as much as compiling a
+# source file). TEST: -O0 (half the compile time of -O1) unless NUMERIC: the test's process does the
+# numeric work itself (filters, renders, trials), and the libraries then run its copies of the headers'
+# inline functions where they did not inline them (the linker keeps the first copy, the test's): at -O0
+# such tests ran several times slower under the sanitizers.
 function(eyecatch_fast_compile target)
-  cmake_parse_arguments(F "NUMERIC" "PCH_FROM" "" ${ARGN})
-  eyecatch_glue_level(level ${F_NUMERIC})
+  cmake_parse_arguments(F "TEST;NUMERIC" "PCH_FROM" "" ${ARGN})
+  eyecatch_glue_level(level "${F_TEST}" "${F_NUMERIC}")
   target_compile_options(${target} PRIVATE ${level})
   get_target_property(sources ${target} SOURCES)
   list(LENGTH sources n)
@@ -77,15 +77,14 @@ function(eyecatch_fast_compile target)
   endif()
 endfunction()
 
-# eyecatch_glue_level(<out-var> <numeric>): the optimisation flag eyecatch_fast_compile gives a target.
-function(eyecatch_glue_level out numeric)
+# eyecatch_glue_level(<out-var> <test> <numeric>): the optimisation flag eyecatch_fast_compile gives.
+# (Debug builds keep their own.)
+function(eyecatch_glue_level out test numeric)
   set(level "")
-  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|Asan)$")
     set(level -O1)
-  elseif(CMAKE_BUILD_TYPE STREQUAL "Asan")
-    set(level -O0)
-    if(numeric)
-      set(level -O1)
+    if(test AND NOT numeric)
+      set(level -O0)
     endif()
   endif()
   set(${out} "${level}" PARENT_SCOPE)
