@@ -54,38 +54,45 @@ function(eyecatch_module name)
   target_link_libraries(eyecatch_${name} PUBLIC eyecatch::flags ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
-# eyecatch_fast_compile(<target> [TEST [NUMERIC]] [PCH_FROM <other>] [HEADER ...]): for code that is glue
-# around the optimised libraries (the program, the Python module, the tests), where compiling is most of
-# the cost: -O1 (half the compile time of -O3; results are the same at any level, as contraction and
-# fast-math are off), and the heavy headers they all include precompiled once: for a target of three
-# sources or more, or reused from <other> (same headers and level; each PCH costs as much as compiling a
-# source file). TEST: -O0 (half the compile time of -O1) unless NUMERIC: the test's process does the
-# numeric work itself (filters, renders, trials), and the libraries then run its copies of the headers'
-# inline functions where they did not inline them (the linker keeps the first copy, the test's): at -O0
-# such tests ran several times slower under the sanitizers.
+# eyecatch_fast_compile(<target> [TEST [NUMERIC | TRIALS]] [PCH | PCH_FROM <other>] [HEADER ...]): for
+# code that is glue around the optimised libraries (the program, the Python module, the tests), where
+# compiling is most of the cost, and the heavy headers they all include precompiled once: for a target
+# of three sources or more or with PCH, or reused from <other> (same headers and level; each PCH costs
+# as much as compiling a source file). Levels (results are the same at any level, as contraction and
+# fast-math are off; each level down halves the compile time):
+# - the program and the module: -O1 in optimised builds, -O0 under the sanitizers;
+# - a TEST: -O0, unless NUMERIC: its own code does numeric work (filters, loops over every pixel or
+#   colour): -O1 in every build; or TRIALS: its process runs trials or renders through the libraries,
+#   which then run the test's copies of inline functions where they did not inline them (the linker
+#   keeps the first copy, the test's): -O1 in optimised builds. At -O0 the numeric tests ran several
+#   times slower under the sanitizers; the trials did not (the libraries are at -O1 there).
 function(eyecatch_fast_compile target)
-  cmake_parse_arguments(F "TEST;NUMERIC" "PCH_FROM" "" ${ARGN})
-  eyecatch_glue_level(level "${F_TEST}" "${F_NUMERIC}")
+  cmake_parse_arguments(F "TEST;NUMERIC;TRIALS;PCH" "PCH_FROM" "" ${ARGN})
+  eyecatch_glue_level(level "${F_TEST}" "${F_NUMERIC}" "${F_TRIALS}")
   target_compile_options(${target} PRIVATE ${level})
   get_target_property(sources ${target} SOURCES)
   list(LENGTH sources n)
   if(F_PCH_FROM)
     target_precompile_headers(${target} REUSE_FROM ${F_PCH_FROM})
-  elseif(n GREATER_EQUAL 3)
+  elseif(F_PCH OR n GREATER_EQUAL 3)
     target_precompile_headers(${target} PRIVATE <Eigen/Core> <Eigen/Geometry> <filesystem> <string> <vector>
                                                 ${F_UNPARSED_ARGUMENTS})
   endif()
 endfunction()
 
-# eyecatch_glue_level(<out-var> <test> <numeric>): the optimisation flag eyecatch_fast_compile gives.
-# (Debug builds keep their own.)
-function(eyecatch_glue_level out test numeric)
-  set(level "")
-  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|Asan)$")
-    set(level -O1)
-    if(test AND NOT numeric)
-      set(level -O0)
-    endif()
+# eyecatch_glue_level(<out-var> <test> <numeric> <trials>): the optimisation flag eyecatch_fast_compile
+# gives (none in Debug builds).
+function(eyecatch_glue_level out test numeric trials)
+  set(optimised FALSE)
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    set(optimised TRUE)
+  elseif(NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+    set(${out} "" PARENT_SCOPE)
+    return()
   endif()
-  set(${out} "${level}" PARENT_SCOPE)
+  if(numeric OR (optimised AND (trials OR NOT test)))
+    set(${out} -O1 PARENT_SCOPE)
+  else()
+    set(${out} -O0 PARENT_SCOPE)
+  endif()
 endfunction()

@@ -5,11 +5,11 @@ include(GoogleTest)
 # an expensive fixture, such as closed-loop trials, run it once). HEAVY: many closed-loop trials or a
 # grid of rendered frames through code the other tests already run under the sanitizers; built and run
 # in the optimised builds only (under ASan they would cost minutes of the suite and find nothing new).
-# NUMERIC: see eyecatch_fast_compile (cmake/EyecatchFlags.cmake).
+# NUMERIC, TRIALS: how the test compiles (eyecatch_fast_compile in cmake/EyecatchFlags.cmake).
 # COST (about the seconds a test takes) lets ctest start the long ones first even without the timings
 # of a previous run (a clean clone), so that the suite does not end on one long test and one idle core.
 function(eyecatch_test name)
-  cmake_parse_arguments(T "WHOLE;HEAVY;NUMERIC" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE;HEAVY;NUMERIC;TRIALS" "TIMEOUT;COST" "SOURCES;DEPS" ${ARGN})
   if(T_HEAVY AND EYECATCH_SANITIZE)
     return()
   endif()
@@ -18,16 +18,18 @@ function(eyecatch_test name)
   target_compile_definitions(${name} PRIVATE
     EYECATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EYECATCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # One precompiled header for every test binary of an optimisation level: the first one's.
-  set(numeric "")
+  set(kind "")
   if(T_NUMERIC)
-    set(numeric NUMERIC)
+    set(kind NUMERIC)
+  elseif(T_TRIALS)
+    set(kind TRIALS)
   endif()
-  eyecatch_glue_level(level TRUE "${T_NUMERIC}")
+  eyecatch_glue_level(level TRUE "${T_NUMERIC}" "${T_TRIALS}")
   get_property(pch_owner GLOBAL PROPERTY "EYECATCH_TEST_PCH${level}")
   if(pch_owner)
-    eyecatch_fast_compile(${name} TEST ${numeric} PCH_FROM ${pch_owner})
+    eyecatch_fast_compile(${name} TEST ${kind} PCH_FROM ${pch_owner})
   else()
-    eyecatch_fast_compile(${name} TEST ${numeric} <gtest/gtest.h> <gmock/gmock.h>)
+    eyecatch_fast_compile(${name} TEST ${kind} PCH <gtest/gtest.h> <gmock/gmock.h>)
     set_property(GLOBAL PROPERTY "EYECATCH_TEST_PCH${level}" ${name})
   endif()
   # GCC 12 at -O1 with the precompiled header reports std::string(MACRO) + "literal" as out of bounds
@@ -62,7 +64,7 @@ eyecatch_test(core_test SOURCES
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
   DEPS eyecatch::scenes)
-eyecatch_test(render_test NUMERIC SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
+eyecatch_test(render_test TRIALS SOURCES render/eye_renderer_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   render/eye_camera_test.cc render/video_writer_test.cc
   DEPS eyecatch::render TBB::tbb opencv_videoio OpenImageIO::OpenImageIO)
@@ -73,24 +75,24 @@ eyecatch_test(perception_test NUMERIC SOURCES
   perception/pooled_measure_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
   perception/detector_options_test.cc
   DEPS eyecatch::perception eyecatch::render)
-eyecatch_test(perception_trial_test NUMERIC WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
+eyecatch_test(perception_trial_test TRIALS WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
   DEPS eyecatch::sim)
 eyecatch_test(estimator_test NUMERIC SOURCES estimator/unscented_kalman_filter_test.cc estimator/ball_tracker_test.cc
   estimator/consistency_test.cc estimator/kalman_filter_test.cc estimator/extended_kalman_filter_test.cc
   estimator/ball_models_test.cc estimator/chi_square_test.cc estimator/trajectory_fit_test.cc
   estimator/spherical_vs_converted_test.cc
   DEPS eyecatch::estimator)
-eyecatch_test(motor_test NUMERIC SOURCES
+eyecatch_test(motor_test TRIALS SOURCES
   motor/min_jerk_test.cc motor/submovement_test.cc motor/gaze_controller_test.cc motor/head_controller_test.cc
   motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
   motor/interception_test.cc motor/submovement_decomposition_test.cc
   DEPS eyecatch::motor Ceres::ceres)
-eyecatch_test(perception_grid_test NUMERIC COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
-eyecatch_test(human_comparison_test NUMERIC HEAVY COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
+eyecatch_test(perception_grid_test TRIALS COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
+eyecatch_test(human_comparison_test TRIALS HEAVY COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
 # The command line's own pieces that need no program run.
 eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
-eyecatch_test(sim_test NUMERIC WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc
+eyecatch_test(sim_test TRIALS WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc
   sim/trial_writer_thread_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc e2e/catch_outputs_test.cc
               DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json opencv_videoio)

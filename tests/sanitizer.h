@@ -18,3 +18,10 @@
 #else
 #define EYECATCH_SKIP_UNDER_ASAN(why) static_cast<void>(0)
 #endif
+
+// The same as a constant, for tests that do less there rather than skip.
+#ifdef EYECATCH_UNDER_ASAN
+inline constexpr bool kUnderAsan = true;
+#else
+inline constexpr bool kUnderAsan = false;
+#endif

@@ -48,8 +48,11 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, CatchWritesTheTrialOutputs) {
   const fs::path out = dir_ / "trial";
-  // The third-person video small: its frames are checked by count and codec, not by content.
-  const RunResult r = Eyecatch("catch --quiet --set third_person.image_size=[96,64] --out " + out.string());
+  // The third-person video small: its frames are checked by count and codec, not by content. Under the
+  // sanitizers no plots: the palm's decomposition drawn in them is most of a minute of Ceres there
+  // (motor_test fits decompositions under them; PlotsAreDrawn checks the plots here).
+  const RunResult r = Eyecatch(std::string("catch --quiet --set third_person.image_size=[96,64]") +
+                               (kUnderAsan ? " --set output.plots=false" : "") + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("caught at"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("saccades"), std::string::npos);
@@ -86,7 +89,7 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
     EXPECT_NE(video.ffprobe.find("pix_fmt=yuv420p\n"), std::string::npos) << video.ffprobe;
   }
   EXPECT_TRUE(fs::exists(out / "scene.yaml"));
-  EXPECT_TRUE(fs::exists(out / "hand_decomposition.json"));  // the palm's fitted submovements, for the plot
+  EXPECT_EQ(fs::exists(out / "hand_decomposition.json"), !kUnderAsan);  // the palm's fitted submovements, for the plot
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "tools/eyecatch/choice_option.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/csv_table.h"
 #include "tools/eyecatch/decomposition_output.h"
@@ -17,7 +18,7 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
     std::string input;
     std::vector<std::string> signal;
     int submovements = 0;
-    std::string kind;  // empty: speed for one column, velocity for several
+    ProfileKind kind = ProfileKind::kSpeed;  // when not given: speed for one column, velocity for several
     std::string time = "t_s";
     double from = -INFINITY, to = INFINITY;
     motor::DecompositionOptions options;
@@ -32,10 +33,9 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
       ->required()
       ->delimiter(',');
   cmd->add_option("--submovements", args->submovements, "how many submovements to fit")->required()->check(CLI::Range(1, 64));
-  cmd->add_option("--kind", args->kind,
-                  "speed (amplitudes >= 0), velocity, or position (the trajectory itself is fitted, with its starting "
-                  "point: nothing is differentiated); default: speed for one column, velocity for several")
-      ->check(CLI::IsMember({"speed", "velocity", "position"}));
+  AddChoice(*cmd, "--kind", &args->kind,
+            "speed (amplitudes >= 0), velocity, or position (the trajectory itself is fitted, with its starting "
+            "point: nothing is differentiated); default: speed for one column, velocity for several");
   cmd->add_option("--time", args->time, "the time column (seconds)")->capture_default_str();
   cmd->add_option("--from", args->from, "fit samples from this time on (s)");
   cmd->add_option("--to", args->to, "fit samples up to this time (s)");
@@ -47,7 +47,7 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--seed", args->options.seed, "seed of the random starts")->capture_default_str();
   cmd->add_option("--out", args->out, "output directory (decomposition.json, .csv, .png)")->capture_default_str();
   cmd->add_flag("--no-plot", args->no_plot, "no decomposition.png");
-  cmd->callback([args, &exit_code] {
+  cmd->callback([args, cmd, &exit_code] {
     motor::DecompositionOptions options = args->options;
     options.submovements = args->submovements;
     std::string why;
@@ -57,8 +57,7 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
     profile.source = args->input;
     profile.time_column = args->time;
     profile.signal = args->signal;
-    const std::string kind = !args->kind.empty() ? args->kind : args->signal.size() == 1 ? "speed" : "velocity";
-    profile.kind = kind == "speed" ? ProfileKind::kSpeed : kind == "velocity" ? ProfileKind::kVelocity : ProfileKind::kPosition;
+    profile.kind = cmd->count("--kind") ? args->kind : args->signal.size() == 1 ? ProfileKind::kSpeed : ProfileKind::kVelocity;
     if (profile.kind == ProfileKind::kSpeed && args->signal.size() != 1) {
       throw InputError("argument --signal", "", "a speed profile is one column; give --kind velocity or position for several");
     }
@@ -95,7 +94,7 @@ void AddDecomposeCommand(CLI::App& app, ExitCode& exit_code) {
     if (!args->no_plot) RunPlotScript("plot_decomposition.py", {args->out, "decomposition"});
 
     std::printf("%zu submovements fitted to %s (%s, %zu samples, %.3f-%.3f s), best of %d starts:\n", d.submovements.size(),
-                args->input.c_str(), kind.c_str(), profile.t.size(), profile.t.front(), profile.t.back(), d.starts);
+                args->input.c_str(), ToString(profile.kind).c_str(), profile.t.size(), profile.t.front(), profile.t.back(), d.starts);
     for (const auto& s : d.submovements) {
       std::printf("  onset %.3f s  end %.3f s  duration %.3f s  amplitude %.4g  peak speed %.4g\n", s.onset_s, s.end_s(),
                   s.duration_s, s.amplitude(), s.peak_speed());

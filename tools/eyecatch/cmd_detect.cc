@@ -17,9 +17,26 @@
 #include "core/frame_metadata.h"
 #include "sim/atomic_file.h"
 #include "tools/eyecatch/coco_results.h"
+#include "tools/eyecatch/choice_option.h"
 #include "tools/eyecatch/commands.h"
 #include "tools/eyecatch/scene_args.h"
 #include "tools/eyecatch/stored_frames.h"
+
+namespace eyecatch::tools {
+namespace {
+
+// What `detect` writes: everything as JSON, or COCO results for a dataset's annotations.
+enum class DetectFormat { kJson, kCoco };
+
+}  // namespace
+}  // namespace eyecatch::tools
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<tools::DetectFormat> {
+  static constexpr std::array<std::string_view, 2> kNames{"json", "coco"};
+};
+}  // namespace eyecatch
 
 namespace eyecatch::tools {
 namespace {
@@ -28,7 +45,8 @@ struct DetectArgs {
   std::vector<std::string> images;
   std::string scene;
   std::vector<std::string> sets;
-  std::string camera, pose, labels, out, format = "json", annotations;
+  std::string camera, pose, labels, out, annotations;
+  DetectFormat format = DetectFormat::kJson;
   double require_inside = -1.0;
   bool quiet = false;
 };
@@ -37,10 +55,10 @@ int Run(const DetectArgs& a) {
   if (a.require_inside >= 0 && a.labels.empty()) {
     throw InputError("argument --require-inside", "", "needs --labels to score against");
   }
-  if (a.format == "coco" && a.annotations.empty()) {
+  if (a.format == DetectFormat::kCoco && a.annotations.empty()) {
     throw InputError("argument --format", "", "coco needs --annotations FILE (the dataset's annotations.json: the image ids)");
   }
-  if (a.format != "coco" && !a.annotations.empty()) throw InputError("argument --annotations", "", "only with --format coco");
+  if (a.format != DetectFormat::kCoco && !a.annotations.empty()) throw InputError("argument --annotations", "", "only with --format coco");
   std::vector<scenes::Override> overrides;
   for (const auto& s : a.sets) overrides.push_back(scenes::ParseOverride(s));
   const scenes::Scene scene = a.scene.empty() ? scenes::DefaultScene(overrides) : scenes::LoadSceneFile(a.scene, overrides);
@@ -52,7 +70,7 @@ int Run(const DetectArgs& a) {
   o.quiet = a.quiet;
   const StoredFramesResult r = DetectStoredFrames(scene, o);
   const std::string text =
-      (a.format == "coco" ? CocoResults(r.doc["detections"], a.annotations).dump(1) : r.doc.dump(2)) + "\n";
+      (a.format == DetectFormat::kCoco ? CocoResults(r.doc["detections"], a.annotations).dump(1) : r.doc.dump(2)) + "\n";
   if (a.out.empty()) {
     std::fputs(text.c_str(), stdout);
   } else {
@@ -83,9 +101,8 @@ void AddDetectCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--labels", args->labels, "truth to score against: a trial's timeline.csv or a labels.jsonl")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "write the JSON here (atomically) instead of printing it");
-  cmd->add_option("--format", args->format, "json (everything) or coco (COCO results: image_id, bbox, score)")
-      ->check(CLI::IsMember({"json", "coco"}))
-      ->capture_default_str();
+  AddChoice(*cmd, "--format", &args->format, "json (everything) or coco (COCO results: image_id, bbox, score)")
+      ->default_str("json");
   cmd->add_option("--annotations", args->annotations, "with --format coco: the dataset's annotations.json (image ids)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--require-inside", args->require_inside,

@@ -10,15 +10,6 @@
 
 namespace eyecatch::tools {
 
-const char* ProfileKindName(ProfileKind kind) {
-  switch (kind) {
-    case ProfileKind::kSpeed: return "speed";
-    case ProfileKind::kVelocity: return "velocity";
-    case ProfileKind::kPosition: return "position";
-  }
-  return "?";
-}
-
 Eigen::VectorXd RecordedProfile::Speed() const {
   const Eigen::Index n = values.rows();
   Eigen::VectorXd speed(n);
@@ -53,7 +44,7 @@ void WriteDecomposition(const RecordedProfile& profile, const motor::Decompositi
   j["source"] = profile.source;
   j["time_column"] = profile.time_column;
   j["signal"] = profile.signal;
-  j["kind"] = ProfileKindName(profile.kind);
+  j["kind"] = ToString(profile.kind);
   j["samples"] = profile.t.size();
   j["t_from_s"] = profile.t.front();
   j["t_to_s"] = profile.t.back();

@@ -11,13 +11,13 @@
 
 #include <Eigen/Core>
 
+#include "core/choice.h"
 #include "motor/submovement_decomposition.h"
 #include "sim/trial_result.h"
 
 namespace eyecatch::tools {
 
 enum class ProfileKind { kSpeed, kVelocity, kPosition };
-const char* ProfileKindName(ProfileKind kind);
 
 struct RecordedProfile {
   std::string source;               // where it came from, for the record
@@ -49,3 +49,10 @@ std::optional<HandDecomposition> FitHandDecomposition(const sim::TrialResult& tr
 void WriteHandDecomposition(const HandDecomposition& fit, const std::string& dir);
 
 }  // namespace eyecatch::tools
+
+namespace eyecatch {
+template <>
+struct ChoiceNames<tools::ProfileKind> {
+  static constexpr std::array<std::string_view, 3> kNames{"speed", "velocity", "position"};
+};
+}  // namespace eyecatch
