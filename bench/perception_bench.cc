@@ -1,7 +1,8 @@
 // Detection per 256x256 eye frame, gated and full, beside a bare cv::inRange over the same frame (the
 // baseline measured in the same run: report ratios to it). Frames are rendered once by the real
 // renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
-// (r ~ 45 px, just before the catch) and 20 degrees out (r ~ 1.5 px, before the first saccade).
+// (r ~ 45 px, just before the catch; gated, it is measured on 4 x 4 bins: beside it the same on every
+// pixel, as before binning) and 20 degrees out (r ~ 1.5 px, before the first saccade).
 //
 //   build/release/bin/perception_bench --benchmark_repetitions=8 --benchmark_enable_random_interleaving=true
 // (on a shared machine, compare the least time of each against BM_InRange's).
@@ -28,6 +29,7 @@ struct Setup {
   scenes::Humanoid body{scene.character};
   FoveatedCamera camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
   perception::BallDetector detector{camera, Options()};
+  perception::BallDetector unbinned{camera, Unbinned()};  // the previous version: every ball on pixels
   struct Case {
     render::Frame frame;
     Eigen::Isometry3d X_WE;
@@ -39,6 +41,12 @@ struct Setup {
     perception::DetectorOptions o;
     o.ball_color = scene.ball.color;
     o.ball_radius_m = scene.ball.radius_m;
+    return o;
+  }
+
+  perception::DetectorOptions Unbinned() const {
+    perception::DetectorOptions o = Options();
+    o.binned_radius_px = 0.0;
     return o;
   }
 
@@ -84,30 +92,34 @@ void BM_InRange(benchmark::State& state) {
 }
 BENCHMARK(BM_InRange);
 
-void Detect(benchmark::State& state, int id, bool gated) {
+void Detect(benchmark::State& state, int id, bool gated, bool binned = true) {
   Setup& s = Get();
+  const perception::BallDetector& detector = binned ? s.detector : s.unbinned;
   const auto& c = s.cases.at(id);
   std::optional<perception::Gate> gate;
   if (gated) gate = perception::PredictGate(c.estimate, c.X_WE, s.camera, s.scene.ball.radius_m);
   if (gated && !gate) state.SkipWithError("no gate");
   perception::Detection d;
   for (auto _ : state) {
-    d = s.detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0}, gate);
+    d = detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0}, gate);
     benchmark::DoNotOptimize(d);
   }
   if (!d.measurement) state.SkipWithError(perception::ReasonName(d.reason));
   state.counters["area_px"] = d.area_px;
+  state.counters["binning"] = d.binning;
 }
 
 void BM_DetectGated_Fovea4m(benchmark::State& s) { Detect(s, 0, true); }
 void BM_DetectFull_Fovea4m(benchmark::State& s) { Detect(s, 0, false); }
 void BM_DetectGated_Fovea80cm(benchmark::State& s) { Detect(s, 1, true); }
+void BM_DetectGated_Fovea80cm_Unbinned(benchmark::State& s) { Detect(s, 1, true, false); }
 void BM_DetectFull_Fovea80cm(benchmark::State& s) { Detect(s, 1, false); }
 void BM_DetectGated_Periphery20deg(benchmark::State& s) { Detect(s, 2, true); }
 void BM_DetectFull_Periphery20deg(benchmark::State& s) { Detect(s, 2, false); }
 BENCHMARK(BM_DetectGated_Fovea4m);
 BENCHMARK(BM_DetectFull_Fovea4m);
 BENCHMARK(BM_DetectGated_Fovea80cm);
+BENCHMARK(BM_DetectGated_Fovea80cm_Unbinned);
 BENCHMARK(BM_DetectFull_Fovea80cm);
 BENCHMARK(BM_DetectGated_Periphery20deg);
 BENCHMARK(BM_DetectFull_Periphery20deg);

@@ -18,6 +18,7 @@
 #include "core/check.h"
 #include "core/eye_coordinates.h"
 #include "core/units.h"
+#include "perception/internal/binned_camera.h"
 #include "perception/internal/chroma_classifier.h"
 #include "perception/internal/detector_impl.h"
 
@@ -63,7 +64,26 @@ double RadiusRelSigma(const DetectorOptions& o) {
   return std::sqrt((hi - lo) * (hi - lo) / 12.0 + (mid - o.ball_radius_m) * (mid - o.ball_radius_m)) / o.ball_radius_m;
 }
 
+// A linear value as the sRGB byte that encodes it.
+std::uint8_t SrgbByte(double x) {
+  const double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+  return static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
+}
+
 }  // namespace
+
+// The detector of the image binned s x s: its own pixel geometry, through the binned camera model.
+struct BallDetector::Impl::Binned {
+  Binned(const CameraModel& base, int s, DetectorOptions o) : camera(base, s), impl(camera, Unbinned(o)) {}
+  static DetectorOptions Unbinned(DetectorOptions o) {
+    o.binned_radius_px = 0.0;
+    return o;
+  }
+  internal::BinnedCamera camera;
+  BallDetector::Impl impl;
+};
+
+BallDetector::Impl::~Impl() = default;
 
 BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& options)
     : camera_(camera), o_(options),
@@ -119,10 +139,11 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
     for (int i = 0; i <= 4096; ++i) {
       const double x = options.sensor.Unclamp(i / 4096.0);
       unclamp_[static_cast<std::size_t>(i)] = static_cast<float>(x);
-      const double s = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-      pooled_to_srgb_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
+      pooled_to_srgb_[static_cast<std::size_t>(i)] = SrgbByte(x);
     }
   }
+  linear_to_srgb_.resize(4097);
+  for (int i = 0; i <= 4096; ++i) linear_to_srgb_[static_cast<std::size_t>(i)] = SrgbByte(i / 4096.0);
   // The cone about the visual axis that the image holds: the least angle of its border, sampled every
   // quarter pixel, less two of its pixels for the gaps between samples. Exact for the models here,
   // whose image is star-shaped about the axis; past its last valid pixel the foveated retina sees
@@ -194,21 +215,101 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
                                      const std::optional<Gate>& gate) const {
   EYECATCH_CHECK(rgb.width() == W_ && rgb.height() == H_ && rgb.channels() == 3, "image does not match the camera");
   const int k_max = PoolingRadius(gate);
-  if (k_max == 0) return DetectAt(rgb, frame, gate, 0);
+  if (k_max == 0) {
+    // A ball predicted large is measured at its scale first. The full image decides where that fails
+    // or the ball seen is not at that scale (smaller than predicted, or a sliver of it: an arc of a
+    // few bins cannot tell a hidden ball from a small one).
+    if (const int s = Binning(gate); s > 1) {
+      Detection det = DetectBinned(rgb, frame, *gate, s);
+      if (det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s) return det;
+    }
+    return DetectAt(rgb, frame, gate, 0, internal::Search::kWidenToImage);
+  }
   // Pooled: from the scale the noise asks for down to half of it. A box wider than the ball mixes the
   // background into its colour (a dim ball against a bright sky is lost at once), a narrower one keeps
   // more noise: the first scale that measures the ball decides; else the most telling failure.
   std::optional<Detection> failed;
   for (int k = k_max; k >= std::max(1, k_max / 2); --k) {
-    Detection det = DetectAt(rgb, frame, gate, k);
+    Detection det = DetectAt(rgb, frame, gate, k, internal::Search::kWindowOnly);
     if (det.measurement) return det;
     if (!failed || (failed->reason == Reason::kNoBlob && det.reason != Reason::kNoBlob)) failed = std::move(det);
   }
   return *failed;
 }
 
+int BallDetector::Impl::Binning(const std::optional<Gate>& gate) const {
+  if (!gate || !(o_.binned_radius_px > 0)) return 1;
+  return std::clamp(static_cast<int>(gate->radius_px / o_.binned_radius_px), 1, o_.max_binning);
+}
+
+const BallDetector::Impl::Binned& BallDetector::Impl::BinnedAt(int s) const {
+  std::call_once(binned_once_[static_cast<std::size_t>(s)],
+                 [&] { binned_[static_cast<std::size_t>(s)] = std::make_unique<Binned>(camera_, s, o_); });
+  return *binned_[static_cast<std::size_t>(s)];
+}
+
+Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                                           const Gate& gate, int s) const {
+  const Binned& level = BinnedAt(s);
+  const internal::BinnedCamera& camera = level.camera;
+  Gate g = gate;
+  g.uv = camera.FromBase(gate.uv);
+  g.cov_px = gate.cov_px / (s * s);
+  g.radius_px = gate.radius_px / s;
+  // The gate's window of the binned image (only the window is written or read: the search stays in
+  // it). Each bin holds its middle pixel, and the bins where ball-coloured and other samples meet (the
+  // outline, an occluder's edge) the mean of their pixels' linear colours, which the coverage unmixes:
+  // the work grows with the ball's outline in bins, not its area in pixels.
+  const Window w = level.impl.GateWindow(g);
+  const int Wb = camera.width();
+  thread_local std::vector<std::uint8_t> binned, mask;
+  binned.resize(static_cast<std::size_t>(Wb) * camera.height() * 3);
+  for (int y = w.y; y < w.y + w.height; ++y) {
+    const std::uint8_t* in = rgb.row(s * y + s / 2) + 3 * (s * w.x + s / 2);
+    std::uint8_t* out = binned.data() + (static_cast<std::size_t>(y) * Wb + w.x) * 3;
+    for (int x = 0; x < w.width; ++x, in += 3 * s, out += 3) out[0] = in[0], out[1] = in[1], out[2] = in[2];
+  }
+  const ImageView<const std::uint8_t> view(binned.data(), Wb, camera.height(), 3, static_cast<std::ptrdiff_t>(Wb) * 3);
+  mask.resize(static_cast<std::size_t>(w.area()));
+  const Window set = level.impl.chroma_.Classify(view, w, mask.data());
+  if (set.area() == 0) return Detection{};  // nothing ball-coloured: the full image tells why
+  const auto& lin = chroma_.linear_table();
+  const float scale = 4096.0f / static_cast<float>(s * s);
+  auto mixed = [&](int x, int y) {  // window coordinates
+    const std::uint8_t m = mask[static_cast<std::size_t>(y) * w.width + x];
+    for (int v = std::max(0, y - 1); v <= std::min(w.height - 1, y + 1); ++v) {
+      for (int u = std::max(0, x - 1); u <= std::min(w.width - 1, x + 1); ++u) {
+        if (mask[static_cast<std::size_t>(v) * w.width + u] != m) return true;
+      }
+    }
+    return false;
+  };
+  for (int y = std::max(0, set.y - 1); y < std::min(w.height, set.y + set.height + 1); ++y) {
+    for (int x = std::max(0, set.x - 1); x < std::min(w.width, set.x + set.width + 1); ++x) {
+      if (!mixed(x, y)) continue;
+      float sum[3] = {0.0f, 0.0f, 0.0f};
+      for (int dy = 0; dy < s; ++dy) {
+        const std::uint8_t* in = rgb.row(s * (w.y + y) + dy) + 3 * s * (w.x + x);
+        for (int i = 0; i < 3 * s; i += 3) sum[0] += lin[in[i]], sum[1] += lin[in[i + 1]], sum[2] += lin[in[i + 2]];
+      }
+      std::uint8_t* out = binned.data() + (static_cast<std::size_t>(w.y + y) * Wb + w.x + x) * 3;
+      for (int c = 0; c < 3; ++c) {
+        out[c] = linear_to_srgb_[static_cast<std::size_t>(std::min(4096.0f, sum[c] * scale) + 0.5f)];
+      }
+    }
+  }
+  Detection det = level.impl.DetectAt(view, frame, g, 0, internal::Search::kWindowOnly);
+  // The pixel fields in this image's pixels.
+  det.centre_px = camera.ToBase(det.centre_px);
+  det.area_px *= s * s;
+  det.radius_px *= s;
+  if (det.measurement) det.pixel_rad = camera_.PixelAngularSize(det.centre_px);
+  det.binning = s;
+  return det;
+}
+
 Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
-                                       const std::optional<Gate>& gate, int k) const {
+                                       const std::optional<Gate>& gate, int k, internal::Search search) const {
   const Window full{0, 0, W_, H_};
   Detection det;
   // With a noisy sensor the segmentation runs on the image pooled over (2k + 1)^2 pixels (the
@@ -218,7 +319,8 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
   // Nothing ball-coloured where the gate looks: search the whole image, so that the reason says
   // whether there is no ball at all or one where it was not expected. Pooled, chance specks of the
   // ball's colour lie anywhere: the whole image would say nothing.
-  if (comps.blobs.empty() && !SameWindow(comps.window, full) && k == 0) comps = label(full);
+  const bool widen = search == internal::Search::kWidenToImage;
+  if (comps.blobs.empty() && !SameWindow(comps.window, full) && widen) comps = label(full);
 
   auto choose = [&](const Components& c) -> const Blob* {
     const Blob* best = nullptr;
@@ -247,13 +349,18 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
     return best;
   };
   const Blob* best = choose(comps);
-  // The window cuts the chosen blob: look again at the whole image (not pooled: see above).
+  // The window cuts the chosen blob: look again at the whole image (not pooled: see above; binned,
+  // the full image decides).
   if (best && !SameWindow(comps.window, full) && k == 0) {
     const Window& w = comps.window;
     const int m = 4;
     const bool cut = (best->x0 - m < w.x && w.x > 0) || (best->y0 - m < w.y && w.y > 0) ||
                      (best->x1 + m > w.x + w.width && w.x + w.width < W_) ||
                      (best->y1 + m > w.y + w.height && w.y + w.height < H_);
+    if (cut && !widen) {
+      det.reason = Reason::kNoBlob;
+      return det;
+    }
     if (cut) {
       comps = label(full);
       best = choose(comps);

@@ -90,6 +90,14 @@ struct DetectorOptions {
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball
   double gate_sigmas = 4.0;         // Mahalanobis radius of the gate
+  // A clean image's gated ball predicted at least 2 binned_radius_px in radius is measured on the
+  // image binned s x s, s = floor(radius / binned_radius_px) up to max_binning (every step runs on
+  // rays, so the binned camera model is all it needs): the work scales with the ball's size in binned
+  // pixels, not its pixel count, and the floors in local pixels grow with the bins. Where that gives
+  // no measurement, the full image decides. 0: never binned.
+  double binned_radius_px = 8.0;
+  int max_binning = 4;
+  static constexpr int kMaxBinning = 8;
   CapFitOptions fit;                // prior_sigma: a pixel's coverage noise before looking
   // The covariance's calibration (step 5): correlation length along the edge of the coverage noise
   // beyond prior_sigma, floors of the direction's and the angular radius's sigma in local pixels, and
@@ -192,6 +200,7 @@ struct Detection {
   Eigen::Matrix3d fit_unit_cov = Eigen::Matrix3d::Zero();  // the fit's (J^T J)^-1 (t_az, t_el, rho)
   double pixel_rad = 0.0;        // local pixel size at the centre
   double snr = 0.0;              // pooled: the fitted cap's matched-filter signal to noise (0: a clean image)
+  int binning = 1;               // measured on the image binned this many pixels a side (pixel fields: the image's)
 };
 
 class BallDetector {

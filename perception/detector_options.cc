@@ -17,6 +17,8 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(chroma_tolerance > 0 && chroma_tolerance < 1)) return fail("chroma_tolerance must be in (0, 1)");
   if (!(min_brightness >= 0)) return fail("min_brightness must be >= 0");
   if (!(gate_sigmas > 0)) return fail("gate_sigmas must be > 0");
+  if (!(binned_radius_px >= 0)) return fail("binned_radius_px must be >= 0");
+  if (max_binning < 1 || max_binning > kMaxBinning) return fail("max_binning must be in [1, 8]");
   if (!fit.IsValid(why)) return false;
   if (!(covariance_scale > 0)) return fail("covariance_scale must be > 0");
   if (!(depth_weber >= 0)) return fail("depth_weber must be >= 0");

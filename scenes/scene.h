@@ -75,6 +75,7 @@ struct PerceptionOptions {
   double depth_weber = 0.002;       // image: floor of the relative depth error
   double chroma_tolerance = 0.07;   // chromaticity distance that still counts as the ball's colour
   double gate_sigmas = 4.0;         // Mahalanobis radius of the gate around the prediction
+  double binned_radius_px = 8.0;    // a ball predicted twice this size or more is measured on bins at about it
   double neural_e2_deg = 2.5;       // neural: eccentricity at which the spatial spread doubles
   double neural_depth_weber = 0.05; // neural: depth noise as a fraction of the range
   double latency_s = 0.1;           // a measurement of time t reaches the estimator at t + latency_s

@@ -404,6 +404,10 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.perception.chroma_tolerance; }));
   k.push_back(Number("perception.gate_sigmas", Closed(1.0, 100.0), "Mahalanobis radius of the gate",
                      [](Scene& s) -> double& { return s.perception.gate_sigmas; }));
+  k.push_back(Number("perception.binned_radius_px", Closed(0.0, 1000.0),
+                     "a gated ball predicted at least twice this radius (pixels) is measured on the image "
+                     "binned to about it, the full image deciding where that fails; 0 = never binned",
+                     [](Scene& s) -> double& { return s.perception.binned_radius_px; }));
   k.push_back(Number("perception.neural_e2_deg", Closed(0.1, 90.0), "neural: eccentricity where the spread doubles (E2 0.75-3 deg: Strasburger et al. 2011)",
                      [](Scene& s) -> double& { return s.perception.neural_e2_deg; }));
   k.push_back(Number("perception.neural_depth_weber", Closed(0.0, 1.0), "neural: depth noise / range (cf. speed 0.06-0.07, McKee 1981; time to contact 0.04-0.09, Regan & Gray 2000)",

@@ -22,6 +22,7 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   o.depth_weber = s.perception.depth_weber;
   o.chroma_tolerance = s.perception.chroma_tolerance;
   o.gate_sigmas = s.perception.gate_sigmas;
+  o.binned_radius_px = s.perception.binned_radius_px;
   o.noise_model = s.perception.noise_model;
   o.neural.acuity_rad = s.perception.acuity_arcmin * kArcminToRad;
   o.neural.e2_rad = DegToRad(s.perception.neural_e2_deg);

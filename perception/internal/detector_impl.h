@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -166,11 +168,17 @@ struct PooledStreak {
 // The streak the unmixed coverages of a pass show around its fitted cap (pooled_streak.cc).
 PooledStreak CoverageStreak(const PooledPass& pass, const CapFit& fit);
 
+// Where a search looks for the ball: the window, widened to the whole image when it holds nothing of
+// the ball's colour or cuts the chosen blob (so the reason tells no_blob from outside_gate), or the
+// window only (a pooled or a binned image: see BallDetector::Impl::Detect).
+enum class Search { kWidenToImage, kWindowOnly };
+
 }  // namespace internal
 
 class BallDetector::Impl {
  public:
   Impl(const CameraModel& camera, const DetectorOptions& options);
+  ~Impl();
   Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate) const;
 
   const CameraModel& camera_;
@@ -184,7 +192,14 @@ class BallDetector::Impl {
 
   // One search and measurement, pooled over (2k + 1)^2 pixels (k = 0: per pixel).
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
-                     int k) const;
+                     int k, internal::Search search) const;
+  // The binning a gate asks for (1: none; DetectorOptions::binned_radius_px).
+  int Binning(const std::optional<Gate>& gate) const;
+  // The search and measurement on the image binned s x s around the gate, in this image's pixels.
+  Detection DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const Gate& gate, int s) const;
+  // The detector of the image binned s x s (ball_detector.cc), made on first use (thread-safe).
+  struct Binned;
+  const Binned& BinnedAt(int s) const;
   Window GateWindow(const Gate& gate) const;
   // The ball-coloured components of the window by `chroma`.
   Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
@@ -263,6 +278,10 @@ class BallDetector::Impl {
   std::vector<internal::ChromaClassifier> pooled_chroma_;
   std::vector<float> unclamp_;                // a pooled mean in [0, 1] (4096 steps) -> the colour it says
   std::vector<std::uint8_t> pooled_to_srgb_;  // ... as an sRGB byte
+  std::vector<std::uint8_t> linear_to_srgb_;  // a linear value in [0, 1] (4096 steps) as an sRGB byte
+  // The binned detectors, [s] for s x s bins.
+  mutable std::array<std::unique_ptr<Binned>, DetectorOptions::kMaxBinning + 1> binned_;
+  mutable std::array<std::once_flag, DetectorOptions::kMaxBinning + 1> binned_once_;
   double tolerance_ = 0.0;         // chromaticity tolerance, widened by the colour's range (vary.*)
   double radius_rel_sigma_ = 0.0;  // the observer's uncertainty of the ball's size (vary.*), relative
 };

@@ -28,6 +28,9 @@ TEST(DetectorOptions, IsValidRefusesEachCalibrationOutOfRangeAndNamesIt) {
     std::function<void(DetectorOptions&)> set;
   } cases[] = {
       {"fit_tolerance_px", [](DetectorOptions& o) { o.fit_tolerance_px = 0.0; }},
+      {"binned_radius_px", [nan](DetectorOptions& o) { o.binned_radius_px = nan; }},
+      {"max_binning", [](DetectorOptions& o) { o.max_binning = 0; }},
+      {"max_binning", [](DetectorOptions& o) { o.max_binning = DetectorOptions::kMaxBinning + 1; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 1.01; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 0.5; }},  // < min_inside_fraction
       {"border_inside_fraction", [nan](DetectorOptions& o) { o.border_inside_fraction = nan; }},

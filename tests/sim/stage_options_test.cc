@@ -68,6 +68,7 @@ TEST(StageOptions, DetectorDefaultsAreTheScenes) {
   EXPECT_EQ(a.min_blob_px, b.min_blob_px);
   EXPECT_DOUBLE_EQ(a.chroma_tolerance, b.chroma_tolerance);
   EXPECT_DOUBLE_EQ(a.gate_sigmas, b.gate_sigmas);
+  EXPECT_DOUBLE_EQ(a.binned_radius_px, b.binned_radius_px);
   EXPECT_DOUBLE_EQ(a.depth_weber, b.depth_weber);
   EXPECT_DOUBLE_EQ(a.fit.prior_sigma, b.fit.prior_sigma);
   EXPECT_DOUBLE_EQ(a.ball_radius_m, b.ball_radius_m);
