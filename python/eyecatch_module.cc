@@ -90,7 +90,7 @@ const std::vector<Column>& TimelineColumns() {
       Num("est_err_m", [](const TickRecord& t) { return t.est_error_m; }),
       Num("nees", [](const TickRecord& t) { return t.nees; }),
       Flag("meas", [](const TickRecord& t) { return t.meas; }),
-      Text("meas_reason", [](const TickRecord& t) { return t.meas_reason; }),
+      Text("meas_reason", [](const TickRecord& t) { return eyecatch::ToString(t.meas_reason); }),
       Num("nis", [](const TickRecord& t) { return t.nis; }),
       Num("meas_t_s", [](const TickRecord& t) { return t.meas_t_s; }),
       Flag("ball_visible", [](const TickRecord& t) { return t.ball_visible; }),

@@ -1,4 +1,5 @@
 #include "sim/closed_loop.h"
+#include "sim/internal/closed_loop_impl.h"
 #include "sim/stage_options.h"
 
 #include <chrono>
@@ -25,18 +26,13 @@
 #include "render/eye_camera.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
+#include "sim/internal/meas_reason.h"
 #include "sim/observer_stats.h"
 #include "sim/trial_outcome.h"
 
 namespace eyecatch::sim {
 
-using scenes::JointVector;
-
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 HandPhase LoggedPhase(motor::HandPhase phase) {
   switch (phase) {
@@ -48,95 +44,6 @@ HandPhase LoggedPhase(motor::HandPhase phase) {
 }
 
 }  // namespace
-
-class ClosedLoop::Impl {
- public:
-  explicit Impl(const scenes::Scene& scene);
-  bool Step();
-  // The tick's stages (sim/closed_loop.h's 1-8), in order.
-  struct Next {
-    double dt = 0.0, t = 0.0;
-    std::int64_t t_us = 0;
-    JointVector q;
-  };
-  struct BodyAt;
-  void RenderFrame(const BodyAt& now);
-  perception::Detection DetectBall(const BodyAt& now) const;
-  void Estimate(const perception::Detection& det, TickRecord* rec);
-  void Plan(const BodyAt& now);
-  Next Move();
-  void Contact(const BodyAt& now, const Next& next);
-  void Log(const BodyAt& now, const perception::Detection& det, TickRecord* rec);
-  void Advance(const Next& next);
-
-  // Posture, eye pose and scene state at any time within the last tick (q is interpolated).
-  struct BodyAt {
-    scenes::HumanoidPose pose;
-    Eigen::Isometry3d X_WE;
-  };
-  BodyAt BodyAtTime(double t) const;
-  Eigen::Vector3d BallAt(double t) const;
-  bool BallVisible(double t) const;
-  render::SceneState SceneStateAt(double t) const;
-  TrialResult Result() const;
-  // The offline reference over the flight's measurements, once the trial is over.
-  void FitReference();
-
-  const scenes::Scene scene_;
-  const scenes::Humanoid body_;
-  const scenes::BallFlight flight_;
-  const BallisticParams model_;
-  const std::unique_ptr<CameraModel> camera_;
-  render::Renderer renderer_;
-  const perception::BallDetector detector_;
-  estimator::BallTracker tracker_;
-  const motor::GazeController gaze_ctl_;
-  const motor::HeadController head_ctl_;
-  const motor::HandController hand_ctl_;
-  motor::IkOptions ik_;
-  const scenes::Side side_;
-
-  motor::GazeState gaze_;
-  motor::HeadState head_;
-  motor::HandState hand_;
-  JointVector q_, q_prev_;
-  double t_ = 0.0, t_prev_ = 0.0;
-  std::int64_t t_us_ = 0;
-
-  bool caught_ = false, done_ = false;
-  double catch_t_ = kNaN;
-  Eigen::Vector3d held_offset_ = Eigen::Vector3d::Zero();
-  ContactJudge judge_;
-
-  bool eye_aovs_ = false;
-  std::string numerical_failure_;                      // why the trial stopped, when it did
-  std::optional<std::pair<FaultStage, double>> fault_;  // InjectFault: (stage, time)
-  bool failed() const { return !numerical_failure_.empty(); }
-  void Fail(double t, const std::string& what);
-  // Saccadic suppression: the frame of time t (its whole exposure) falls near a saccade known by now.
-  bool Suppressed(double t) const;
-  void InjectFaults(double t, motor::PalmTarget* target);
-  render::Frame frame_;
-  Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
-  std::optional<Eigen::Isometry3d> frame_X_WE_open_;  // with an exposure: the eye at shutter open
-  std::uint64_t frame_index_ = 0;
-  std::vector<TickRecord> timeline_;
-  StageTiming timing_;
-  RayCounts rays_;  // the eye frames', summed
-  int measurements_ = 0;
-  // Estimator: the visual delay line, every measurement perception made (for the reference) and
-  // the offline reference fitted to them.
-  // Measurements on their way to the estimator, with why perception degraded them (if it did).
-  struct InFlight {
-    BallMeasurement m;
-    perception::Reason reason;
-  };
-  std::deque<InFlight> in_flight_;
-  std::vector<BallMeasurement> measured_, delivered_;
-  std::optional<estimator::TrajectoryFit> reference_;
-  int flight_rejected_ = 0, flight_nis_n_ = 0;  // over the flight (until the catch)
-  double flight_nis_sum_ = 0.0;
-};
 
 ClosedLoop::Impl::Impl(const scenes::Scene& scene)
     : scene_(scene),
@@ -300,9 +207,9 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
   if (det.measurement) {
     in_flight_.push_back({*det.measurement, det.reason});
     measured_.push_back(*det.measurement);
-    rec->meas_reason = "latency";  // until it arrives
+    rec->meas_reason = MeasReason::kLatency;  // until it arrives
   } else {
-    rec->meas_reason = perception::ReasonName(det.reason);
+    rec->meas_reason = internal::FromPerception(det.reason);
   }
   while (!in_flight_.empty() && in_flight_.front().m.t_s + scene_.perception.latency_s <= t + 1e-9) {
     const BallMeasurement m = in_flight_.front().m;
@@ -310,7 +217,7 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
     in_flight_.pop_front();
     if (Suppressed(m.t_s)) {
       rec->meas_t_s = m.t_s;
-      rec->meas_reason = perception::ReasonName(perception::Reason::kSuppressed);
+      rec->meas_reason = MeasReason::kSuppressed;
       continue;
     }
     delivered_.push_back(m);
@@ -322,7 +229,7 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
       ++measurements_;
     }
     // A measurement used but degraded by perception (cut, hidden, smeared: covariance inflated) says why.
-    rec->meas_reason = rec->meas ? perception::ReasonName(degraded) : estimator::OutcomeName(report.outcome);
+    rec->meas_reason = rec->meas ? internal::FromPerception(degraded) : internal::FromOutcome(report.outcome);
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kRejected) ++flight_rejected_;
     if (!caught_ && report.outcome == estimator::MeasurementOutcome::kApplied) flight_nis_sum_ += report.nis, ++flight_nis_n_;
   }
@@ -508,129 +415,6 @@ void ClosedLoop::Impl::InjectFaults(double t, motor::PalmTarget* target) {
     case FaultStage::kGaze: gaze_.pursuit_velocity.x() = nan; break;
   }
   fault_.reset();
-}
-
-void ClosedLoop::Impl::FitReference() {
-  const auto t0 = Clock::now();
-  std::vector<BallMeasurement> flight;
-  for (const auto& m : measured_) {
-    if (!caught_ || m.t_s < catch_t_) flight.push_back(m);
-  }
-  estimator::TrajectoryFitOptions o;
-  o.model = model_;
-  reference_ = estimator::FitTrajectory(flight, o);
-  timing_.estimator_s += Seconds(t0, Clock::now());
-}
-
-TrialResult ClosedLoop::Impl::Result() const {
-  TrialResult r;
-  r.scene_name = scene_.name;
-  r.seed = scene_.seed;
-  r.throw_.launch_position = scene_.ball.launch.position;
-  r.throw_.launch_velocity = *scene_.ball.launch.velocity;
-  r.throw_.flight_time_s = scene_.ball.launch.flight_time_s;
-  r.throw_.ball_radius_m = scene_.ball.radius_m;
-  r.throw_.ball_color = scene_.ball.color;
-  r.throw_.sun_intensity = scene_.light.sun_intensity;
-  r.caught = caught_;
-  r.outcome = failed() ? Outcome::kNumericalFailure : judge_.outcome();
-  r.outcome_reason = failed() ? OutcomeReason::kNone : judge_.reason();
-  r.failure = numerical_failure_;
-  r.catch_time_s = catch_t_;
-  r.contact_time_s = judge_.contact_time_s();
-  r.contact_distance_m = judge_.contact_distance_m();
-  r.contact_attack_error_deg = RadToDeg(judge_.contact_attack_error_rad());
-  r.apex_time_s = flight_.ApexTime();
-  r.decision_time_s = hand_.decision_s;
-  r.decision_criterion_m = scene_.motor.decision_sigma_m;
-  r.grasp_closed_s = std::isfinite(hand_.grasp_closed_s) ? hand_.grasp_closed_s : kNaN;
-  r.closest_palm_ball_m = judge_.closest_m();
-  for (const auto& s : gaze_.saccade_log) r.saccades.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
-  for (const auto& s : head_.log) r.head_submovements.push_back({s.onset_s, s.end_s, RadToDeg(s.amplitude_rad), false});
-  for (const auto& s : hand_.log) {
-    Interval i{s.onset_s, s.end_s, kNaN, s.final};
-    i.b_W = s.b_W;
-    r.hand_submovements.push_back(i);
-  }
-  // Estimator statistics over the flight (until the catch); the reference is scored on the same ticks.
-  double sq = 0, nees = 0, sq_ref = 0;
-  int n = 0, n_nees = 0;
-  const bool have_reference = reference_ && reference_->ok;
-  for (const auto& rec : timeline_) {
-    if (!rec.has_estimate || (caught_ && rec.t_s >= catch_t_)) continue;
-    sq += rec.est_error_m * rec.est_error_m;
-    ++n;
-    if (std::isfinite(rec.nees)) nees += rec.nees, ++n_nees;
-    if (have_reference) sq_ref += (reference_->StateAt(rec.t_s).head<3>() - rec.ball_W).squaredNorm();
-  }
-  r.filter = scene_.estimator.filter;
-  r.position_rmse_m = n > 0 ? std::sqrt(sq / n) : kNaN;
-  r.nees_mean = n_nees > 0 ? nees / n_nees : kNaN;
-  r.nis_mean = flight_nis_n_ > 0 ? flight_nis_sum_ / flight_nis_n_ : kNaN;
-  r.rejected_measurements = flight_rejected_;
-  r.covariance_repairs = tracker_.covariance_repairs();
-  r.reference_position_rmse_m = have_reference && n > 0 ? std::sqrt(sq_ref / n) : kNaN;
-  r.reference_measurements = have_reference ? reference_->measurements : 0;
-  r.measurements = measurements_;
-  r.frames = static_cast<int>(timeline_.size());
-  r.sim_time_s = t_;
-  r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements, scene_.eye.exposure_s);
-  r.timing = timing_;
-  r.rays = rays_;
-  r.camera = camera_->Describe().ToString();
-  r.embree_isa = renderer_.isa();
-  r.timeline = timeline_;
-  r.delivered = delivered_;
-  return r;
-}
-
-ClosedLoop::ClosedLoop(const scenes::Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
-ClosedLoop::~ClosedLoop() = default;
-bool ClosedLoop::Step() { return impl_->Step(); }
-bool ClosedLoop::done() const { return impl_->done_; }
-double ClosedLoop::t_s() const { return impl_->t_; }
-const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
-void ClosedLoop::set_eye_aovs(bool on) { impl_->eye_aovs_ = on; }
-void ClosedLoop::InjectFault(FaultStage stage, double t_s) { impl_->fault_ = std::make_pair(stage, t_s); }
-const TickRecord& ClosedLoop::last_tick() const { return impl_->timeline_.back(); }
-const StageTiming& ClosedLoop::timing() const { return impl_->timing_; }
-TrialResult ClosedLoop::Result() const { return impl_->Result(); }
-
-FrameMetadata ClosedLoop::eye_metadata() const {
-  FrameMetadata m;
-  m.camera = impl_->camera_->Describe();
-  m.X_WE = impl_->frame_X_WE_;
-  m.t_s = impl_->t_prev_;
-  m.exposure_s = impl_->scene_.eye.exposure_s;
-  m.X_WE_open = impl_->frame_X_WE_open_;
-  m.seed = impl_->scene_.seed;
-  m.frame = impl_->frame_index_ - 1;
-  m.embree_isa = impl_->renderer_.isa();
-  m.light_level = impl_->scene_.eye.light_level;
-  m.read_noise_e = impl_->scene_.eye.read_noise_e;
-  return m;
-}
-
-render::Frame ClosedLoop::RenderThirdPerson() {
-  return sim::RenderThirdPerson(impl_->renderer_, impl_->scene_.third_person, third_person_shot());
-}
-
-ThirdPersonShot ClosedLoop::third_person_shot() const {
-  const auto& tp = impl_->scene_.third_person;
-  // The state of the last tick (t_prev_), which is what eye_frame() shows.
-  render::SceneState state = impl_->SceneStateAt(std::min(impl_->t_prev_, impl_->t_));
-  state.ball_visible = true;
-  ThirdPersonShot shot;
-  shot.exposure = render::Exposure::Still(render::ThirdPersonPose(tp), state);
-  shot.request.view = render::View::kThirdPerson;
-  shot.request.samples_per_pixel = tp.samples_per_pixel;
-  shot.request.frame_index = (1ull << 40) + impl_->frame_index_;
-  return shot;
-}
-
-render::Frame RenderThirdPerson(render::Renderer& renderer, const scenes::ThirdPersonOptions& third_person,
-                                const ThirdPersonShot& shot) {
-  return renderer.Render(render::ThirdPersonCamera(third_person), shot.exposure, shot.request);
 }
 
 }  // namespace eyecatch::sim

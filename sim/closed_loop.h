@@ -51,6 +51,14 @@ struct ThirdPersonShot {
 // The stages ClosedLoop::InjectFault can turn NaN.
 enum class FaultStage { kHandTarget, kGaze };
 
+// A fault to inject, as the command line writes it: "STAGE@T" (e.g. gaze@0.5).
+struct InjectedFault {
+  FaultStage stage = FaultStage::kGaze;
+  double t_s = 0.0;
+};
+// Parses "STAGE@T"; throws InputError naming `argument` on bad text.
+InjectedFault ParseInjectedFault(const std::string& text, const std::string& argument);
+
 class ClosedLoop {
  public:
   explicit ClosedLoop(const scenes::Scene& scene);

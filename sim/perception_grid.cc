@@ -195,7 +195,7 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           GridFrame& fr = cell.frame_results.emplace_back();
           fr.distance_m = (0.5 * (d.p_open + d.p_close) - d.X_close.translation()).norm();
           fr.ecc_deg = RadToDeg(AngleBetween(Eigen::Vector3d::UnitX(), d.X_close.inverse() * d.p_close));
-          fr.reason = perception::ReasonName(det.reason);
+          fr.reason = det.reason;
           fr.radius_px = det.radius_px;
           fr.snr = det.snr;
           if (!det.measurement) continue;
@@ -290,7 +290,7 @@ std::string GridFramesCsv(const std::vector<GridCell>& cells) {
     for (const GridFrame& f : c.frame_results) {
       std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
                     c.exposure.exposure_s, EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(),
-                    c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, f.reason.c_str(), f.radius_px, f.snr,
+                    c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, perception::ReasonName(f.reason), f.radius_px, f.snr,
                     f.direction_md, f.range_z, f.direction_arcmin, f.range_percent, f.direction_sigma_arcmin,
                     f.range_sigma_percent, f.rho_arcmin);
       out += b;

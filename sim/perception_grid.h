@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "perception/ball_detector.h"
 #include "scenes/scene.h"
 
 namespace eyecatch::sim {
@@ -57,7 +58,7 @@ struct PerceptionGridOptions {
 // its errors in its own sigmas (for finding where the covariance is wrong).
 struct GridFrame {
   double distance_m = 0.0, ecc_deg = 0.0;
-  std::string reason;          // the detector's ("" when measured and not inflated)
+  perception::Reason reason = perception::Reason::kNone;  // the detector's (kNone: measured, not inflated)
   bool measured = false;
   double radius_px = 0.0;      // the ball's seen radius (pixels)
   double snr = 0.0;            // pooled: the matched filter's (0: a clean image)

@@ -31,6 +31,16 @@ enum class GazePhase { kFixation, kSaccade, kPursuit };
 // The hand's: the hand controller's (motor::HandPhase), or holding the ball once it is caught.
 enum class HandPhase { kRest, kReactive, kProactive, kHolding };
 
+// A tick's meas_reason: why it has no measurement, or why the one it used was degraded. Perception's
+// reasons first, in perception::Reason's order (kNone: measured and used as it was; kSuppressed:
+// saccadic suppression took it), then the loop's (kLatency: measured, still in the visual delay line)
+// and the estimator's for a measurement that arrived but was not used (estimator::MeasurementOutcome).
+enum class MeasReason {
+  kNone, kNoBlob, kTooSmall, kAtBorder, kOutsideGate, kOccluded, kSmeared, kLowSnr, kSuppressed,
+  kLatency,
+  kNisGate, kUpdateFailed, kTooLate, kInvalid,
+};
+
 // One row of timeline.csv: the tick at time t_s, after its estimate and plans.
 struct TickRecord {
   double t_s = 0.0;
@@ -43,7 +53,7 @@ struct TickRecord {
   double est_error_m = kNaN;  // |estimate - truth|, for scoring only
   double nees = kNaN;
   bool meas = false;
-  std::string meas_reason;   // why not, else empty
+  MeasReason meas_reason = MeasReason::kNone;  // why not, or why degraded
   double nis = kNaN;         // of the measurement that reached the estimator (used or gated)
   double meas_t_s = kNaN;    // when that measurement's frame was taken (t_s - latency)
   double ball_ecc_deg = kNaN;   // true eccentricity of the ball in the eye image
@@ -172,5 +182,13 @@ struct ChoiceNames<sim::GazePhase> {
 template <>
 struct ChoiceNames<sim::HandPhase> {
   static constexpr std::array<std::string_view, 4> kNames{"rest", "reactive", "proactive", "holding"};
+};
+// Perception's names are perception::ReasonName's, the estimator's estimator::OutcomeName's
+// (closed_loop.cc checks both).
+template <>
+struct ChoiceNames<sim::MeasReason> {
+  static constexpr std::array<std::string_view, 14> kNames{
+      "", "no_blob", "too_small", "at_border", "outside_gate", "occluded", "smeared", "low_snr", "suppressed",
+      "latency", "nis_gate", "update_failed", "too_late", "invalid"};
 };
 }  // namespace eyecatch

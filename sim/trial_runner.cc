@@ -6,10 +6,8 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <string_view>
 
 #include "core/error.h"
-#include "core/parse_number.h"
 #include "render/image_io.h"
 #include "render/video_writer.h"
 #include "scenes/scene_loader.h"
@@ -158,18 +156,7 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   const std::string dir = options.out_dir;
   ClosedLoop loop(scene);
   loop.set_eye_aovs(options.dataset);
-  if (!options.inject_fault.empty()) {
-    const auto at = options.inject_fault.find('@');
-    const std::optional<double> t =
-        at == std::string::npos ? std::nullopt : ParseDouble(std::string_view(options.inject_fault).substr(at + 1));
-    if (!t || !std::isfinite(*t)) throw InputError("argument --inject-fault", "", "expected STAGE@T, e.g. gaze@0.5");
-    const std::string name = options.inject_fault.substr(0, at);
-    const std::optional<FaultStage> stage = Parse<FaultStage>(name);
-    if (!stage) {
-      throw InputError("argument --inject-fault", "", "unknown stage '" + name + "' (" + ChoiceList<FaultStage>() + ")");
-    }
-    loop.InjectFault(*stage, *t);
-  }
+  if (options.inject_fault) loop.InjectFault(options.inject_fault->stage, options.inject_fault->t_s);
   if (write) {
     EnsureDirectory(dir);
     if (scene.output.eye_frames || options.dataset) EnsureDirectory(dir + "/eye");

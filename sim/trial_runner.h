@@ -5,10 +5,12 @@
 // trial.json last: its presence means the trial is complete.
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "render/image_io.h"
 #include "scenes/scene.h"
+#include "sim/closed_loop.h"
 #include "sim/trial_result.h"
 
 namespace eyecatch::sim {
@@ -23,8 +25,8 @@ struct RunOptions {
   // (sim/frame_label.h) in DIR/labels.jsonl.
   bool dataset = false;
   int dataset_every = 1;
-  // For tests of the numerical guards: "STAGE@T" (ClosedLoop::InjectFault); empty: none.
-  std::string inject_fault;
+  // For tests of the numerical guards (ClosedLoop::InjectFault); none by default.
+  std::optional<InjectedFault> inject_fault;
   // The eye frames, AOVs, labels and the video's third-person frames are rendered, encoded and
   // written on a writer thread (sim/output_queue.h) while the loop runs, holding at most this many
   // frames; 0: on the loop's thread after each tick (the previous path, for benches and tests). The

@@ -125,7 +125,7 @@ std::string TimelineCsv(const TrialResult& r) {
     num(t.est_error_m);
     num(t.nees);
     out += t.meas ? ",1," : ",0,";
-    out += t.meas_reason;
+    out += ToString(t.meas_reason);
     num(t.nis);
     num(t.meas_t_s);
     out += t.ball_visible ? ",1" : ",0";

@@ -271,7 +271,7 @@ TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
   EXPECT_LT(r.reference_position_rmse_m, 0.5 * r.position_rmse_m);
   int gated = 0;
   for (const auto& rec : r.timeline) {
-    if (rec.meas_reason == "nis_gate") {
+    if (rec.meas_reason == MeasReason::kNisGate) {
       ++gated;
       EXPECT_TRUE(std::isfinite(rec.nis)) << rec.t_s;  // a rejected measurement's NIS is logged
     }
@@ -320,7 +320,7 @@ TEST(ClosedLoop, ThePersonSeesLateAndNotAroundSaccades) {
   ASSERT_GT(p.latency_s, 0.0);
   int used = 0, suppressed = 0;
   for (const auto& rec : r.timeline) {
-    suppressed += rec.meas_reason == "suppressed";
+    suppressed += rec.meas_reason == MeasReason::kSuppressed;
     if (!rec.meas) continue;
     ++used;
     EXPECT_GE(rec.t_s - rec.meas_t_s, p.latency_s - 1e-9) << rec.t_s;
@@ -346,7 +346,7 @@ TEST(ClosedLoop, ObserverStatisticsCountWhatTheEstimatorUsed) {
   EXPECT_EQ(r.observer.saccade_frames_used, 0);
   EXPECT_NEAR(r.observer.visual_delay_s, 0.0, 1e-9);
   int suppressed = 0;
-  for (const auto& rec : r.timeline) suppressed += rec.meas_reason == "suppressed";
+  for (const auto& rec : r.timeline) suppressed += rec.meas_reason == MeasReason::kSuppressed;
   EXPECT_EQ(suppressed, r.observer.saccade_frames);
   const TrialResult& exposed = Trial({"eye.exposure_s=0.01"});
   EXPECT_NEAR(exposed.observer.visual_delay_s, 0.005, 1e-9);

@@ -46,11 +46,13 @@ void AddCatchCommand(CLI::App& app, ExitCode& exit_code) {
       ->group("Testing");
   cmd->callback([args, &exit_code] {
     const scenes::Scene scene = args->scene.Load();  // bad input leaves the previous outputs as they were
+    std::optional<sim::InjectedFault> fault;
+    if (!args->inject_fault.empty()) fault = sim::ParseInjectedFault(args->inject_fault, "--inject-fault");
     RemovePreviousCatch(args->out);
     Progress progress("catch " + scene.name);
     sim::RunOptions options;
     options.out_dir = args->out;
-    options.inject_fault = args->inject_fault;
+    options.inject_fault = fault;
     const bool quiet = args->quiet;
     if (!quiet) options.progress = [&](double t, double total) { progress.Update(t, total, "s"); };
     // After the loop the writer thread finishes the queued frames while this one fits the hand.
