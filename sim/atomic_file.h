@@ -10,6 +10,25 @@
 namespace eyecatch::sim {
 
 void WriteFileAtomic(const std::string& path, std::string_view bytes);
+
+// The same, written piece by piece (a file too large to hold whole): Append the pieces, then Commit
+// renames the temporary into place. Destroyed without Commit, it removes the temporary.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::string path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Append(std::string_view bytes);
+  void Commit();
+
+ private:
+  void Fail(const char* what, int err);  // removes the temporary and throws InputError
+
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
 // Creates the directory (and parents); throws InputError when it cannot.
 void EnsureDirectory(const std::string& path);
 

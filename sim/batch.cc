@@ -175,9 +175,7 @@ void WriteBatchIndex(const std::string& dir_text, const std::function<void(const
     for (const auto& n : names) files[n] = Sha256File((t / n).string());
     manifest["trials"].push_back({{"index", i}, {"seed", trial.at("seed")}, {"outcome", trial.at("outcome")},
                                   {"files", files}});
-    ordered_json row = trial;
-    row["index"] = i;
-    results.push_back(std::move(row));
+    results.push_back(BatchRow(trial, i));
   }
   const std::string summary = SummaryCsv(results);
   const std::string report = ReportMarkdown(identity, results);

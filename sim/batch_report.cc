@@ -52,6 +52,21 @@ std::string Quantiles(std::vector<double> v, int digits) {
 
 }  // namespace
 
+ordered_json BatchRow(const ordered_json& trial, int index) {
+  ordered_json row = {{"index", index}};
+  for (const char* k : {"seed", "outcome", "outcome_reason", "caught", "catch_time_s", "apex_time_s", "decision_time_s",
+                        "frames", "closest_palm_ball_m", "estimator", "observer"}) {
+    if (trial.contains(k)) row[k] = trial[k];
+  }
+  if (trial.contains("saccades")) row["saccade_count"] = trial["saccades"].size();
+  if (trial.contains("throw")) {
+    for (const char* k : {"flight_time_s", "launch_position", "ball_radius_m", "sun_intensity"}) {
+      if (trial["throw"].contains(k)) row["throw"][k] = trial["throw"][k];
+    }
+  }
+  return row;
+}
+
 std::string SummaryCsv(const std::vector<ordered_json>& trials) {
   std::string out =
       "trial,seed,outcome,outcome_reason,caught,catch_time_s,apex_time_s,decision_time_s,decision_minus_apex_s,"
@@ -70,7 +85,7 @@ std::string SummaryCsv(const std::vector<ordered_json>& trials) {
         Fmt(apex),
         Fmt(decision),
         Fmt(decision - apex),
-        std::to_string(t.contains("saccades") ? t["saccades"].size() : 0),
+        std::to_string(t.value("saccade_count", 0)),
         Fmt(Get(t, {"estimator", "position_rmse_m"})),
         Fmt(Get(t, {"estimator", "nees_mean"})),
         Fmt(Get(t, {"estimator", "measurements"})),
@@ -106,7 +121,7 @@ std::string ReportMarkdown(const ordered_json& identity, const std::vector<order
     rmse.push_back(Get(t, {"estimator", "position_rmse_m"}));
     catch_time.push_back(Get(t, {"catch_time_s"}));
     decision_apex.push_back(Get(t, {"decision_time_s"}) - Get(t, {"apex_time_s"}));
-    saccades.push_back(t.contains("saccades") ? static_cast<double>(t["saccades"].size()) : NAN);
+    saccades.push_back(Get(t, {"saccade_count"}));
     first_saccade.push_back(Get(t, {"observer", "first_saccade_s"}));
     delay.push_back(Get(t, {"observer", "visual_delay_s"}));
     gain.push_back(Get(t, {"observer", "pursuit_gain"}));

@@ -16,7 +16,12 @@ struct Proportion {
 };
 Proportion WilsonInterval(int k, int n, double z = 1.959963984540054);
 
-// Each element: a trial.json object with "index" added.
+// What summary.csv and report.md read of a trial.json (a batch keeps this much per trial, not the whole
+// file: its memory stays flat over any number of trials): its index, outcome, times, the estimator's
+// and the observer's figures, the throw, and the saccades' count as "saccade_count".
+nlohmann::ordered_json BatchRow(const nlohmann::ordered_json& trial, int index);
+
+// Each element: a BatchRow.
 std::string SummaryCsv(const std::vector<nlohmann::ordered_json>& trials);
 std::string ReportMarkdown(const nlohmann::ordered_json& identity, const std::vector<nlohmann::ordered_json>& trials);
 

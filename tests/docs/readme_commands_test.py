@@ -75,6 +75,8 @@ SKIP = {
     "build/release/bin/render_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
     "build/release/bin/trial_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
     "build/release/bin/batch_bench": "a benchmark: speed is measured in bench/, never asserted by a test",
+    "tools/memory_check": "two datasets of 10 and 1000 trials (about 3 minutes with 2 jobs): the memory a long run "
+                          "keeps is measured by the script (it exits 1 over 1.10 x), not in the suite",
     "tools/slurm/submit": "needs a Slurm cluster: ctest slurm_array starts one on localhost (as root) and runs submit",
     "eyecatch compare-human": "118 fixed trials (about 45 s with 2 jobs, no --trials); human_comparison_test runs "
                               "the same experiments and checks the README's table against them",

@@ -292,7 +292,10 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
   }
   EXPECT_GT(frames, 5);
   EXPECT_GT(visible, 3);
-  const auto coco = nlohmann::json::parse(Slurp(dir / "annotations.json"));
+  const std::string coco_text = Slurp(dir / "annotations.json");
+  const auto coco = nlohmann::json::parse(coco_text);
+  // Streamed element by element (sim/dataset.cc), it is the very text of the whole object's dump.
+  EXPECT_EQ(nlohmann::ordered_json::parse(coco_text).dump(1) + "\n", coco_text);
   EXPECT_EQ(coco["images"].size(), static_cast<std::size_t>(frames));
   EXPECT_GT(coco["annotations"].size(), 0u);
   EXPECT_EQ(coco["categories"][0]["name"], "ball");
