@@ -219,9 +219,9 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
     // A ball predicted large is measured at its scale first. The full image decides where that fails
     // or the ball seen is not at that scale (smaller than predicted, or a sliver of it: an arc of a
     // few bins cannot tell a hidden ball from a small one).
-    if (const int s = Binning(gate); s > 1) {
+    if (const int s = gate ? Binning(gate->radius_px) : 1; s > 1) {
       Detection det = DetectBinned(rgb, frame, *gate, s);
-      if (det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s) return det;
+      if (AtBinnedScale(det, s)) return det;
     }
     return DetectAt(rgb, frame, gate, 0, internal::Search::kWidenToImage);
   }
@@ -237,9 +237,13 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
   return *failed;
 }
 
-int BallDetector::Impl::Binning(const std::optional<Gate>& gate) const {
-  if (!gate || !(o_.binned_radius_px > 0)) return 1;
-  return std::clamp(static_cast<int>(gate->radius_px / o_.binned_radius_px), 1, o_.max_binning);
+int BallDetector::Impl::Binning(double radius_px) const {
+  if (!(o_.binned_radius_px > 0)) return 1;
+  return std::clamp(static_cast<int>(radius_px / o_.binned_radius_px), 1, o_.max_binning);
+}
+
+bool BallDetector::Impl::AtBinnedScale(const Detection& det, int s) const {
+  return det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s;
 }
 
 const BallDetector::Impl::Binned& BallDetector::Impl::BinnedAt(int s) const {

@@ -90,11 +90,13 @@ struct DetectorOptions {
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball
   double gate_sigmas = 4.0;         // Mahalanobis radius of the gate
-  // A clean image's gated ball predicted at least 2 binned_radius_px in radius is measured on the
+  // On a clean image, a gated ball predicted at least 2 binned_radius_px in radius is measured on the
   // image binned s x s, s = floor(radius / binned_radius_px) up to max_binning (every step runs on
   // rays, so the binned camera model is all it needs): the work scales with the ball's size in binned
   // pixels, not its pixel count, and the floors in local pixels grow with the bins. Where that gives
-  // no measurement, the full image decides. 0: never binned.
+  // no measurement, or one of a ball under half that scale, the full image decides. Without a gate
+  // (detect, datasets) every ball is measured on pixels: bins cost a near ball's direction about 0.1
+  // of a bin (1.8 arcmin against 0.7 on 4 x 4 foveal bins). 0: never binned.
   double binned_radius_px = 8.0;
   int max_binning = 4;
   static constexpr int kMaxBinning = 8;

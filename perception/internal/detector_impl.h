@@ -193,8 +193,10 @@ class BallDetector::Impl {
   // One search and measurement, pooled over (2k + 1)^2 pixels (k = 0: per pixel).
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
                      int k, internal::Search search) const;
-  // The binning a gate asks for (1: none; DetectorOptions::binned_radius_px).
-  int Binning(const std::optional<Gate>& gate) const;
+  // The binning a ball of this radius asks for (1: none; DetectorOptions::binned_radius_px), and
+  // whether a binned detection measured a ball at that scale.
+  int Binning(double radius_px) const;
+  bool AtBinnedScale(const Detection& det, int s) const;
   // The search and measurement on the image binned s x s around the gate, in this image's pixels.
   Detection DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const Gate& gate, int s) const;
   // The detector of the image binned s x s (ball_detector.cc), made on first use (thread-safe).
