@@ -86,6 +86,10 @@ struct DetectorOptions {
   double min_snr = 8.0;
   double pooled_floor_px = 0.2;     // pooled: floor of the direction's and rho's sigma, local pixels
   double pooled_floor_rel = 0.03;   // ... and as a share of rho
+  // Pooled: the sigmas grow by sqrt(1 + (low_snr_inflation / SNR)^2): near the threshold the fit's
+  // linearised covariance falls short of its errors (the cap's edge is then partly fitted to noise).
+  // Fitted on the perception grid's seed 2 (not the tests' seeds): 97% inside 3 sigma at 20 e-.
+  double low_snr_inflation = 12.0;
   int min_blob_px = 3;              // less seen coverage (pixels) than this: too_small
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball

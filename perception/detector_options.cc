@@ -36,6 +36,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (max_pool_radius < 1 || max_pool_radius > 16) return fail("max_pool_radius must be in [1, 16]");
   if (!(min_snr > 0)) return fail("min_snr must be > 0");
   if (!(pooled_floor_px >= 0 && pooled_floor_rel >= 0)) return fail("pooled floors must be >= 0");
+  if (!(low_snr_inflation >= 0)) return fail("low_snr_inflation must be >= 0");
   // The clean measurement's calibration.
   if (!(fit_tolerance_px > 0)) return fail("fit_tolerance_px must be > 0");
   if (!(border_inside_fraction >= min_inside_fraction && border_inside_fraction <= 1)) {

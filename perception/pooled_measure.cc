@@ -28,8 +28,9 @@
 // and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
 // the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
 // pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
-// stretch of the edge), with floors in local pixels and in a share of rho, and a sweep's (the eye's,
-// or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
+// stretch of the edge), with floors in local pixels and in a share of rho, all grown by
+// 1 + (low_snr_inflation / SNR)^2 (the linearised fit's shortfall near the threshold), and a sweep's
+// (the eye's, or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
 // CoverageStreak, both in pooled_streak.cc) inflation as the clean path's. Before the verdict, the
 // occlusion check (PooledOcclusion, pooled_occlusion.cc) reads the outline wedge by wedge and refits
 // the cap to the visible ones when a stretch is hidden: occluded, the sigmas inflated by
@@ -403,7 +404,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const double floor_dir = std::hypot(std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
-  cov *= o_.covariance_scale * o_.covariance_scale;
+  cov *= o_.covariance_scale * o_.covariance_scale * (1.0 + std::pow(o_.low_snr_inflation / snr, 2));
   // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
   // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
   // and grows with it: as the clean path's, streak_rho_share of it on rho, streak_across_share across,

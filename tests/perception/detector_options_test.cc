@@ -30,6 +30,7 @@ TEST(DetectorOptions, IsValidRefusesEachCalibrationOutOfRangeAndNamesIt) {
       {"fit_tolerance_px", [](DetectorOptions& o) { o.fit_tolerance_px = 0.0; }},
       {"binned_radius_px", [nan](DetectorOptions& o) { o.binned_radius_px = nan; }},
       {"max_binning", [](DetectorOptions& o) { o.max_binning = 0; }},
+      {"low_snr_inflation", [](DetectorOptions& o) { o.low_snr_inflation = -1.0; }},
       {"max_binning", [](DetectorOptions& o) { o.max_binning = DetectorOptions::kMaxBinning + 1; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 1.01; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 0.5; }},  // < min_inside_fraction
