@@ -18,7 +18,6 @@
 #include "core/units.h"
 #include "perception/ball_detector.h"
 #include "tests/perception/rendered_set.h"
-#include "tests/sanitizer.h"
 
 namespace eyecatch::perception {
 namespace {
@@ -71,9 +70,7 @@ TEST(BinnedDetection, ANearBallIsMeasuredAtItsScaleAsHonestlyAsOnPixels) {
   const BallDetector pin_binned(pin, OptionsFor(world.scene, true)), pin_full(pin, OptionsFor(world.scene, false));
   Errors binned, full;
   int frames = 0;
-  // Under the sanitizers (a scalar renderer) a few frames: the code, not the statistics.
-  const int wanted = kUnderAsan ? 10 : 40;
-  for (std::uint64_t i = 0; frames < wanted; ++i) {
+  for (std::uint64_t i = 0; frames < 40; ++i) {
     RandomStream rng(77, StreamPurpose::kTest, {i});
     const bool pinhole = i % 4 == 3;
     const CameraModel& camera = pinhole ? static_cast<const CameraModel&>(pin) : fov;
@@ -126,7 +123,7 @@ TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldOnBins) {
   const Eigen::Vector3d ray = (palm - eye).normalized();
   const Eigen::Vector3d side = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
   int hidden = 0, told = 0, on_bins = 0;
-  const std::vector<double> behinds = kUnderAsan ? std::vector<double>{0.3} : std::vector<double>{0.15, 0.3};
+  const std::vector<double> behinds = {0.15, 0.3};
   for (double behind : behinds) {
     for (double off : {0.02, 0.035, 0.045, 0.05, 0.055, 0.065, 0.09}) {
       const Eigen::Vector3d ball = palm + behind * ray + off * (1 + behind / (palm - eye).norm()) * side;
