@@ -252,33 +252,23 @@ const BallDetector::Impl::Binned& BallDetector::Impl::BinnedAt(int s) const {
   return *binned_[static_cast<std::size_t>(s)];
 }
 
-Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
-                                           const Gate& gate, int s) const {
-  const Binned& level = BinnedAt(s);
-  const internal::BinnedCamera& camera = level.camera;
-  Gate g = gate;
-  g.uv = camera.FromBase(gate.uv);
-  g.cov_px = gate.cov_px / (s * s);
-  g.radius_px = gate.radius_px / s;
-  // The gate's window of the binned image (only the window is written or read: the search stays in
-  // it). Each bin holds its middle pixel, and the bins where ball-coloured and other samples meet (the
+bool BallDetector::Impl::BinWindow(const ImageView<const std::uint8_t>& rgb, const Binned& level, const Window& w,
+                                   std::vector<std::uint8_t>* binned) const {
+  // Each bin holds its middle pixel, and the bins where ball-coloured and other samples meet (the
   // outline, an occluder's edge) the mean of their pixels' linear colours, which the coverage unmixes:
   // the work grows with the ball's outline in bins, not its area in pixels.
-  const Window w = level.impl.GateWindow(g);
-  const int Wb = camera.width();
-  thread_local std::vector<std::uint8_t> binned, mask;
-  binned.resize(static_cast<std::size_t>(Wb) * camera.height() * 3);
+  const int s = level.camera.factor(), Wb = level.camera.width();
+  binned->resize(static_cast<std::size_t>(Wb) * level.camera.height() * 3);
   for (int y = w.y; y < w.y + w.height; ++y) {
     const std::uint8_t* in = rgb.row(s * y + s / 2) + 3 * (s * w.x + s / 2);
-    std::uint8_t* out = binned.data() + (static_cast<std::size_t>(y) * Wb + w.x) * 3;
+    std::uint8_t* out = binned->data() + (static_cast<std::size_t>(y) * Wb + w.x) * 3;
     for (int x = 0; x < w.width; ++x, in += 3 * s, out += 3) out[0] = in[0], out[1] = in[1], out[2] = in[2];
   }
-  const ImageView<const std::uint8_t> view(binned.data(), Wb, camera.height(), 3, static_cast<std::ptrdiff_t>(Wb) * 3);
+  const ImageView<const std::uint8_t> view(binned->data(), Wb, level.camera.height(), 3, static_cast<std::ptrdiff_t>(Wb) * 3);
+  thread_local std::vector<std::uint8_t> mask;
   mask.resize(static_cast<std::size_t>(w.area()));
   const Window set = level.impl.chroma_.Classify(view, w, mask.data());
-  if (set.area() == 0) return Detection{};  // nothing ball-coloured: the full image tells why
-  const auto& lin = chroma_.linear_table();
-  const float scale = 4096.0f / static_cast<float>(s * s);
+  if (set.area() == 0) return false;
   auto mixed = [&](int x, int y) {  // window coordinates
     const std::uint8_t m = mask[static_cast<std::size_t>(y) * w.width + x];
     for (int v = std::max(0, y - 1); v <= std::min(w.height - 1, y + 1); ++v) {
@@ -288,6 +278,8 @@ Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& 
     }
     return false;
   };
+  const auto& lin = chroma_.linear_table();
+  const float scale = 4096.0f / static_cast<float>(s * s);
   for (int y = std::max(0, set.y - 1); y < std::min(w.height, set.y + set.height + 1); ++y) {
     for (int x = std::max(0, set.x - 1); x < std::min(w.width, set.x + set.width + 1); ++x) {
       if (!mixed(x, y)) continue;
@@ -296,12 +288,29 @@ Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& 
         const std::uint8_t* in = rgb.row(s * (w.y + y) + dy) + 3 * s * (w.x + x);
         for (int i = 0; i < 3 * s; i += 3) sum[0] += lin[in[i]], sum[1] += lin[in[i + 1]], sum[2] += lin[in[i + 2]];
       }
-      std::uint8_t* out = binned.data() + (static_cast<std::size_t>(w.y + y) * Wb + w.x + x) * 3;
+      std::uint8_t* out = binned->data() + (static_cast<std::size_t>(w.y + y) * Wb + w.x + x) * 3;
       for (int c = 0; c < 3; ++c) {
         out[c] = linear_to_srgb_[static_cast<std::size_t>(std::min(4096.0f, sum[c] * scale) + 0.5f)];
       }
     }
   }
+  return true;
+}
+
+Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                                           const Gate& gate, int s) const {
+  const Binned& level = BinnedAt(s);
+  const internal::BinnedCamera& camera = level.camera;
+  Gate g = gate;
+  g.uv = camera.FromBase(gate.uv);
+  g.cov_px = gate.cov_px / (s * s);
+  g.radius_px = gate.radius_px / s;
+  // The gate's window of the binned image (only the window is written or read: the search stays in it).
+  const Window w = level.impl.GateWindow(g);
+  thread_local std::vector<std::uint8_t> binned;
+  if (!BinWindow(rgb, level, w, &binned)) return Detection{};  // nothing ball-coloured: the full image tells why
+  const ImageView<const std::uint8_t> view(binned.data(), camera.width(), camera.height(), 3,
+                                           static_cast<std::ptrdiff_t>(camera.width()) * 3);
   Detection det = level.impl.DetectAt(view, frame, g, 0, internal::Search::kWindowOnly);
   // The pixel fields in this image's pixels.
   det.centre_px = camera.ToBase(det.centre_px);

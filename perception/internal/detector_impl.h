@@ -202,6 +202,10 @@ class BallDetector::Impl {
   // The detector of the image binned s x s (ball_detector.cc), made on first use (thread-safe).
   struct Binned;
   const Binned& BinnedAt(int s) const;
+  // The window w of the image binned by `level` into *binned (its image's size; only w written):
+  // false when the window holds nothing ball-coloured.
+  bool BinWindow(const ImageView<const std::uint8_t>& rgb, const Binned& level, const Window& w,
+                 std::vector<std::uint8_t>* binned) const;
   Window GateWindow(const Gate& gate) const;
   // The ball-coloured components of the window by `chroma`.
   Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
