@@ -20,6 +20,7 @@ enum class StreamPurpose : std::uint64_t {
   kPerceptionNoise = 3,  // perception: the "neural" noise model, key (frame)
   kTrialVariation = 4,   // batch: the throw of one trial, key (trial)
   kDomainRandomization = 5,
+  kStereoNoise = 6,      // perception: the disparity noise of stereo vision, key (frame)
   kDecompositionStart = 10,  // motor: a start of the submovement decomposition, key (start)
   kTest = 99,
 };

@@ -413,8 +413,8 @@ double BallDetector::Impl::EyeSweep(const FrameInfo& frame, const Eigen::Vector3
   return turn.angle() * turn.axis().cross(axis).norm();
 }
 
-BallMeasurement BallDetector::Impl::ToMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov,
-                                                  const FrameInfo& frame) const {
+void BallDetector::Impl::SetMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov,
+                                        const FrameInfo& frame, Detection* det) const {
   // The measurement in z = [az, el, range], range = R / sin(rho), and its covariance by the Jacobian.
   const double R = o_.ball_radius_m;
   const double range = R / std::sin(rho);
@@ -434,8 +434,8 @@ BallMeasurement BallDetector::Impl::ToMeasurement(const Eigen::Vector3d& axis, d
   m.R(2, 2) += std::pow(o_.depth_weber * range, 2);
   // The ball's size is known only to its range (vary.ball_radius_m): range scales with it.
   if (radius_rel_sigma_ > 0) m.R(2, 2) += std::pow(radius_rel_sigma_ * range, 2);
-  if (neural_) m = neural_->Apply(m, frame.frame_index);
-  return m;
+  det->image_measurement = m;
+  det->measurement = neural_ ? neural_->Apply(m, frame.frame_index) : m;
 }
 
 BallDetector::BallDetector(const CameraModel& camera, const DetectorOptions& options)

@@ -188,7 +188,8 @@ struct FrameInfo {
 };
 
 struct Detection {
-  std::optional<BallMeasurement> measurement;
+  std::optional<BallMeasurement> measurement;        // as the observer sees it (its noise model's)
+  std::optional<BallMeasurement> image_measurement;  // as the image shows it: before the observer's noise
   Reason reason = Reason::kNone;
   int blobs = 0;                 // ball-coloured components seen (in the window searched)
   bool gated = false;            // a gate chose the blob

@@ -357,7 +357,7 @@ void BallDetector::Impl::CleanVerdict(const internal::CleanMoments& moments, con
     inflate = o_.degraded_inflation;
   }
   cov *= inflate * inflate;
-  det->measurement = ToMeasurement(axis, rho, cov, frame);
+  SetMeasurement(axis, rho, cov, frame, det);
 }
 
 }  // namespace eyecatch::perception

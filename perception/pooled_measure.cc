@@ -431,7 +431,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
     inflate = o_.degraded_inflation;
   }
   cov *= inflate * inflate;
-  det->measurement = ToMeasurement(fit.axis, fit.rho, cov, frame);
+  SetMeasurement(fit.axis, fit.rho, cov, frame, det);
 }
 
 }  // namespace eyecatch::perception

@@ -64,6 +64,14 @@ struct EyeOptions {
   int exposure_steps = 5;           // poses sampled over the exposure; motion is piecewise between them
   double light_level = 0.0;         // sensor: photo-electrons at white per frame; 0 = no sensor noise
   double read_noise_e = 2.0;        // sensor: read noise, electrons RMS (with light_level > 0)
+  // Two eyes (perception/stereo_depth.h): the dominant eye's frame is the timeline's; the other one,
+  // interocular_m away on the head, verges on the dominant eye's line of sight at the depth the
+  // vergence controller holds (motor/vergence.h) and adds depth from disparity.
+  bool binocular = false;
+  double interocular_m = 0.063;     // between the eyes' centres (adults: mean 63 mm, Dodgson 2004)
+  Side dominant = Side::kRight;     // whose frame the timeline and eye/ hold
+  double vergence_time_constant_s = 0.2;  // first-order lag of vergence on its target depth
+  double vergence_near_m = 0.1;     // the nearest point both eyes can converge on
 };
 
 struct PerceptionOptions {
@@ -78,6 +86,7 @@ struct PerceptionOptions {
   double binned_radius_px = 8.0;    // a ball predicted twice this size or more is measured on bins at about it
   double neural_e2_deg = 2.5;       // neural: eccentricity at which the spatial spread doubles
   double neural_depth_weber = 0.05; // neural: depth noise as a fraction of the range
+  double stereo_acuity_arcsec = 30.0;  // neural, two eyes: the disparity noise a person adds
   double latency_s = 0.1;           // a measurement of time t reaches the estimator at t + latency_s
   double suppression_before_s = 0.05;  // saccadic suppression: no measurement from frames taken from
   double suppression_after_s = 0.05;   // this long before a saccade's onset to this long after its end

@@ -87,6 +87,22 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.eye.light_level; }));
   k.push_back(Number("eye.read_noise_e", Closed(0.0, 1000.0), "sensor: read noise, electrons RMS (with light_level)",
                      [](Scene& s) -> double& { return s.eye.read_noise_e; }));
+  k.push_back(Bool("eye.binocular",
+                   "two eyes: the other one, interocular_m from the dominant one, verges on its line of sight "
+                   "and adds depth from disparity; its frames go to eye_left/ or eye_right/",
+                   [](Scene& s) -> bool& { return s.eye.binocular; }));
+  k.push_back(Number("eye.interocular_m", Closed(0.0, 0.2),
+                     "binocular: distance between the eyes' centres (adults: mean 63 mm, Dodgson 2004); 0 = one eye's view twice",
+                     [](Scene& s) -> double& { return s.eye.interocular_m; }));
+  k.push_back(Choice<Side>("eye.dominant", "binocular: the eye whose frame the timeline and eye/ hold",
+                           [](Scene& s) -> Side& { return s.eye.dominant; }));
+  k.push_back(Number("eye.vergence_time_constant_s", Closed(0.0, 5.0),
+                     "binocular: first-order lag of vergence on the estimated depth (vergence as low-pass "
+                     "filters, Pobuda & Erkelens 1993); 0 = immediate",
+                     [](Scene& s) -> double& { return s.eye.vergence_time_constant_s; }));
+  k.push_back(Number("eye.vergence_near_m", Closed(0.01, 10.0),
+                     "binocular: the nearest point the eyes converge on (near point of convergence: under 10 cm)",
+                     [](Scene& s) -> double& { return s.eye.vergence_near_m; }));
   // Perception.
   k.push_back(Number("perception.acuity_arcmin", Closed(0.1, 60.0), "foveal minimum angle of resolution: the direction noise of both models (20/20 = 1 arcmin)",
                      [](Scene& s) -> double& { return s.perception.acuity_arcmin; }));
@@ -114,6 +130,10 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.perception.neural_e2_deg; }));
   k.push_back(Number("perception.neural_depth_weber", Closed(0.0, 1.0), "neural: depth noise / range (cf. speed 0.06-0.07, McKee 1981; time to contact 0.04-0.09, Regan & Gray 2000)",
                      [](Scene& s) -> double& { return s.perception.neural_depth_weber; }));
+  k.push_back(Number("perception.stereo_acuity_arcsec", Closed(0.0, 3600.0),
+                     "neural, binocular: the disparity noise a person adds (stereo acuity: tens of arcseconds, "
+                     "about 20-40 in good observers, Howard & Rogers 2012)",
+                     [](Scene& s) -> double& { return s.perception.stereo_acuity_arcsec; }));
   k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
                      "visual delay: a measurement of time t reaches the estimator at t + latency_s (people: "
                      "about 100 ms from image to on-line correction, Brenner & Smeets 1997)",

@@ -22,7 +22,9 @@
 #include "motor/gaze_controller.h"
 #include "motor/hand_controller.h"
 #include "motor/head_controller.h"
+#include "motor/vergence.h"
 #include "perception/ball_detector.h"
+#include "perception/stereo_depth.h"
 #include "render/eye_camera.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
@@ -43,6 +45,10 @@ HandPhase LoggedPhase(motor::HandPhase phase) {
   return HandPhase::kRest;
 }
 
+// The other eye's frames key the renderer's per-pixel streams (and perception's) apart from the
+// dominant eye's: its samples and sensor noise are its own.
+constexpr std::uint64_t kOtherEyeStream = std::uint64_t{1} << 62;
+
 }  // namespace
 
 ClosedLoop::Impl::Impl(const scenes::Scene& scene)
@@ -58,7 +64,9 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
       head_ctl_(HeadOptionsFor(scene)),
       hand_ctl_(HandOptionsFor(scene)),
       side_(scene.character.hand),
-      judge_(ContactOptionsFor(scene, hand_ctl_.options().reach_m)) {
+      judge_(ContactOptionsFor(scene, hand_ctl_.options().reach_m)),
+      binocular_(scene.eye.binocular),
+      stereo_(StereoOptionsFor(scene)) {
   ik_.damping = scene.motor.ik_damping;
   ik_.blend = scene.motor.ik_blend;
   q_ = body_.rest();
@@ -66,7 +74,7 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
   const Eigen::Vector3d fixation = scene.character.initial_fixation.value_or(scene.ball.launch.position);
   {
     const scenes::HumanoidPose pose = body_.ForwardKinematics(q_);
-    const Eigen::Vector3d p_WE = pose.X_WL[scenes::kHead] * body_.X_HE0().translation();
+    const Eigen::Vector3d p_WE = SocketOf(pose, Eye::kDominant).translation();
     const Eigen::Vector3d dir_T = pose.X_WL[scenes::kTorso].linear().transpose() * (fixation - p_WE);
     const Eigen::Vector2d q_head = motor::HeadController::AnglesOf(dir_T);
     q_[scenes::kNeckYaw] = q_head.x();
@@ -74,8 +82,12 @@ ClosedLoop::Impl::Impl(const scenes::Scene& scene)
     head_ = head_ctl_.Initial(q_head);
   }
   const scenes::HumanoidPose pose = body_.ForwardKinematics(q_);
-  const Eigen::Vector3d p_WE = pose.X_WL[scenes::kHead] * body_.X_HE0().translation();
+  const Eigen::Vector3d p_WE = SocketOf(pose, Eye::kDominant).translation();
   gaze_ = gaze_ctl_.Initial(AzElFromDirection(fixation - p_WE));
+  if (binocular_) {  // converged on the fixation point
+    vergence_.emplace(VergenceOptionsFor(scene), (fixation - p_WE).norm());
+    vergence_prev_m_ = vergence_target_m_ = vergence_->depth_m();
+  }
   hand_ = hand_ctl_.Initial(body_.PalmPosition_W(pose, side_), pose.X_WL[scenes::Humanoid::HandLink(side_)].linear());
   q_prev_ = q_;
 }
@@ -90,13 +102,36 @@ ClosedLoop::Impl::BodyAt ClosedLoop::Impl::BodyAtTime(double t) const {
   b.pose = body_.ForwardKinematics(q);
   // The eye: in its socket (head frame), turned so that gaze = head + eye-in-head points along the
   // gaze controller's direction, within the oculomotor range.
-  const Eigen::Isometry3d X_WS = b.pose.X_WL[scenes::kHead] * body_.X_HE0();
+  const double range = DegToRad(scene_.motor.oculomotor_range_deg);
+  const Eigen::Isometry3d X_WS = SocketOf(b.pose, Eye::kDominant);
   const Eigen::Vector2d gaze = gaze_ctl_.Gaze(gaze_, t);
-  const motor::EyeInHead eye = motor::EyeInHeadFor(X_WS.linear(), DirectionFromAzEl(gaze.x(), gaze.y()),
-                                                   DegToRad(scene_.motor.oculomotor_range_deg));
+  const motor::EyeInHead eye = motor::EyeInHeadFor(X_WS.linear(), DirectionFromAzEl(gaze.x(), gaze.y()), range);
   b.X_WE = X_WS;
   b.X_WE.linear() = X_WS.linear() * eye.R_SE;
+  if (binocular_) {  // the other eye looks where the dominant one's line of sight is at the vergence depth
+    const Eigen::Isometry3d X_WS_other = SocketOf(b.pose, Eye::kOther);
+    const Eigen::Vector3d dir = motor::OtherEyeDirection(b.X_WE.translation(), b.X_WE.linear().col(0),
+                                                         X_WS_other.translation(), VergenceDepthAt(t));
+    b.X_WE_other = X_WS_other;
+    b.X_WE_other.linear() = X_WS_other.linear() * motor::EyeInHeadFor(X_WS_other.linear(), dir, range).R_SE;
+  }
   return b;
+}
+
+Eigen::Isometry3d ClosedLoop::Impl::SocketOf(const scenes::HumanoidPose& pose, Eye eye) const {
+  Eigen::Isometry3d X_WS = pose.X_WL[scenes::kHead] * body_.X_HE0();
+  if (!binocular_) return X_WS;
+  // The socket's y is left: the right eye is half the interocular distance toward -y.
+  const bool right = (eye == Eye::kDominant) == (scene_.eye.dominant == scenes::Side::kRight);
+  X_WS.translate(Eigen::Vector3d(0.0, (right ? -0.5 : 0.5) * scene_.eye.interocular_m, 0.0));
+  return X_WS;
+}
+
+double ClosedLoop::Impl::VergenceDepthAt(double t) const {
+  const double now = vergence_ ? vergence_->depth_m() : kNaN;
+  if (!(t < t_ && t_ > t_prev_)) return now;
+  const double a = std::clamp((t - t_prev_) / (t_ - t_prev_), 0.0, 1.0);
+  return 1.0 / ((1 - a) / vergence_prev_m_ + a / now);
 }
 
 Eigen::Vector3d ClosedLoop::Impl::BallAt(double t) const {
@@ -129,7 +164,9 @@ bool ClosedLoop::Impl::Step() {
   auto t0 = Clock::now();
   RenderFrame(now);
   auto t1 = Clock::now();
-  const perception::Detection det = DetectBall(now);
+  perception::Detection det = DetectBall(now);
+  size_range_m_ = det.measurement ? det.measurement->z[2] : kNaN;
+  AddStereo(now, &det);
   auto t2 = Clock::now();
   Estimate(det, &rec);
   auto t3 = Clock::now();
@@ -146,27 +183,33 @@ bool ClosedLoop::Impl::Step() {
   return !done_;
 }
 
-// 1-2. World and render: the eye frame over the exposure, the eye's poses through it.
-void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
+// 1-2. World and render: the eye frame over the exposure, the eye's poses through it; with two eyes
+// the other eye's frame too.
+render::Exposure ClosedLoop::Impl::EyeExposure(const BodyAt& now, Eye eye) const {
+  auto pose = [&](const BodyAt& b) { return eye == Eye::kDominant ? b.X_WE : b.X_WE_other; };
   const double t = t_;
   const double t_open = t - scene_.eye.exposure_s;
   render::Exposure exposure;
-  exposure.X_WC_close = now.X_WE;
+  exposure.X_WC_close = pose(now);
   exposure.close = SceneStateAt(t);
   if (scene_.eye.exposure_s > 0) {
-    exposure.X_WC_open = BodyAtTime(t_open).X_WE;
+    exposure.X_WC_open = pose(BodyAtTime(t_open));
     exposure.open = SceneStateAt(t_open);
     // Poses between open and close: a saccade's speed changes within one exposure.
     const int steps = scene_.eye.exposure_steps;
     for (int k = 1; k + 1 < steps; ++k) {
       const double tk = t_open + scene_.eye.exposure_s * k / (steps - 1);
-      exposure.X_WC_inner.push_back(BodyAtTime(tk).X_WE);
+      exposure.X_WC_inner.push_back(pose(BodyAtTime(tk)));
       exposure.inner.push_back(SceneStateAt(tk));
     }
   } else {
     exposure.X_WC_open = exposure.X_WC_close;
     exposure.open = exposure.close;
   }
+  return exposure;
+}
+
+void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
   render::FrameRequest request;
   request.view = render::View::kEye;
   request.samples_per_pixel = scene_.eye.samples_per_pixel;
@@ -174,13 +217,20 @@ void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
   request.adaptive_threshold = static_cast<float>(scene_.eye.adaptive_threshold);
   request.frame_index = frame_index_;
   request.aovs = eye_aovs_;
-  frame_ = renderer_.Render(*camera_, exposure, request);
-  rays_.primary += frame_.primary_rays;
-  rays_.shadow += frame_.shadow_rays;
-  rays_.full_primary += frame_.full_primary_rays;
-  frame_X_WE_ = now.X_WE;
-  frame_X_WE_open_.reset();
-  if (scene_.eye.exposure_s > 0) frame_X_WE_open_ = exposure.X_WC_open;
+  auto render = [&](Eye eye, render::Frame* frame, Eigen::Isometry3d* X_WE, std::optional<Eigen::Isometry3d>* X_WE_open) {
+    const render::Exposure exposure = EyeExposure(now, eye);
+    *frame = renderer_.Render(*camera_, exposure, request);
+    rays_.primary += frame->primary_rays;
+    rays_.shadow += frame->shadow_rays;
+    rays_.full_primary += frame->full_primary_rays;
+    *X_WE = exposure.X_WC_close;
+    X_WE_open->reset();
+    if (scene_.eye.exposure_s > 0) *X_WE_open = exposure.X_WC_open;
+  };
+  render(Eye::kDominant, &frame_, &frame_X_WE_, &frame_X_WE_open_);
+  if (!binocular_) return;
+  request.frame_index = frame_index_ ^ kOtherEyeStream;
+  render(Eye::kOther, &other_frame_, &other_X_WE_, &other_X_WE_open_);
 }
 
 // 3. Detect, gated by the prediction; with an exposure the eye's pose at shutter open goes too (the
@@ -196,6 +246,27 @@ perception::Detection ClosedLoop::Impl::DetectBall(const BodyAt& now) const {
       ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, *frame_X_WE_open_)
       : perception::FrameInfo(now.X_WE, t, frame_index_);
   return detector_.Detect(frame_.rgb.view(), info, gate);
+}
+
+void ClosedLoop::Impl::AddStereo(const BodyAt& now, perception::Detection* det) {
+  if (!binocular_ || !det->image_measurement) return;
+  const double t = t_;
+  std::optional<perception::Gate> gate;
+  if (tracker_.estimate()) {
+    gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE_other, *camera_,
+                                   detector_.options().ball_radius_m);
+  }
+  const std::uint64_t key = frame_index_ ^ kOtherEyeStream;
+  const perception::FrameInfo info = other_X_WE_open_
+      ? perception::FrameInfo(now.X_WE_other, t, key, scene_.eye.exposure_s, *other_X_WE_open_)
+      : perception::FrameInfo(now.X_WE_other, t, key);
+  const perception::Detection other = detector_.Detect(other_frame_.rgb.view(), info, gate);
+  if (!other.image_measurement) return;
+  const perception::StereoResult stereo =
+      perception::TriangulateRange(*det->image_measurement, *other.image_measurement, stereo_, frame_index_);
+  if (!stereo.range) return;
+  det->measurement = perception::FuseRange(*det->measurement, *stereo.range);
+  ++stereo_measurements_;
 }
 
 // 4. Estimate: predict to t; the frame's measurement joins the visual delay line (perception.latency_s)
@@ -243,6 +314,11 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
 void ClosedLoop::Impl::Plan(const BodyAt& now) {
   if (judge_.decided() || failed()) return;
   const double t = t_;
+  // Vergence aims at the estimated ball's depth along the dominant eye's line of sight.
+  if (const auto& e = tracker_.estimate(); vergence_ && e) {
+    const double depth = (e->p_W() - now.X_WE.translation()).dot(now.X_WE.linear().col(0));
+    if (depth > 0) vergence_target_m_ = depth;
+  }
   motor::HandContext ctx;
   ctx.t_s = t;
   ctx.estimate = &tracker_.estimate();
@@ -352,6 +428,13 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
   const Eigen::Vector2d ball_dir = AzElFromDirection(rec.ball_W - p_WEye);
   rec.ball_az_deg = RadToDeg(ball_dir.x());
   rec.ball_el_deg = RadToDeg(ball_dir.y());
+  if (det.measurement && !caught_) {  // the range perception gave, against the truth at its instant
+    const BallMeasurement& m = *det.measurement;
+    const double truth = (BallAt(m.t_s) - m.X_WE.translation()).norm();
+    range_sq_ += (m.z[2] - truth) * (m.z[2] - truth);
+    size_range_sq_ += (size_range_m_ - truth) * (size_range_m_ - truth);
+    ++range_n_;
+  }
   rec.blob_area_px = det.area_px;
   if (det.area_px > 0) rec.blob_px = det.centre_px;
   const Eigen::Vector2d gaze = AzElFromDirection(now.X_WE.linear().col(0));
@@ -376,6 +459,10 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
 // Advance, and decide whether the trial is over: after_catch_s after the ball met the hand, when a free
 // ball reaches the ground, or at duration_s; an untouched ball is then scored as missed, with its reason.
 void ClosedLoop::Impl::Advance(const Next& next) {
+  if (vergence_) {
+    vergence_prev_m_ = vergence_->depth_m();
+    vergence_->Step(vergence_target_m_, next.dt);
+  }
   q_prev_ = q_;
   q_ = next.q;
   t_prev_ = t_;

@@ -4,9 +4,12 @@
 // Step() at time t:
 //   1. world:    the true ball at t (in flight, or held in the palm after the catch);
 //   2. render:   the eye frame from the eye pose X_WE(t) over the exposure (ball hidden inside
-//                perception.occlusions);
+//                perception.occlusions); with two eyes (eye.binocular) the other eye's frame too, that
+//                eye interocular_m away verging on the dominant one's line of sight (motor/vergence.h);
 //   3. detect:   perception on that image with the camera model, X_WE(t) and the gate predicted
-//                from the estimate -> a measurement, or a reason for none (the loop goes on);
+//                from the estimate -> a measurement, or a reason for none (the loop goes on); with two
+//                eyes the other eye's detection triangulates a range that is fused with the one from
+//                size (perception/stereo_depth.h), the dominant eye's measurement otherwise unchanged;
 //   4. estimate: predict to t; the frame's measurement joins the visual delay line
 //                (perception.latency_s) and those due reach the tracker, which applies each at its
 //                own time unless its NIS fails the gate (predict only when none arrives); a frame taken
@@ -78,6 +81,10 @@ class ClosedLoop {
   const render::Frame& eye_frame() const;
   const TickRecord& last_tick() const;
   FrameMetadata eye_metadata() const;
+  // With two eyes (eye.binocular) the other eye's frame of the same tick, else nullptr; its metadata
+  // (its own pose; its pixel streams are keyed apart from the dominant eye's).
+  const render::Frame* other_eye_frame() const;
+  FrameMetadata other_eye_metadata() const;
   // A third-person frame of the current state (the last tick's, which eye_frame() shows), on the
   // loop's own renderer; or what that frame shows, for a renderer of its own on another thread
   // (RenderThirdPerson below gives the same bytes).

@@ -75,6 +75,9 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.reference_position_rmse_m = have_reference && n > 0 ? std::sqrt(sq_ref / n) : kNaN;
   r.reference_measurements = have_reference ? reference_->measurements : 0;
   r.measurements = measurements_;
+  r.range_rmse_m = range_n_ > 0 ? std::sqrt(range_sq_ / range_n_) : kNaN;
+  r.size_range_rmse_m = range_n_ > 0 ? std::sqrt(size_range_sq_ / range_n_) : kNaN;
+  r.stereo_measurements = stereo_measurements_;
   r.frames = static_cast<int>(timeline_.size());
   r.sim_time_s = t_;
   r.observer = MeasureObserver(timeline_, r.saccades, r.hand_submovements, scene_.eye.exposure_s);
@@ -103,6 +106,7 @@ bool ClosedLoop::Step() { return impl_->Step(); }
 bool ClosedLoop::done() const { return impl_->done_; }
 double ClosedLoop::t_s() const { return impl_->t_; }
 const render::Frame& ClosedLoop::eye_frame() const { return impl_->frame_; }
+const render::Frame* ClosedLoop::other_eye_frame() const { return impl_->binocular_ ? &impl_->other_frame_ : nullptr; }
 void ClosedLoop::set_eye_aovs(bool on) { impl_->eye_aovs_ = on; }
 void ClosedLoop::InjectFault(FaultStage stage, double t_s) { impl_->fault_ = std::make_pair(stage, t_s); }
 const TickRecord& ClosedLoop::last_tick() const { return impl_->timeline_.back(); }
@@ -121,6 +125,13 @@ FrameMetadata ClosedLoop::eye_metadata() const {
   m.embree_isa = impl_->renderer_.isa();
   m.light_level = impl_->scene_.eye.light_level;
   m.read_noise_e = impl_->scene_.eye.read_noise_e;
+  return m;
+}
+
+FrameMetadata ClosedLoop::other_eye_metadata() const {
+  FrameMetadata m = eye_metadata();
+  m.X_WE = impl_->other_X_WE_;
+  m.X_WE_open = impl_->other_X_WE_open_;
   return m;
 }
 

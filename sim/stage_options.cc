@@ -32,6 +32,20 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   return o;
 }
 
+perception::StereoOptions StereoOptionsFor(const scenes::Scene& s) {
+  perception::StereoOptions o;
+  if (s.perception.noise_model == NoiseModel::kNeural) o.acuity_rad = s.perception.stereo_acuity_arcsec * kArcminToRad / 60.0;
+  o.seed = s.seed;
+  return o;
+}
+
+motor::VergenceOptions VergenceOptionsFor(const scenes::Scene& s) {
+  motor::VergenceOptions o;
+  o.time_constant_s = s.eye.vergence_time_constant_s;
+  o.near_m = s.eye.vergence_near_m;
+  return o;
+}
+
 estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& s) {
   estimator::TrackerOptions o;
   o.filter = s.estimator.filter;

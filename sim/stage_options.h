@@ -7,13 +7,18 @@
 #include "motor/gaze_controller.h"
 #include "motor/hand_controller.h"
 #include "motor/head_controller.h"
+#include "motor/vergence.h"
 #include "perception/ball_detector.h"
+#include "perception/stereo_depth.h"
 #include "scenes/scene.h"
 #include "sim/trial_outcome.h"
 
 namespace eyecatch::sim {
 
 perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& scene);
+// Two eyes: the disparity noise a person adds (neural noise model only) and the vergence controller.
+perception::StereoOptions StereoOptionsFor(const scenes::Scene& scene);
+motor::VergenceOptions VergenceOptionsFor(const scenes::Scene& scene);
 estimator::TrackerOptions TrackerOptionsFor(const scenes::Scene& scene);
 motor::GazeOptions GazeOptionsFor(const scenes::Scene& scene);
 motor::HeadOptions HeadOptionsFor(const scenes::Scene& scene);

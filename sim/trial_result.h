@@ -153,6 +153,10 @@ struct TrialResult {
   int covariance_repairs = 0;
   double reference_position_rmse_m = kNaN;   // the offline ballistic fit, on the same ticks
   int reference_measurements = 0;
+  // Perception's range over the flight's measurements against the truth: as measured (two eyes: size
+  // and disparity fused) and from size alone on the same frames; the frames two eyes measured.
+  double range_rmse_m = kNaN, size_range_rmse_m = kNaN;
+  int stereo_measurements = 0;
   int frames = 0;
   double sim_time_s = 0.0;
   double wall_s = 0.0;

@@ -81,6 +81,9 @@ std::string TrialJson(const TrialResult& r, bool timing) {
                     {"covariance_repairs", r.covariance_repairs},
                     {"reference_position_rmse_m", Num(r.reference_position_rmse_m)},
                     {"reference_measurements", r.reference_measurements}};
+  j["perception"] = {{"range_rmse_m", Num(r.range_rmse_m)},
+                     {"size_range_rmse_m", Num(r.size_range_rmse_m)},
+                     {"stereo_measurements", r.stereo_measurements}};
   const ObserverStats& o = r.observer;
   j["observer"] = {{"first_saccade_s", Num(o.first_saccade_s)},
                    {"visual_delay_s", Num(o.visual_delay_s)},

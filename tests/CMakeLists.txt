@@ -73,7 +73,7 @@ eyecatch_test(perception_test NUMERIC SOURCES
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
   perception/pooled_measure_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
-  perception/detector_options_test.cc perception/binned_detection_test.cc
+  perception/detector_options_test.cc perception/binned_detection_test.cc perception/stereo_depth_test.cc
   DEPS eyecatch::perception eyecatch::render)
 eyecatch_test(perception_trial_test TRIALS WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc
   DEPS eyecatch::sim)
@@ -85,7 +85,7 @@ eyecatch_test(estimator_test NUMERIC SOURCES estimator/unscented_kalman_filter_t
 eyecatch_test(motor_test TRIALS SOURCES
   motor/min_jerk_test.cc motor/submovement_test.cc motor/gaze_controller_test.cc motor/head_controller_test.cc
   motor/body_ik_test.cc motor/rotation_submovement_test.cc motor/eye_in_head_test.cc motor/hand_controller_test.cc
-  motor/interception_test.cc motor/submovement_decomposition_test.cc
+  motor/interception_test.cc motor/submovement_decomposition_test.cc motor/vergence_test.cc
   DEPS eyecatch::motor Ceres::ceres)
 eyecatch_test(perception_grid_test TRIALS COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(human_comparison_test TRIALS HEAVY COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)

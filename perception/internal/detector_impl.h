@@ -263,9 +263,10 @@ class BallDetector::Impl {
   // The eye's own rotation during the exposure across the direction `axis` (rad; 0 without one).
   double EyeSweep(const FrameInfo& frame, const Eigen::Vector3d& axis) const;
   // The measurement from the cone (axis, rho) with the covariance of (t_az, t_el, rho): stamped at
-  // mid-exposure, range = R / sin(rho), and its covariance by the Jacobian plus the depth floors.
-  BallMeasurement ToMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov,
-                                const FrameInfo& frame) const;
+  // mid-exposure, range = R / sin(rho), and its covariance by the Jacobian plus the depth floors; the
+  // detection keeps it as the image showed it and as the observer sees it (neural noise added).
+  void SetMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov, const FrameInfo& frame,
+                      Detection* det) const;
   // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
   bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
   // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.

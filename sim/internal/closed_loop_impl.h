@@ -18,7 +18,9 @@
 #include "motor/gaze_controller.h"
 #include "motor/hand_controller.h"
 #include "motor/head_controller.h"
+#include "motor/vergence.h"
 #include "perception/ball_detector.h"
+#include "perception/stereo_depth.h"
 #include "scenes/ball_flight.h"
 #include "scenes/humanoid.h"
 #include "sim/closed_loop.h"
@@ -41,8 +43,12 @@ class ClosedLoop::Impl {
     JointVector q;
   };
   struct BodyAt;
+  // With two eyes (eye.binocular), the dominant one's frame is the timeline's; the other adds disparity.
+  enum class Eye { kDominant, kOther };
   void RenderFrame(const BodyAt& now);
   perception::Detection DetectBall(const BodyAt& now) const;
+  // 3b. Two eyes: the other eye's detection, and the dominant one's range fused with the stereo range.
+  void AddStereo(const BodyAt& now, perception::Detection* det);
   void Estimate(const perception::Detection& det, TickRecord* rec);
   void Plan(const BodyAt& now);
   Next Move();
@@ -53,9 +59,16 @@ class ClosedLoop::Impl {
   // Posture, eye pose and scene state at any time within the last tick (q is interpolated).
   struct BodyAt {
     scenes::HumanoidPose pose;
-    Eigen::Isometry3d X_WE;
+    Eigen::Isometry3d X_WE;                                       // the (dominant) eye
+    Eigen::Isometry3d X_WE_other = Eigen::Isometry3d::Identity();  // with two eyes: the other one
   };
   BodyAt BodyAtTime(double t) const;
+  // The eye's socket in the world: the head's eye offset, and half the interocular distance to the side.
+  Eigen::Isometry3d SocketOf(const scenes::HumanoidPose& pose, Eye eye) const;
+  // The scene over the frame's exposure, seen by `eye`.
+  render::Exposure EyeExposure(const BodyAt& now, Eye eye) const;
+  // The depth the eyes converge on at t within the last tick (interpolated in inverse depth).
+  double VergenceDepthAt(double t) const;
   Eigen::Vector3d BallAt(double t) const;
   bool BallVisible(double t) const;
   render::SceneState SceneStateAt(double t) const;
@@ -97,6 +110,20 @@ class ClosedLoop::Impl {
   // Saccadic suppression: the frame of time t (its whole exposure) falls near a saccade known by now.
   bool Suppressed(double t) const;
   void InjectFaults(double t, motor::PalmTarget* target);
+  // Two eyes: vergence, the other eye's frame and poses, the stereo ranges used.
+  const bool binocular_;
+  const perception::StereoOptions stereo_;
+  std::optional<motor::Vergence> vergence_;
+  double vergence_prev_m_ = 0.0;    // at t_prev_
+  double vergence_target_m_ = 0.0;  // the estimated ball's depth
+  render::Frame other_frame_;
+  Eigen::Isometry3d other_X_WE_ = Eigen::Isometry3d::Identity();
+  std::optional<Eigen::Isometry3d> other_X_WE_open_;
+  int stereo_measurements_ = 0;
+  // Scoring (truth): the measured range's squared error over the flight, and the size cue's alone.
+  double size_range_m_ = kNaN;  // this tick's range from size alone (before any stereo)
+  double range_sq_ = 0.0, size_range_sq_ = 0.0;
+  int range_n_ = 0;
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();
   std::optional<Eigen::Isometry3d> frame_X_WE_open_;  // with an exposure: the eye at shutter open
