@@ -433,6 +433,7 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
     const double truth = (BallAt(m.t_s) - m.X_WE.translation()).norm();
     range_sq_ += (m.z[2] - truth) * (m.z[2] - truth);
     size_range_sq_ += (size_range_m_ - truth) * (size_range_m_ - truth);
+    range_z_sq_ += (m.z[2] - truth) * (m.z[2] - truth) / m.R(2, 2);
     ++range_n_;
   }
   rec.blob_area_px = det.area_px;

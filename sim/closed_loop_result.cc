@@ -77,6 +77,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.measurements = measurements_;
   r.range_rmse_m = range_n_ > 0 ? std::sqrt(range_sq_ / range_n_) : kNaN;
   r.size_range_rmse_m = range_n_ > 0 ? std::sqrt(size_range_sq_ / range_n_) : kNaN;
+  r.range_error_sigmas_rms = range_n_ > 0 ? std::sqrt(range_z_sq_ / range_n_) : kNaN;
   r.stereo_measurements = stereo_measurements_;
   r.frames = static_cast<int>(timeline_.size());
   r.sim_time_s = t_;

@@ -45,14 +45,16 @@ void RemoveOutputFiles(const std::string& dir, std::span<const std::string_view>
 void RemoveTrialOutputs(const std::string& dir) {
   if (!fs::is_directory(dir)) return;
   RemoveOutputFiles(dir, kTrialFiles);
-  const fs::path eye = fs::path(dir) / "eye";
-  if (!fs::is_directory(eye)) return;
-  std::vector<fs::path> frames;  // collected first: removing while iterating is unspecified
-  for (const auto& e : fs::directory_iterator(eye)) {
-    if (e.is_regular_file() && IsEyeFrameFile(e.path().filename().string())) frames.push_back(e.path());
+  for (const char* name : {"eye", "eye_left", "eye_right"}) {
+    const fs::path eye = fs::path(dir) / name;
+    if (!fs::is_directory(eye)) continue;
+    std::vector<fs::path> frames;  // collected first: removing while iterating is unspecified
+    for (const auto& e : fs::directory_iterator(eye)) {
+      if (e.is_regular_file() && IsEyeFrameFile(e.path().filename().string())) frames.push_back(e.path());
+    }
+    for (const auto& f : frames) Remove(f);
+    if (fs::is_empty(eye)) Remove(eye);
   }
-  for (const auto& f : frames) Remove(f);
-  if (fs::is_empty(eye)) Remove(eye);
 }
 
 }  // namespace eyecatch::sim

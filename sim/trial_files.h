@@ -17,7 +17,8 @@ void RemoveOutputFiles(const std::string& dir, std::span<const std::string_view>
 
 // Removes what RunTrial writes: trial.json, timeline.csv, scene.yaml, timing.json, labels.jsonl,
 // view.mp4, motion.bvh, and in DIR/eye the frames NNNNNN.png with their NNNNNN_depth.exr and NNNNNN_ids.exr
-// (and their temporaries); DIR/eye itself when that leaves it empty. Nothing when DIR does not exist.
+// (and their temporaries), the same in DIR/eye_left and DIR/eye_right (two eyes: the other eye's frames);
+// each of these directories when that leaves it empty. Nothing when DIR does not exist.
 void RemoveTrialOutputs(const std::string& dir);
 
 }  // namespace eyecatch::sim

@@ -154,8 +154,9 @@ struct TrialResult {
   double reference_position_rmse_m = kNaN;   // the offline ballistic fit, on the same ticks
   int reference_measurements = 0;
   // Perception's range over the flight's measurements against the truth: as measured (two eyes: size
-  // and disparity fused) and from size alone on the same frames; the frames two eyes measured.
-  double range_rmse_m = kNaN, size_range_rmse_m = kNaN;
+  // and disparity fused) and from size alone on the same frames, the RMS of the measured range's
+  // error in its own sigmas (about 1 when perception is honest); the frames two eyes measured.
+  double range_rmse_m = kNaN, size_range_rmse_m = kNaN, range_error_sigmas_rms = kNaN;
   int stereo_measurements = 0;
   int frames = 0;
   double sim_time_s = 0.0;

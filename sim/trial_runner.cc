@@ -32,6 +32,11 @@ void Timed(double* total, F&& f) {
   *total += Since(t0);
 }
 
+// Two eyes: the directory of the other eye's frames, named by its side.
+std::string OtherEyeDir(const scenes::Scene& scene) {
+  return scene.eye.dominant == scenes::Side::kRight ? "eye_left" : "eye_right";
+}
+
 // An eye frame on its way to the files: copies, since the loop renders the next one meanwhile.
 struct EyeFrameJob {
   std::string stem;  // "eye/NNNNNN"
@@ -68,6 +73,7 @@ class TickOutputs {
     const FrameMetadata md = loop.eye_metadata();
     const bool dataset_frame = options_.dataset && md.frame % static_cast<std::uint64_t>(options_.dataset_every) == 0;
     if (scene_.output.eye_frames || dataset_frame) AddEyeFrame(loop, md, dataset_frame);
+    if (scene_.output.eye_frames && loop.other_eye_frame()) AddOtherEyeFrame(loop);
     // One video frame per 20 ms slot, from the first tick in it.
     const long slot = std::lround(std::floor(md.t_s / kVideoPeriod + 1e-6));
     if (video_ && slot != last_video_slot_) {
@@ -118,6 +124,18 @@ class TickOutputs {
     queue_.Push([this, job] { WriteEyeFrame(*job); });
   }
 
+  // Two eyes: the other eye's frame of the tick, as DIR/eye_left/NNNNNN.png (or eye_right) with its own pose.
+  void AddOtherEyeFrame(const ClosedLoop& loop) {
+    auto job = std::make_shared<EyeFrameJob>();
+    const FrameMetadata md = loop.other_eye_metadata();
+    char stem[48];
+    std::snprintf(stem, sizeof stem, "%s/%06llu", OtherEyeDir(scene_).c_str(), static_cast<unsigned long long>(md.frame));
+    job->stem = stem;
+    job->attributes = md.ToAttributes();
+    job->frame.rgb = loop.other_eye_frame()->rgb;
+    queue_.Push([this, job] { WriteEyeFrame(*job); });
+  }
+
   void WriteEyeFrame(const EyeFrameJob& job) {
     const std::string path = dir_ + "/" + job.stem;
     const render::Compression c = options_.compression;
@@ -160,6 +178,7 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   if (write) {
     EnsureDirectory(dir);
     if (scene.output.eye_frames || options.dataset) EnsureDirectory(dir + "/eye");
+    if (scene.output.eye_frames && scene.eye.binocular) EnsureDirectory(dir + "/" + OtherEyeDir(scene));
   }
   std::optional<TickOutputs> outputs;
   if (write) outputs.emplace(scene, options);

@@ -83,6 +83,7 @@ std::string TrialJson(const TrialResult& r, bool timing) {
                     {"reference_measurements", r.reference_measurements}};
   j["perception"] = {{"range_rmse_m", Num(r.range_rmse_m)},
                      {"size_range_rmse_m", Num(r.size_range_rmse_m)},
+                     {"range_error_sigmas_rms", Num(r.range_error_sigmas_rms)},
                      {"stereo_measurements", r.stereo_measurements}};
   const ObserverStats& o = r.observer;
   j["observer"] = {{"first_saccade_s", Num(o.first_saccade_s)},

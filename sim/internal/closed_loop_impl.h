@@ -122,7 +122,7 @@ class ClosedLoop::Impl {
   int stereo_measurements_ = 0;
   // Scoring (truth): the measured range's squared error over the flight, and the size cue's alone.
   double size_range_m_ = kNaN;  // this tick's range from size alone (before any stereo)
-  double range_sq_ = 0.0, size_range_sq_ = 0.0;
+  double range_sq_ = 0.0, size_range_sq_ = 0.0, range_z_sq_ = 0.0;
   int range_n_ = 0;
   render::Frame frame_;
   Eigen::Isometry3d frame_X_WE_ = Eigen::Isometry3d::Identity();

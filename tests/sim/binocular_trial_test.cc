@@ -1,0 +1,83 @@
+// Two eyes in the closed loop (eye.binocular): the person's default throw, caught, with the range
+// perception gives several times better than from size alone on the same frames and still inside
+// its sigma; no interocular distance is one eye exactly; the other eye's frames and the loop's output
+// are the same with any thread count.
+
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "scenes/scene_loader.h"
+#include "sim/closed_loop.h"
+#include "sim/trial_runner.h"
+#include "sim/trial_writer.h"
+
+namespace eyecatch::sim {
+namespace {
+
+TrialResult RunWith(const std::vector<std::string>& sets) {
+  std::vector<scenes::Override> overrides;
+  for (const auto& s : sets) overrides.push_back(scenes::ParseOverride(s));
+  return RunTrial(scenes::DefaultScene(overrides), RunOptions{});
+}
+
+TEST(Binocular, ThePersonCatchesWithDepthFromDisparity) {
+  const TrialResult one = RunWith({}), two = RunWith({"eye.binocular=true"});
+  std::printf("one eye: %s, range RMSE %.4f m; two eyes: %s, range RMSE %.4f m (size alone %.4f m), "
+              "%d of %d frames stereo, range error %.2f sigma RMS\n",
+              ToString(one.outcome).c_str(), one.range_rmse_m, ToString(two.outcome).c_str(), two.range_rmse_m,
+              two.size_range_rmse_m, two.stereo_measurements, two.frames, two.range_error_sigmas_rms);
+  EXPECT_TRUE(one.caught);
+  EXPECT_TRUE(two.caught);
+  // One eye: the range is the size cue's; two: fused, on the same kind of frames.
+  EXPECT_EQ(one.stereo_measurements, 0);
+  EXPECT_DOUBLE_EQ(one.range_rmse_m, one.size_range_rmse_m);
+  EXPECT_GT(two.stereo_measurements, two.measurements);  // nearly every frame that measured
+  EXPECT_LT(two.range_rmse_m, two.size_range_rmse_m / 2.5);
+  // Honest: the measured range's error is about its sigma, not far below or above it.
+  EXPECT_GT(two.range_error_sigmas_rms, 0.5);
+  EXPECT_LT(two.range_error_sigmas_rms, 1.5);
+  EXPECT_GT(one.range_error_sigmas_rms, 0.5);
+  EXPECT_LT(one.range_error_sigmas_rms, 1.5);
+}
+
+TEST(Binocular, NoInterocularDistanceIsOneEye) {
+  const TrialResult one = RunWith({"duration_s=0.6"});
+  const TrialResult zero = RunWith({"duration_s=0.6", "eye.binocular=true", "eye.interocular_m=0"});
+  EXPECT_EQ(zero.stereo_measurements, 0);
+  EXPECT_EQ(TimelineCsv(zero), TimelineCsv(one));
+}
+
+std::uint64_t Fnv(const ImageRgb8& img) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 0; i < img.size(); ++i) h = (h ^ img.data()[i]) * 1099511628211ULL;
+  return h;
+}
+
+TEST(Binocular, SameOutputWithAnyThreadCount) {
+  auto run = [](int threads, std::vector<std::uint64_t>* hashes) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    ClosedLoop loop(scenes::DefaultScene(std::vector<scenes::Override>{
+        scenes::ParseOverride("duration_s=0.35"), scenes::ParseOverride("eye.binocular=true")}));
+    while (loop.Step()) {
+      hashes->push_back(Fnv(loop.eye_frame().rgb));
+      hashes->push_back(Fnv(loop.other_eye_frame()->rgb));
+    }
+    return TimelineCsv(loop.Result()) + std::to_string(loop.Result().range_rmse_m);
+  };
+  std::vector<std::uint64_t> h1, h2;
+  const std::string csv1 = run(1, &h1), csv2 = run(2, &h2);
+  EXPECT_EQ(csv1, csv2);
+  EXPECT_EQ(h1, h2);
+  // The two eyes' frames differ (another place, another pixel stream).
+  ASSERT_GE(h1.size(), 2u);
+  EXPECT_NE(h1[0], h1[1]);
+}
+
+}  // namespace
+}  // namespace eyecatch::sim
