@@ -5,7 +5,7 @@
 // BM_CatchOutputsPaired runs the default trial with catch's outputs (eye PNGs, the third-person video)
 // alternately written on the loop's thread after each tick (the previous path) and by the writer thread:
 // times real time of each (simulated / wall seconds, outputs included), their ratio, and the seconds
-// the outputs added to the trial (timing.output_s).
+// the outputs added to the trial (timing.output_s). BM_BinocularPairedTrial: two eyes against one.
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -82,6 +82,25 @@ void BM_AdaptivePairedTrial(benchmark::State& state) {
   state.counters["shadow_per_frame_adaptive"] = static_cast<double>(a.result.rays.shadow) / frames;
 }
 BENCHMARK(BM_AdaptivePairedTrial)->Unit(benchmark::kMillisecond)->Iterations(4);
+
+// Two eyes against one, alternately in the same run: a binocular trial's seconds per tick over a
+// monocular one's (the median over pairs; the bar: below 2), and the rays per frame of each.
+void BM_BinocularPairedTrial(benchmark::State& state) {
+  eyecatch::scenes::Scene one = eyecatch::scenes::DefaultScene(), two = one;
+  two.eye.binocular = true;
+  std::vector<double> ratios;
+  Run m, b;
+  for (auto _ : state) {
+    m = RunTrial(one);
+    b = RunTrial(two);
+    ratios.push_back((b.seconds / b.ticks) / (m.seconds / m.ticks));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["binocular_over_monocular"] = ratios[ratios.size() / 2];
+  state.counters["primary_per_tick_one_eye"] = static_cast<double>(m.result.rays.primary) / m.result.frames;
+  state.counters["primary_per_tick_two_eyes"] = static_cast<double>(b.result.rays.primary) / b.result.frames;
+}
+BENCHMARK(BM_BinocularPairedTrial)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 void BM_CatchOutputsPaired(benchmark::State& state) {
   // Arg: the threads the loop may use (0: all cores, as catch; 1: as each trial of a batch).

@@ -132,7 +132,7 @@ std::vector<KeyEntry> BuildKeys() {
                      [](Scene& s) -> double& { return s.perception.neural_depth_weber; }));
   k.push_back(Number("perception.stereo_acuity_arcsec", Closed(0.0, 3600.0),
                      "neural, binocular: the disparity noise a person adds (stereo acuity: tens of arcseconds, "
-                     "about 20-40 in good observers, Howard & Rogers 2012)",
+                     "about 20-40 in good observers: Howard & Rogers 2002, Seeing in Depth)",
                      [](Scene& s) -> double& { return s.perception.stereo_acuity_arcsec; }));
   k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
                      "visual delay: a measurement of time t reaches the estimator at t + latency_s (people: "

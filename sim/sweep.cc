@@ -54,6 +54,7 @@ struct SettingStats {
   std::vector<int> caught;      // per trial (index order)
   std::vector<double> rmse;
   std::vector<double> decision_minus_apex;
+  std::vector<double> range_rmse;  // perception's range over the flight
 };
 
 SettingStats Collect(const fs::path& batch_dir) {
@@ -66,6 +67,8 @@ SettingStats Collect(const fs::path& batch_dir) {
     s.caught.push_back(trial.value("caught", false) ? 1 : 0);
     const auto& est = trial["estimator"];
     s.rmse.push_back(est.is_object() && est["position_rmse_m"].is_number() ? est["position_rmse_m"].get<double>() : NAN);
+    const auto& per = trial["perception"];
+    s.range_rmse.push_back(per.is_object() && per["range_rmse_m"].is_number() ? per["range_rmse_m"].get<double>() : NAN);
     const bool has = trial["decision_time_s"].is_number() && trial["apex_time_s"].is_number();
     s.decision_minus_apex.push_back(has ? trial["decision_time_s"].get<double>() - trial["apex_time_s"].get<double>() : NAN);
   }
@@ -138,13 +141,14 @@ void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Overri
   // Tables.
   std::string csv = "setting";
   for (const auto& axis : o.axes) csv += "," + CsvField(axis.key);
-  csv += ",trials,caught,catch_rate,catch_rate_lo,catch_rate_hi,rmse_median_m,decision_minus_apex_median_s\n";
+  csv += ",trials,caught,catch_rate,catch_rate_lo,catch_rate_hi,rmse_median_m,decision_minus_apex_median_s,"
+         "range_rmse_median_m\n";
   std::string md = "# Sweep report\n\n" + std::to_string(o.trials) +
                    " trials per setting, the same throws in every setting (paired).\n\n| setting |";
   for (const auto& axis : o.axes) md += " " + axis.key + " |";
-  md += " catch rate (95% CI) | median RMSE (m) | median decision - apex (s) | paired vs setting 0 |\n|---|";
+  md += " catch rate (95% CI) | median RMSE (m) | median decision - apex (s) | median range RMSE (m) | paired vs setting 0 |\n|---|";
   for (std::size_t a = 0; a < o.axes.size(); ++a) md += "---|";
-  md += "---|---|---|---|\n";
+  md += "---|---|---|---|---|\n";
   for (std::size_t k = 0; k < grid.size(); ++k) {
     const SettingStats& s = stats[k];
     int caught = 0;
@@ -153,7 +157,7 @@ void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Overri
     csv += std::to_string(k);
     for (const auto& ov : grid[k]) csv += "," + CsvField(ov.value);
     csv += "," + std::to_string(s.caught.size()) + "," + std::to_string(caught) + "," + Fmt(p.p) + "," + Fmt(p.lo) + "," +
-           Fmt(p.hi) + "," + Fmt(Median(s.rmse)) + "," + Fmt(Median(s.decision_minus_apex)) + "\n";
+           Fmt(p.hi) + "," + Fmt(Median(s.rmse)) + "," + Fmt(Median(s.decision_minus_apex)) + "," + Fmt(Median(s.range_rmse)) + "\n";
     // Paired against setting 0: trials caught here but not there, and the reverse.
     int gained = 0, lost = 0;
     for (std::size_t i = 0; i < s.caught.size() && i < stats[0].caught.size(); ++i) {
@@ -163,9 +167,10 @@ void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Overri
     md += "| " + std::to_string(k) + " |";
     for (const auto& ov : grid[k]) md += " " + ov.value + " |";
     char cell[160];
-    std::snprintf(cell, sizeof cell, " %d/%d = %.0f%% (%.0f-%.0f%%) | %s | %s | +%d -%d |\n", caught,
+    std::snprintf(cell, sizeof cell, " %d/%d = %.0f%% (%.0f-%.0f%%) | %s | %s | %s | +%d -%d |\n", caught,
                   static_cast<int>(s.caught.size()), 100 * p.p, 100 * p.lo, 100 * p.hi,
-                  Fmt(Median(s.rmse), "%.4f").c_str(), Fmt(Median(s.decision_minus_apex), "%.3f").c_str(), gained, lost);
+                  Fmt(Median(s.rmse), "%.4f").c_str(), Fmt(Median(s.decision_minus_apex), "%.3f").c_str(),
+                  Fmt(Median(s.range_rmse), "%.4f").c_str(), gained, lost);
     md += cell;
   }
   md += "\n`paired vs setting 0`: trials caught in this setting and missed in setting 0 (+), and the reverse (-).\n";

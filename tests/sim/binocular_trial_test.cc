@@ -16,6 +16,7 @@
 #include "sim/closed_loop.h"
 #include "sim/trial_runner.h"
 #include "sim/trial_writer.h"
+#include "tests/sanitizer.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -27,6 +28,7 @@ TrialResult RunWith(const std::vector<std::string>& sets) {
 }
 
 TEST(Binocular, ThePersonCatchesWithDepthFromDisparity) {
+  EYECATCH_SKIP_UNDER_ASAN("two full trials, one with two renders a tick; the release suite runs them");
   const TrialResult one = RunWith({}), two = RunWith({"eye.binocular=true"});
   std::printf("one eye: %s, range RMSE %.4f m; two eyes: %s, range RMSE %.4f m (size alone %.4f m), "
               "%d of %d frames stereo, range error %.2f sigma RMS\n",

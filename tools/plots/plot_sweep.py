@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 FIXED = {"setting", "trials", "caught", "catch_rate", "catch_rate_lo", "catch_rate_hi", "rmse_median_m",
-         "decision_minus_apex_median_s"}
+         "decision_minus_apex_median_s", "range_rmse_median_m"}
 
 
 def number(text):
