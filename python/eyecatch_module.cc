@@ -48,13 +48,18 @@ Scene LoadScene(const std::optional<std::string>& path, const std::vector<std::p
   return path ? eyecatch::scenes::LoadSceneFile(*path, overrides) : eyecatch::scenes::DefaultScene(overrides);
 }
 
-// The last eye frame as a new (H, W, 3) uint8 array, sRGB as in the PNGs.
-py::array_t<std::uint8_t> EyeFrame(const ClosedLoop& loop) {
-  const eyecatch::ImageRgb8& rgb = loop.eye_frame().rgb;
+// An eye frame as a new (H, W, 3) uint8 array, sRGB as in the PNGs.
+py::array_t<std::uint8_t> ToArray(const eyecatch::ImageRgb8& rgb) {
   if (rgb.empty()) throw std::runtime_error("no eye frame yet: call step() first");
   py::array_t<std::uint8_t> a({rgb.height(), rgb.width(), rgb.channels()});
   std::copy(rgb.data(), rgb.data() + rgb.size(), a.mutable_data());
   return a;
+}
+py::array_t<std::uint8_t> EyeFrame(const ClosedLoop& loop) { return ToArray(loop.eye_frame().rgb); }
+// Two eyes: the other eye's frame of the same tick.
+py::array_t<std::uint8_t> OtherEyeFrame(const ClosedLoop& loop) {
+  if (!loop.other_eye_frame()) throw std::runtime_error("one eye: the scene's eye.binocular is false");
+  return ToArray(loop.other_eye_frame()->rgb);
 }
 
 // timeline.csv's columns, in its order: a number (float64, NaN where the CSV's cell is empty), a flag
@@ -438,6 +443,8 @@ PYBIND11_MODULE(_eyecatch, m) {
       .def_property_readonly("done", &ClosedLoop::done)
       .def_property_readonly("t_s", &ClosedLoop::t_s)
       .def("eye_frame", &EyeFrame, "the last tick's eye frame: uint8 (H, W, 3), the pixels of the CLI's PNG")
+      .def("other_eye_frame", &OtherEyeFrame,
+           "two eyes (eye.binocular): the other eye's frame of the last tick, as eye_left/ or eye_right/ holds it")
       .def("result", &ClosedLoop::Result, py::call_guard<py::gil_scoped_release>(),
            "the trial's summary so far (complete once step() returned False)");
 

@@ -150,6 +150,26 @@ class BadInputTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             eyecatch.load_scene("/nonexistent/scene.yaml")
 
+    def test_the_other_eye_is_the_cli_eye_left_png(self):
+        tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(tmp.cleanup)
+        out = os.path.join(tmp.name, "binocular")
+        sets = ["duration_s=0.1", "eye.binocular=true", "output.eye_frames=true", "output.video=false",
+                "output.plots=false"]
+        subprocess.run([os.environ["EYECATCH_EXE"], "catch", "--out", out, "--quiet"] +
+                       [a for s in sets for a in ("--set", s)], check=True, stdout=subprocess.DEVNULL)
+        loop = eyecatch.ClosedLoop(eyecatch.load_scene(set={"duration_s": 0.1, "eye.binocular": True}))
+        self.assertTrue(loop.step())
+        left = np.asarray(Image.open(os.path.join(out, "eye_left", "000000.png")).convert("RGB"))
+        right = np.asarray(Image.open(os.path.join(out, "eye", "000000.png")).convert("RGB"))
+        self.assertEqual(loop.other_eye_frame().tobytes(), left.tobytes())
+        self.assertEqual(loop.eye_frame().tobytes(), right.tobytes())
+        self.assertNotEqual(left.tobytes(), right.tobytes())
+        with self.assertRaisesRegex(RuntimeError, "binocular"):
+            mono = eyecatch.ClosedLoop(eyecatch.load_scene(set=SHORT))
+            mono.step()
+            mono.other_eye_frame()
+
     def test_no_frame_before_the_first_step(self):
         with self.assertRaisesRegex(RuntimeError, "step"):
             eyecatch.ClosedLoop(eyecatch.load_scene()).eye_frame()
