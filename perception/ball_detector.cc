@@ -447,6 +447,10 @@ Detection BallDetector::Detect(const ImageView<const std::uint8_t>& rgb, const F
                                const std::optional<Gate>& gate) const {
   return impl_->Detect(rgb, frame, gate);
 }
+BallDetector::PixelWindow BallDetector::GateWindow(const Gate& gate) const {
+  const internal::Window w = impl_->GateWindow(gate);
+  return {w.x, w.y, w.width, w.height};
+}
 const CameraModel& BallDetector::camera() const { return impl_->camera_; }
 const DetectorOptions& BallDetector::options() const { return impl_->o_; }
 

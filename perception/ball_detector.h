@@ -220,6 +220,14 @@ class BallDetector {
   Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                    const std::optional<Gate>& gate) const;
 
+  // The pixels a gated detection measures from: the gate's window (columns x .. x + width - 1, rows
+  // y .. y + height - 1). Outside it a detection only looks, when the window holds no ball, to tell
+  // no_blob from outside_gate; so a frame rendered only there (two eyes' other eye) measures the same.
+  struct PixelWindow {
+    int x = 0, y = 0, width = 0, height = 0;
+  };
+  PixelWindow GateWindow(const Gate& gate) const;
+
   const CameraModel& camera() const;
   const DetectorOptions& options() const;
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <bit>
 #include <limits>
+#include <numeric>
 
 #include "core/check.h"
 #include "render/internal/camera_path.h"
@@ -31,6 +32,18 @@ void ForEach(int n, const F& f) {
   tbb::parallel_for(tbb::blocked_range<int>(0, n), [&](const tbb::blocked_range<int>& r) {
     for (int t = r.begin(); t < r.end(); ++t) f(t);
   });
+}
+
+// The tiles (row-major indices) a rectangle of pixels meets.
+std::vector<int> TilesMeeting(const PixelRect& r, int tiles_x, int tiles_y) {
+  std::vector<int> out;
+  if (r.width <= 0 || r.height <= 0) return out;
+  const int tx0 = std::clamp(r.x / kTile, 0, tiles_x), tx1 = std::clamp((r.x + r.width - 1) / kTile + 1, 0, tiles_x);
+  const int ty0 = std::clamp(r.y / kTile, 0, tiles_y), ty1 = std::clamp((r.y + r.height - 1) / kTile + 1, 0, tiles_y);
+  for (int ty = ty0; ty < ty1; ++ty) {
+    for (int tx = tx0; tx < tx1; ++tx) out.push_back(ty * tiles_x + tx);
+  }
+  return out;
 }
 }  // namespace
 
@@ -64,7 +77,8 @@ class Renderer::Impl {
   Frame Render(const CameraModel& camera, const Exposure& exposure, const FrameRequest& request,
                RecordedRays::Data* record);
   std::uint64_t TraceBare(const RecordedRays::Data& rays) const;
-  void RenderAdaptive(float threshold_levels, int tiles, internal::FrameJob* job);
+  // Adaptive sampling over the traced tiles (of `tiles` in the frame).
+  void RenderAdaptive(float threshold_levels, const std::vector<int>& traced, int tiles, internal::FrameJob* job);
   const std::string& isa() const { return isa_; }
   int num_triangles() const { return geometry_.num_triangles(); }
 
@@ -142,11 +156,18 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   }
   std::vector<internal::RayCount> counts(tiles);
   job.counts = &counts;
+  std::vector<int> traced;
+  if (request.region) {
+    traced = TilesMeeting(*request.region, job.tiles_x, (H + kTile - 1) / kTile);
+  } else {
+    traced.resize(static_cast<std::size_t>(tiles));
+    std::iota(traced.begin(), traced.end(), 0);
+  }
   // A camera moving in the exposure moves every pixel: adaptive sampling would refine them all.
   if (request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving()) {
-    RenderAdaptive(request.adaptive_threshold, tiles, &job);
+    RenderAdaptive(request.adaptive_threshold, traced, tiles, &job);
   } else {
-    ForEach(tiles, [&](int t) { internal::RenderTile(job, t); });
+    ForEach(static_cast<int>(traced.size()), [&](int i) { internal::RenderTile(job, traced[static_cast<std::size_t>(i)]); });
   }
   for (const internal::RayCount& c : counts) {
     frame.primary_rays += c.primary, frame.shadow_rays += c.shadow, frame.full_primary_rays += c.full_primary;
@@ -156,19 +177,25 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
 
 // Pass 1 over the whole frame, the neighbour tests and edge flags over all of it, then pass 2: each a loop over fixed
 // tiles or rows, so what is refined never depends on which thread ran which part.
-void Renderer::Impl::RenderAdaptive(float threshold_levels, int tiles, internal::FrameJob* job) {
+void Renderer::Impl::RenderAdaptive(float threshold_levels, const std::vector<int>& traced, int tiles,
+                                    internal::FrameJob* job) {
   internal::AdaptivePass& a = adaptive_;
   a.threshold_levels = threshold_levels;
-  a.sums.resize(static_cast<std::size_t>(tiles) * 3 * kTile * kTile);  // pass 1 writes every entry
+  a.sums.resize(static_cast<std::size_t>(tiles) * 3 * kTile * kTile);  // pass 1 writes every traced entry
   a.look.Resize(job->width, job->height);
   a.right.resize(a.look.shape.size());
   a.down.resize(a.look.shape.size());
   a.edge.resize(a.look.shape.size());
+  // A region: the pixels not traced count as invalid, so they are no traced pixel's neighbour.
+  if (traced.size() < static_cast<std::size_t>(tiles)) {
+    std::fill(a.look.shape.begin(), a.look.shape.end(), internal::kInvalidPixel);
+  }
   job->adaptive = &a;
-  ForEach(tiles, [&](int t) { internal::RenderTileFirstPass(*job, t); });
+  const int n = static_cast<int>(traced.size());
+  ForEach(n, [&](int i) { internal::RenderTileFirstPass(*job, traced[static_cast<std::size_t>(i)]); });
   ForEach(job->height, [&](int y) { internal::MarkPairs(a.look, a.threshold_levels, y, y + 1, a.right.data(), a.down.data()); });
   ForEach(job->height, [&](int y) { internal::MarkEdges(a.look, a.right.data(), a.down.data(), y, y + 1, a.edge.data()); });
-  ForEach(tiles, [&](int t) { internal::RenderTileRefine(*job, t); });
+  ForEach(n, [&](int i) { internal::RenderTileRefine(*job, traced[static_cast<std::size_t>(i)]); });
   job->adaptive = nullptr;
 }
 

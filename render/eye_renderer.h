@@ -31,6 +31,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,11 @@ enum class View {
 // Instance ids written to the id AOV.
 enum class ObjectId : std::uint32_t { kBackground = 0, kBall = 1, kBody = 2, kDistractor = 3 };
 
+// A rectangle of pixels: columns x .. x + width - 1, rows y .. y + height - 1.
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
 struct FrameRequest {
   View view = View::kEye;
   int samples_per_pixel = 4;
@@ -88,6 +94,11 @@ struct FrameRequest {
   bool sensor_noise = true;       // eye views get the scene's sensor noise (eye.light_level > 0)
   bool adaptive_sampling = false; // one sample where the first pass shows no edge (see above)
   float adaptive_threshold = 16.0f;  // sRGB levels between neighbouring first-pass pixels that make an edge
+  // Only the 16 x 16 tiles that meet this rectangle are traced (adaptive sampling among them: a pixel
+  // not traced is no traced pixel's neighbour); elsewhere the frame is black, depth +inf, id 0, and
+  // the ray counts are of the traced tiles. Inside, a pixel has a full frame's value except where
+  // adaptive sampling decided otherwise next to the region's border.
+  std::optional<PixelRect> region;
 };
 
 struct Frame {

@@ -72,6 +72,7 @@ struct EyeOptions {
   Side dominant = Side::kRight;     // whose frame the timeline and eye/ hold
   double vergence_time_constant_s = 0.2;  // first-order lag of vergence on its target depth
   double vergence_near_m = 0.1;     // the nearest point both eyes can converge on
+  bool other_eye_whole_frame = false;  // else the other eye is rendered only around its gate's window
 };
 
 struct PerceptionOptions {

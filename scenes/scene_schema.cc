@@ -100,6 +100,11 @@ std::vector<KeyEntry> BuildKeys() {
                      "binocular: first-order lag of vergence on the estimated depth (vergence as low-pass "
                      "filters, Pobuda & Erkelens 1993); 0 = immediate",
                      [](Scene& s) -> double& { return s.eye.vergence_time_constant_s; }));
+  k.push_back(Bool("eye.other_eye_whole_frame",
+                   "binocular: render the other eye's whole frame; false = only the tiles around the window "
+                   "its gate searches (the whole frame before there is an estimate), which measures the same "
+                   "ball at a fraction of the cost",
+                   [](Scene& s) -> bool& { return s.eye.other_eye_whole_frame; }));
   k.push_back(Number("eye.vergence_near_m", Closed(0.01, 10.0),
                      "binocular: the nearest point the eyes converge on (near point of convergence: under 10 cm)",
                      [](Scene& s) -> double& { return s.eye.vergence_near_m; }));

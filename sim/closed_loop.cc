@@ -230,18 +230,27 @@ void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
   render(Eye::kDominant, &frame_, &frame_X_WE_, &frame_X_WE_open_);
   if (!binocular_) return;
   request.frame_index = frame_index_ ^ kOtherEyeStream;
+  other_gate_ = GateFor(now.X_WE_other);
+  if (other_gate_ && !scene_.eye.other_eye_whole_frame) {
+    // The gate's window and a margin: the binned search's window is wider by up to 6 bins of 4 pixels.
+    constexpr int kMargin = 24;
+    const perception::BallDetector::PixelWindow w = detector_.GateWindow(*other_gate_);
+    request.region = render::PixelRect{w.x - kMargin, w.y - kMargin, w.width + 2 * kMargin, w.height + 2 * kMargin};
+  }
   render(Eye::kOther, &other_frame_, &other_X_WE_, &other_X_WE_open_);
+}
+
+std::optional<perception::Gate> ClosedLoop::Impl::GateFor(const Eigen::Isometry3d& X_WE) const {
+  if (!tracker_.estimate()) return std::nullopt;
+  return perception::PredictGate(PredictEstimate(*tracker_.estimate(), t_, model_), X_WE, *camera_,
+                                 detector_.options().ball_radius_m);
 }
 
 // 3. Detect, gated by the prediction; with an exposure the eye's pose at shutter open goes too (the
 // efference copy of a saccade's smear).
 perception::Detection ClosedLoop::Impl::DetectBall(const BodyAt& now) const {
   const double t = t_;
-  std::optional<perception::Gate> gate;
-  if (tracker_.estimate()) {
-    gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE, *camera_,
-                                   detector_.options().ball_radius_m);
-  }
+  const std::optional<perception::Gate> gate = GateFor(now.X_WE);
   const perception::FrameInfo info = frame_X_WE_open_
       ? perception::FrameInfo(now.X_WE, t, frame_index_, scene_.eye.exposure_s, *frame_X_WE_open_)
       : perception::FrameInfo(now.X_WE, t, frame_index_);
@@ -251,16 +260,11 @@ perception::Detection ClosedLoop::Impl::DetectBall(const BodyAt& now) const {
 void ClosedLoop::Impl::AddStereo(const BodyAt& now, perception::Detection* det) {
   if (!binocular_ || !det->image_measurement) return;
   const double t = t_;
-  std::optional<perception::Gate> gate;
-  if (tracker_.estimate()) {
-    gate = perception::PredictGate(PredictEstimate(*tracker_.estimate(), t, model_), now.X_WE_other, *camera_,
-                                   detector_.options().ball_radius_m);
-  }
   const std::uint64_t key = frame_index_ ^ kOtherEyeStream;
   const perception::FrameInfo info = other_X_WE_open_
       ? perception::FrameInfo(now.X_WE_other, t, key, scene_.eye.exposure_s, *other_X_WE_open_)
       : perception::FrameInfo(now.X_WE_other, t, key);
-  const perception::Detection other = detector_.Detect(other_frame_.rgb.view(), info, gate);
+  const perception::Detection other = detector_.Detect(other_frame_.rgb.view(), info, other_gate_);
   if (!other.image_measurement) return;
   const perception::StereoResult stereo =
       perception::TriangulateRange(*det->image_measurement, *other.image_measurement, stereo_, frame_index_);

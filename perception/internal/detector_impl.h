@@ -180,6 +180,8 @@ class BallDetector::Impl {
   Impl(const CameraModel& camera, const DetectorOptions& options);
   ~Impl();
   Detection Detect(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate) const;
+  // The gate's ellipse at gate_sigmas, plus the ball's radius and a margin for the edge band.
+  internal::Window GateWindow(const Gate& gate) const;
 
   const CameraModel& camera_;
   const DetectorOptions o_;
@@ -206,7 +208,6 @@ class BallDetector::Impl {
   // false when the window holds nothing ball-coloured.
   bool BinWindow(const ImageView<const std::uint8_t>& rgb, const Binned& level, const Window& w,
                  std::vector<std::uint8_t>* binned) const;
-  Window GateWindow(const Gate& gate) const;
   // The ball-coloured components of the window by `chroma`.
   Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
                    const internal::ChromaClassifier& chroma) const;

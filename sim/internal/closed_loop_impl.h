@@ -67,6 +67,8 @@ class ClosedLoop::Impl {
   Eigen::Isometry3d SocketOf(const scenes::HumanoidPose& pose, Eye eye) const;
   // The scene over the frame's exposure, seen by `eye`.
   render::Exposure EyeExposure(const BodyAt& now, Eye eye) const;
+  // Where the estimate predicts the ball in `eye`'s image at t_ (nullopt: no estimate, or not in view).
+  std::optional<perception::Gate> GateFor(const Eigen::Isometry3d& X_WE) const;
   // The depth the eyes converge on at t within the last tick (interpolated in inverse depth).
   double VergenceDepthAt(double t) const;
   Eigen::Vector3d BallAt(double t) const;
@@ -116,6 +118,7 @@ class ClosedLoop::Impl {
   std::optional<motor::Vergence> vergence_;
   double vergence_prev_m_ = 0.0;    // at t_prev_
   double vergence_target_m_ = 0.0;  // the estimated ball's depth
+  std::optional<perception::Gate> other_gate_;  // this tick's, from the estimate
   render::Frame other_frame_;
   Eigen::Isometry3d other_X_WE_ = Eigen::Isometry3d::Identity();
   std::optional<Eigen::Isometry3d> other_X_WE_open_;

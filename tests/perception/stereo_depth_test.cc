@@ -176,7 +176,10 @@ TEST(StereoDepth, RenderedEyesMeasureDepthAsStereoAcuityPredicts) {
     const double r = rng.Uniform(1.0, 3.0);
     const Eigen::Vector3d p = mid + r * DirectionFromAzEl(rng.Uniform(-0.35, 0.35), rng.Uniform(-0.3, 0.1));
     // Fixation a little off the ball in each eye (vergence is never exact).
-    auto off = [&] { return 0.004 * r * Eigen::Vector3d(0, rng.Uniform(-1, 1), rng.Uniform(-1, 1)); };
+    auto off = [&] {
+      const double y = rng.Uniform(-1, 1), z = rng.Uniform(-1, 1);  // in this order
+      return Eigen::Vector3d(0.0, 0.004 * r * y, 0.004 * r * z);
+    };
     const Eigen::Isometry3d X_R = EyeAt(right, p + off()), X_L = EyeAt(left, p + off());
     const Detection a = detector.Detect(world.Render(camera, X_R, p, 2 * i).rgb.view(), FrameInfo(X_R, 0, 2 * i), std::nullopt);
     const Detection b = detector.Detect(world.Render(camera, X_L, p, 2 * i + 1).rgb.view(), FrameInfo(X_L, 0, 2 * i + 1), std::nullopt);

@@ -249,6 +249,43 @@ TEST(AdaptiveSampling, RefinedPixelsAreFullSamplingsToTheBitAndTheRaysAreCounted
   EXPECT_EQ(adaptive.primary_rays, full.primary_rays);
 }
 
+// A region (FrameRequest::region): only the tiles meeting it are traced, each pixel there as in the
+// whole frame (full sampling; with adaptive sampling every refined pixel is still full sampling's),
+// and the rest is black, depth +inf, id 0, with the rays counted for the traced tiles only.
+TEST(Renderer, ARegionTracesOnlyTheTilesItMeets) {
+  RenderFixture fx;
+  Renderer renderer(fx.scene, fx.body);
+  const Eigen::Vector3d ball(3.0, 0.1, 1.8);
+  const auto camera = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
+  const Exposure still = Exposure::Still(fx.EyeLookingAt(ball), {ball, true, fx.pose.X_WL});
+  const PixelRect rect{40, 50, 30, 20};  // meets tile columns 2-4 and rows 3-4
+  for (bool adaptive : {false, true}) {
+    const Frame whole = renderer.Render(camera, still, AdaptiveRequest(false));
+    FrameRequest r = AdaptiveRequest(adaptive);
+    r.region = rect;
+    const Frame part = renderer.Render(camera, still, r);
+    std::int64_t traced = 0;
+    for (int y = 0; y < camera.height(); ++y) {
+      for (int x = 0; x < camera.width(); ++x) {
+        const bool inside = x >= 32 && x < 80 && y >= 48 && y < 80;
+        traced += inside;
+        if (!inside) {
+          ASSERT_EQ(part.rgb.at(x, y, 0) + part.rgb.at(x, y, 1) + part.rgb.at(x, y, 2), 0) << x << " " << y;
+          ASSERT_EQ(part.ids.at(x, y), 0u);
+          ASSERT_TRUE(std::isinf(part.depth.at(x, y)));
+          continue;
+        }
+        ASSERT_EQ(part.ids.at(x, y), whole.ids.at(x, y));
+        if (part.samples.at(x, y) != 4) continue;
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(part.rgb.at(x, y, c), whole.rgb.at(x, y, c)) << x << " " << y;
+      }
+    }
+    EXPECT_EQ(part.full_primary_rays, 4 * traced) << adaptive;
+    if (!adaptive) EXPECT_EQ(part.primary_rays, 4 * traced);
+    if (adaptive) EXPECT_LT(part.primary_rays, 4 * traced);  // sky and wall there: one sample
+  }
+}
+
 TEST(AdaptiveSampling, AFlatRegionGetsOneSample) {
   RenderFixture fx;
   // Straight up into the sky (no wall reaches 40 degrees of elevation): a smooth gradient, no edge.

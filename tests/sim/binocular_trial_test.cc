@@ -1,7 +1,8 @@
 // Two eyes in the closed loop (eye.binocular): the person's default throw, caught, with the range
 // perception gives several times better than from size alone on the same frames and still inside
-// its sigma; no interocular distance is one eye exactly; the other eye's frames and the loop's output
-// are the same with any thread count.
+// its sigma, the other eye rendered around its gate measuring what its whole frame does; no
+// interocular distance is one eye exactly; the other eye's frames and the loop's output are the same
+// with any thread count.
 
 #include <tbb/global_control.h>
 
@@ -46,6 +47,18 @@ TEST(Binocular, ThePersonCatchesWithDepthFromDisparity) {
   EXPECT_LT(two.range_error_sigmas_rms, 1.5);
   EXPECT_GT(one.range_error_sigmas_rms, 0.5);
   EXPECT_LT(one.range_error_sigmas_rms, 1.5);
+
+  // The other eye rendered only around its gate's window (the default) measures what its whole frame
+  // does, for a fraction of the rays.
+  const TrialResult whole = RunWith({"eye.binocular=true", "eye.other_eye_whole_frame=true"});
+  std::printf("other eye's whole frame: range RMSE %.4f m, %d frames stereo, %.0f primary rays a tick "
+              "against %.0f (around the gate) and %.0f (one eye)\n",
+              whole.range_rmse_m, whole.stereo_measurements, double(whole.rays.primary) / whole.frames,
+              double(two.rays.primary) / two.frames, double(one.rays.primary) / one.frames);
+  EXPECT_TRUE(whole.caught);
+  EXPECT_NEAR(two.range_rmse_m, whole.range_rmse_m, 0.1 * whole.range_rmse_m);
+  EXPECT_NEAR(two.stereo_measurements, whole.stereo_measurements, 3);
+  EXPECT_LT(two.rays.primary - one.rays.primary, 0.6 * (whole.rays.primary - one.rays.primary));
 }
 
 TEST(Binocular, NoInterocularDistanceIsOneEye) {
