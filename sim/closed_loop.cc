@@ -231,7 +231,7 @@ void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
   if (!binocular_) return;
   request.frame_index = frame_index_ ^ kOtherEyeStream;
   other_gate_ = GateFor(now.X_WE_other);
-  if (other_gate_ && !scene_.eye.other_eye_whole_frame) {
+  if (other_gate_ && !scene_.eye.other_eye_whole_frame && !eye_aovs_) {  // a dataset labels the whole frame
     // The gate's window and a margin: the binned search's window is wider by up to 6 bins of 4 pixels.
     constexpr int kMargin = 24;
     const perception::BallDetector::PixelWindow w = detector_.GateWindow(*other_gate_);

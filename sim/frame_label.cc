@@ -126,12 +126,12 @@ namespace {
 nlohmann::ordered_json Vec(std::initializer_list<double> v) { return nlohmann::ordered_json(std::vector<double>(v)); }
 }  // namespace
 
-std::string LabelJsonLine(const FrameLabel& l, const FrameMetadata& m, const Eigen::Vector3d& p, const std::string& prefix,
-                          const std::string& stem) {
+std::string LabelJsonLine(const FrameLabel& l, const FrameMetadata& m, const Eigen::Vector3d& p, const std::string& stem,
+                          const std::string& eye) {
   nlohmann::ordered_json j;
-  j["image"] = prefix + stem + ".png";
-  j["depth"] = prefix + stem + "_depth.exr";
-  j["ids"] = prefix + stem + "_ids.exr";
+  j["image"] = stem + ".png";
+  j["depth"] = stem + "_depth.exr";
+  j["ids"] = stem + "_ids.exr";
   j["frame"] = m.frame;
   j["t_s"] = m.t_s;
   j["ball"] = {{"in_image", l.in_image},
@@ -151,6 +151,7 @@ std::string LabelJsonLine(const FrameLabel& l, const FrameMetadata& m, const Eig
   j["exposure_s"] = m.exposure_s;
   if (m.X_WE_open) j["X_WE_open"] = PoseToString(*m.X_WE_open);
   j["seed"] = m.seed;
+  if (!eye.empty()) j["eye"] = eye;
   return j.dump() + "\n";
 }
 

@@ -49,8 +49,10 @@ Eigen::Vector4d ConePixelBox(const CameraModel& camera, const Eigen::Vector3d& a
 // COCO's uncompressed RLE of the pixels of `ids` equal to `id` (column-major, outside first).
 std::vector<std::uint32_t> MaskRle(const Image<std::uint32_t>& ids, std::uint32_t id);
 
-// One line of labels.jsonl: the label, the frame's metadata and its files (paths relative to `prefix`).
+// One line of labels.jsonl: the label, the frame's metadata and its files (`stem` + .png, _depth.exr,
+// _ids.exr, relative to the trial); with two eyes also which eye saw it ("right" or "left": both eyes'
+// frames of a tick are labelled, the dominant eye's line first).
 std::string LabelJsonLine(const FrameLabel& label, const FrameMetadata& frame, const Eigen::Vector3d& p_WBall,
-                          const std::string& prefix, const std::string& stem);
+                          const std::string& stem, const std::string& eye = "");
 
 }  // namespace eyecatch::sim

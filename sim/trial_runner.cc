@@ -39,7 +39,8 @@ std::string OtherEyeDir(const scenes::Scene& scene) {
 
 // An eye frame on its way to the files: copies, since the loop renders the next one meanwhile.
 struct EyeFrameJob {
-  std::string stem;  // "eye/NNNNNN"
+  std::string stem;  // "eye/NNNNNN" (two eyes' other one: "eye_left/NNNNNN" or "eye_right/NNNNNN")
+  std::string eye;   // two eyes: "right" or "left"
   Attributes attributes;
   render::Frame frame;        // rgb always; depth and ids for a dataset frame
   bool dataset = false;
@@ -72,8 +73,12 @@ class TickOutputs {
   void Add(ClosedLoop& loop) {
     const FrameMetadata md = loop.eye_metadata();
     const bool dataset_frame = options_.dataset && md.frame % static_cast<std::uint64_t>(options_.dataset_every) == 0;
-    if (scene_.output.eye_frames || dataset_frame) AddEyeFrame(loop, md, dataset_frame);
-    if (scene_.output.eye_frames && loop.other_eye_frame()) AddOtherEyeFrame(loop);
+    if (scene_.output.eye_frames || dataset_frame) {
+      AddEyeFrame(loop, md, dataset_frame, loop.eye_frame(), "eye", Dominant());
+      if (loop.other_eye_frame()) {
+        AddEyeFrame(loop, loop.other_eye_metadata(), dataset_frame, *loop.other_eye_frame(), OtherEyeDir(scene_), Other());
+      }
+    }
     // One video frame per 20 ms slot, from the first tick in it.
     const long slot = std::lround(std::floor(md.t_s / kVideoPeriod + 1e-6));
     if (video_ && slot != last_video_slot_) {
@@ -106,14 +111,23 @@ class TickOutputs {
  private:
   static constexpr double kVideoPeriod = 0.02;
 
-  void AddEyeFrame(const ClosedLoop& loop, const FrameMetadata& md, bool dataset_frame) {
+  // The eye that saw a frame, for a binocular dataset's labels ("" with one eye).
+  std::string Dominant() const { return scene_.eye.binocular ? ToString(scene_.eye.dominant) : ""; }
+  std::string Other() const {
+    const scenes::Side other = scene_.eye.dominant == scenes::Side::kRight ? scenes::Side::kLeft : scenes::Side::kRight;
+    return scene_.eye.binocular ? ToString(other) : "";
+  }
+
+  // One eye's frame of the tick as DIR/<directory>/NNNNNN.png (with a dataset frame's AOVs and label).
+  void AddEyeFrame(const ClosedLoop& loop, const FrameMetadata& md, bool dataset_frame, const render::Frame& f,
+                   const std::string& directory, const std::string& eye) {
     auto job = std::make_shared<EyeFrameJob>();
-    char stem[32];
-    std::snprintf(stem, sizeof stem, "eye/%06llu", static_cast<unsigned long long>(md.frame));
-    job->stem = stem;
+    char number[24];
+    std::snprintf(number, sizeof number, "/%06llu", static_cast<unsigned long long>(md.frame));
+    job->stem = directory + number;
+    job->eye = eye;
     job->attributes = md.ToAttributes();
     job->dataset = dataset_frame;
-    const render::Frame& f = loop.eye_frame();
     job->frame.rgb = f.rgb;
     if (dataset_frame) {
       job->frame.depth = f.depth;
@@ -121,18 +135,6 @@ class TickOutputs {
       job->metadata = md;
       job->p_ball = loop.last_tick().ball_W;
     }
-    queue_.Push([this, job] { WriteEyeFrame(*job); });
-  }
-
-  // Two eyes: the other eye's frame of the tick, as DIR/eye_left/NNNNNN.png (or eye_right) with its own pose.
-  void AddOtherEyeFrame(const ClosedLoop& loop) {
-    auto job = std::make_shared<EyeFrameJob>();
-    const FrameMetadata md = loop.other_eye_metadata();
-    char stem[48];
-    std::snprintf(stem, sizeof stem, "%s/%06llu", OtherEyeDir(scene_).c_str(), static_cast<unsigned long long>(md.frame));
-    job->stem = stem;
-    job->attributes = md.ToAttributes();
-    job->frame.rgb = loop.other_eye_frame()->rgb;
     queue_.Push([this, job] { WriteEyeFrame(*job); });
   }
 
@@ -149,7 +151,7 @@ class TickOutputs {
       if (!camera_) camera_ = MakeCamera(job.metadata.camera);
       const FrameLabel label = LabelFrame(*camera_, job.metadata.X_WE, job.p_ball, scene_.ball.radius_m, job.frame.ids,
                                           job.frame.depth, static_cast<std::uint32_t>(render::ObjectId::kBall));
-      labels_ += LabelJsonLine(label, job.metadata, job.p_ball, "", job.stem);
+      labels_ += LabelJsonLine(label, job.metadata, job.p_ball, job.stem, job.eye);
     });
   }
 
@@ -178,7 +180,7 @@ TrialResult RunTrial(const scenes::Scene& scene, const RunOptions& options) {
   if (write) {
     EnsureDirectory(dir);
     if (scene.output.eye_frames || options.dataset) EnsureDirectory(dir + "/eye");
-    if (scene.output.eye_frames && scene.eye.binocular) EnsureDirectory(dir + "/" + OtherEyeDir(scene));
+    if ((scene.output.eye_frames || options.dataset) && scene.eye.binocular) EnsureDirectory(dir + "/" + OtherEyeDir(scene));
   }
   std::optional<TickOutputs> outputs;
   if (write) outputs.emplace(scene, options);

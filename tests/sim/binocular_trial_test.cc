@@ -5,11 +5,16 @@
 // with any thread count.
 
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -92,6 +97,44 @@ TEST(Binocular, SameOutputWithAnyThreadCount) {
   // The two eyes' frames differ (another place, another pixel stream).
   ASSERT_GE(h1.size(), 2u);
   EXPECT_NE(h1[0], h1[1]);
+}
+
+// A dataset labels both eyes' frames of a tick (the dominant eye's line first), each with its own
+// files, pose and ball, the pair the baseline apart.
+TEST(Binocular, ADatasetLabelsBothEyes) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("eyecatch_binocular_dataset_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  scenes::Scene scene = scenes::DefaultScene(std::vector<scenes::Override>{
+      scenes::ParseOverride("duration_s=0.4"), scenes::ParseOverride("eye.binocular=true"),
+      scenes::ParseOverride("output.video=false"), scenes::ParseOverride("output.plots=false")});
+  RunOptions o;
+  o.out_dir = dir.string();
+  o.dataset = true;
+  o.dataset_every = 10;
+  RunTrial(scene, o);
+  std::ifstream in(dir / "labels.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_GE(lines.size(), 4u);
+  ASSERT_EQ(lines.size() % 2, 0u);
+  for (std::size_t i = 0; i < lines.size(); i += 2) {
+    const nlohmann::json &right = lines[i], &left = lines[i + 1];
+    EXPECT_EQ(right["eye"], "right");
+    EXPECT_EQ(left["eye"], "left");
+    EXPECT_EQ(right["frame"], left["frame"]);
+    const std::string stem = left["image"].get<std::string>().substr(0, left["image"].get<std::string>().size() - 4);
+    EXPECT_EQ(stem.rfind("eye_left/", 0), 0u) << stem;
+    for (const char* suffix : {".png", "_depth.exr", "_ids.exr"}) EXPECT_TRUE(fs::exists(dir / (stem + suffix))) << stem;
+    EXPECT_NE(right["X_WE"], left["X_WE"]);
+    EXPECT_EQ(right["ball"]["p_W"], left["ball"]["p_W"]);
+    // Both eyes see the ball, its distances from them differ by at most the baseline.
+    EXPECT_TRUE(right["ball"]["in_image"].get<bool>() && left["ball"]["in_image"].get<bool>());
+    EXPECT_GT(left["ball"]["visible_px"].get<int>(), 0);
+    EXPECT_LE(std::abs(right["ball"]["depth_m"].get<double>() - left["ball"]["depth_m"].get<double>()),
+              scene.eye.interocular_m + 1e-9);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
