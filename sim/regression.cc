@@ -184,8 +184,14 @@ std::string CompareTimelines(const std::string& now, const std::string& ref, con
 
 constexpr const char* kNoReference = "no reference here (run eyecatch regress --update to create it)";
 
+enum class CheckStatus { kOk, kFailed };
+const char* StatusText(CheckStatus s) { return s == CheckStatus::kOk ? "ok" : "FAILED"; }
+const char* StatusClass(CheckStatus s) { return s == CheckStatus::kOk ? "ok" : "fail"; }
+
 struct FrameReport {
-  std::string name, description, status, detail;
+  std::string name, description;
+  CheckStatus status = CheckStatus::kOk;
+  std::string detail;
 };
 
 void WriteHtml(const fs::path& dir, const std::vector<FrameReport>& frames, const std::vector<FrameReport>& trials) {
@@ -195,9 +201,9 @@ void WriteHtml(const fs::path& dir, const std::vector<FrameReport>& frames, cons
       ".fail{color:#b00}.ok{color:#070}</style><h1>eyecatch regress</h1><h2>Frames</h2><table>"
       "<tr><th>frame</th><th>new</th><th>reference</th><th>difference (amplified)</th></tr>";
   for (const auto& f : frames) {
-    h += "<tr><td><b>" + f.name + "</b><br>" + f.description + "<br><span class=" + (f.status == "ok" ? "ok" : "fail") +
-         ">" + f.status + "</span><br>" + f.detail + "</td>";
-    if (f.status != "ok") {
+    h += "<tr><td><b>" + f.name + "</b><br>" + f.description + "<br><span class=" + StatusClass(f.status) + ">" +
+         StatusText(f.status) + "</span><br>" + f.detail + "</td>";
+    if (f.status != CheckStatus::kOk) {
       h += "<td><img src=\"new/" + f.name + ".png\"></td><td><img src=\"reference/" + f.name +
            ".png\"></td><td><img src=\"diff/" + f.name + ".png\"></td>";
     }
@@ -205,7 +211,7 @@ void WriteHtml(const fs::path& dir, const std::vector<FrameReport>& frames, cons
   }
   h += "</table><h2>Trials</h2><table><tr><th>trial</th><th>result</th></tr>";
   for (const auto& t : trials) {
-    h += "<tr><td>" + t.name + "</td><td class=" + (t.status == "ok" ? "ok" : "fail") + ">" + t.status + " " + t.detail +
+    h += "<tr><td>" + t.name + "</td><td class=" + StatusClass(t.status) + ">" + StatusText(t.status) + " " + t.detail +
          "</td></tr>";
   }
   h += "</table>\n";
@@ -277,7 +283,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
     out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
     const fs::path ref_png = golden / "frames" / (f.name + ".png");
     ++result.frames;
-    FrameReport fr{f.name, f.description, "ok", ""};
+    FrameReport fr{f.name, f.description};
     if (o.update) {
       render::WritePng(ref_png.string(), frame.rgb, {{"eyecatch:camera", f.camera->Describe().ToString()}});
     } else {
@@ -294,7 +300,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
         if (!d.empty()) why = "detection: " + d;
       }
       if (!why.empty()) {
-        fr.status = "FAILED";
+        fr.status = CheckStatus::kFailed;
         fr.detail = why + "<br>" + fr.detail;
         result.failures.push_back("frame " + f.name + ": " + why);
       }
@@ -313,7 +319,8 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   // Trials.
   const std::vector<std::pair<std::string, std::function<void(scenes::Scene&)>>> trials = {
       {"default", [](scenes::Scene&) {}},
-      {"occluded", [](scenes::Scene& s) { s.perception.occlusions = {{0.3, 0.6}}; }}};
+      {"occluded", [](scenes::Scene& s) { s.perception.occlusions = {{0.3, 0.6}}; }},
+      {"binocular", [](scenes::Scene& s) { s.eye.binocular = true; }}};
   for (const auto& [name, variant] : trials) {
     scenes::Scene s = base;
     variant(s);
@@ -324,7 +331,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
                             {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
     out_json["trials"][name] = summary;
     ++result.trials;
-    FrameReport tr{name, "", "ok", ""};
+    FrameReport tr{name, ""};
     const fs::path ref_csv = golden / "trials" / (name + ".csv");
     if (o.update) {
       WriteFileAtomic(ref_csv.string(), subset);
@@ -344,7 +351,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
       }
       if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), o);
       if (!why.empty()) {
-        tr.status = "FAILED";
+        tr.status = CheckStatus::kFailed;
         tr.detail = why;
         result.failures.push_back("trial " + name + ": " + why);
         ensure_report();

@@ -36,7 +36,7 @@ class Regress : public ::testing::Test {
 TEST_F(Regress, TheStoredReferencesPass) {
   const RunResult r = RunEyecatch("regress --golden " + kGolden.string() + " --report " + (dir_ / "report").string());
   EXPECT_EQ(r.code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("ok: 7 frames, 2 trials, 0 failures"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok: 7 frames, 3 trials, 0 failures"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "report")) << "a report for a pass";
 }
 
@@ -52,7 +52,7 @@ TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
     setenv("EYECATCH_EMBREE_ISA", isa, 1);
     const RunResult r = RunEyecatch("regress --golden " + kGolden.string() + " --report " + (dir_ / isa).string());
     EXPECT_EQ(r.code, 0) << isa << ": " << r.out << r.err;
-    EXPECT_NE(r.out.find("ok: 7 frames, 2 trials, 0 failures"), std::string::npos) << isa << ": " << r.out;
+    EXPECT_NE(r.out.find("ok: 7 frames, 3 trials, 0 failures"), std::string::npos) << isa << ": " << r.out;
     ++runs;
   }
   if (saved != nullptr) {
