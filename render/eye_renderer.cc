@@ -95,7 +95,7 @@ class Renderer::Impl {
 };
 
 Renderer::Impl::Impl(const scenes::Scene& scene, const scenes::Humanoid& body)
-    : isa_(internal::ChosenIsa()), device_(isa_), geometry_(device_, scene, body),
+    : isa_(ToString(internal::ChosenIsa())), device_(isa_), geometry_(device_, scene, body),
       sun_dir_(scene.light.sun_direction.normalized().cast<float>()),
       sun_(static_cast<float>(scene.light.sun_intensity)), ambient_(static_cast<float>(scene.light.ambient)),
       seed_(scene.seed) {

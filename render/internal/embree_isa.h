@@ -12,21 +12,33 @@
 // fallback. References (tests/golden) are compared with `regress`'s tolerances, so any ISA passes.
 
 #include <array>
-#include <string>
+#include <string_view>
+
+#include "core/choice.h"
 
 namespace eyecatch::render::internal {
 
 // Embree's x86 code paths, best first: the order the start-up choice tries them in.
-inline constexpr std::array<const char*, 5> kIsasBestFirst = {"avx512", "avx2", "avx", "sse4.2", "sse2"};
+enum class EmbreeIsa { kAvx512, kAvx2, kAvx, kSse42, kSse2 };
+inline constexpr std::array<EmbreeIsa, 5> kIsasBestFirst = {EmbreeIsa::kAvx512, EmbreeIsa::kAvx2, EmbreeIsa::kAvx,
+                                                           EmbreeIsa::kSse42, EmbreeIsa::kSse2};
 
-// The best ISA of kIsasBestFirst this CPU runs ("sse2" on any x86-64).
-std::string BestSupportedIsa();
+// The best ISA of kIsasBestFirst this CPU runs (sse2 on any x86-64).
+EmbreeIsa BestSupportedIsa();
 
 // The ISA to use: EYECATCH_EMBREE_ISA when set and non-empty, else BestSupportedIsa(). Throws
 // InputError naming the variable when the pinned name is unknown, and when this CPU cannot run it.
-std::string ChosenIsa();
+EmbreeIsa ChosenIsa();
 
-// Whether this CPU can run Embree's code path for `isa` (one of kIsasBestFirst; false for other names).
-bool CpuSupportsIsa(const std::string& isa);
+// Whether this CPU can run Embree's code path for `isa`.
+bool CpuSupportsIsa(EmbreeIsa isa);
 
 }  // namespace eyecatch::render::internal
+
+namespace eyecatch {
+// The names Embree's `isa=` device config and every output use.
+template <>
+struct ChoiceNames<render::internal::EmbreeIsa> {
+  static constexpr std::array<std::string_view, 5> kNames{"avx512", "avx2", "avx", "sse4.2", "sse2"};
+};
+}  // namespace eyecatch

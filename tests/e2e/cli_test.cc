@@ -64,7 +64,7 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
                           "\"contact_distance_m\"", "\"outcome_reason\"", "\"b_m\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
-  const std::string isa = eyecatch::render::internal::ChosenIsa();
+  const std::string isa = eyecatch::ToString(eyecatch::render::internal::ChosenIsa());
   EXPECT_EQ(nlohmann::json::parse(json).value("embree_isa", ""), isa);  // the ISA that rendered the trial
   const std::string csv = Slurp(out / "timeline.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
@@ -302,7 +302,7 @@ TEST_F(Cli, RenderWritesAFrameAndItsAovsWithMetadata) {
   const eyecatch::ImageRgb8 image = eyecatch::render::ReadRgb8(png.string(), &attributes);
   const eyecatch::FrameMetadata md = eyecatch::FrameMetadata::FromAttributes(attributes, png.string());
   EXPECT_EQ(md.camera.model, eyecatch::CameraKind::kFoveated);
-  EXPECT_EQ(md.embree_isa, eyecatch::render::internal::ChosenIsa());  // the best this CPU runs, or the pinned one
+  EXPECT_EQ(md.embree_isa, eyecatch::ToString(eyecatch::render::internal::ChosenIsa()));  // the best this CPU runs, or the pinned one
   EXPECT_DOUBLE_EQ(md.t_s, 0.4);
   // The fovea sees the orange ball.
   const std::uint8_t* c = &image.at(image.width() / 2, image.height() / 2, 0);

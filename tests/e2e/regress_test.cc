@@ -47,9 +47,10 @@ TEST_F(Regress, TheStoredReferencesPassUnderEveryIsa) {
   const char* saved = std::getenv("EYECATCH_EMBREE_ISA");
   const std::string restore = saved != nullptr ? saved : "";
   int runs = 0;
-  for (const char* isa : eyecatch::render::internal::kIsasBestFirst) {
-    if (!eyecatch::render::internal::CpuSupportsIsa(isa)) continue;
-    setenv("EYECATCH_EMBREE_ISA", isa, 1);
+  for (const auto id : eyecatch::render::internal::kIsasBestFirst) {
+    if (!eyecatch::render::internal::CpuSupportsIsa(id)) continue;
+    const std::string isa = eyecatch::ToString(id);
+    setenv("EYECATCH_EMBREE_ISA", isa.c_str(), 1);
     const RunResult r = RunEyecatch("regress --golden " + kGolden.string() + " --report " + (dir_ / isa).string());
     EXPECT_EQ(r.code, 0) << isa << ": " << r.out << r.err;
     EXPECT_NE(r.out.find("ok: 7 frames, 3 trials, 0 failures"), std::string::npos) << isa << ": " << r.out;

@@ -53,20 +53,21 @@ TEST(EmbreeIsa, CpuSupportAgreesWithTheKernelsFlags) {
   auto has = [&](std::initializer_list<const char*> names) {
     return std::all_of(names.begin(), names.end(), [&](const char* n) { return flags.count(n) > 0; });
   };
-  EXPECT_EQ(CpuSupportsIsa("sse2"), has({"sse2"}));
-  EXPECT_EQ(CpuSupportsIsa("sse4.2"), has({"sse4_2"}));
-  EXPECT_EQ(CpuSupportsIsa("avx"), has({"avx"}));
-  EXPECT_EQ(CpuSupportsIsa("avx2"), has({"avx2", "fma", "bmi2"}));
-  EXPECT_EQ(CpuSupportsIsa("avx512"), has({"avx512f", "avx512dq", "avx512cd", "avx512bw", "avx512vl"}));
-  EXPECT_FALSE(CpuSupportsIsa("avx512skx"));  // Embree's own alias is not one of ours
+  EXPECT_EQ(CpuSupportsIsa(EmbreeIsa::kSse2), has({"sse2"}));
+  EXPECT_EQ(CpuSupportsIsa(EmbreeIsa::kSse42), has({"sse4_2"}));
+  EXPECT_EQ(CpuSupportsIsa(EmbreeIsa::kAvx), has({"avx"}));
+  EXPECT_EQ(CpuSupportsIsa(EmbreeIsa::kAvx2), has({"avx2", "fma", "bmi2"}));
+  EXPECT_EQ(CpuSupportsIsa(EmbreeIsa::kAvx512), has({"avx512f", "avx512dq", "avx512cd", "avx512bw", "avx512vl"}));
+  EXPECT_FALSE(Parse<EmbreeIsa>("avx512skx"));  // Embree's own alias is not one of ours
+  EXPECT_EQ(ToString(EmbreeIsa::kSse42), "sse4.2");
 }
 
 TEST(EmbreeIsa, TheBestSupportedIsaIsTheFirstThisCpuRuns) {
-  const std::string best = BestSupportedIsa();
-  ASSERT_TRUE(CpuSupportsIsa(best)) << best;
-  for (const char* isa : kIsasBestFirst) {
+  const EmbreeIsa best = BestSupportedIsa();
+  ASSERT_TRUE(CpuSupportsIsa(best)) << ToString(best);
+  for (const EmbreeIsa isa : kIsasBestFirst) {
     if (best == isa) break;
-    EXPECT_FALSE(CpuSupportsIsa(isa)) << isa << " is better than " << best << " and supported";
+    EXPECT_FALSE(CpuSupportsIsa(isa)) << ToString(isa) << " is better than " << ToString(best) << " and supported";
   }
 }
 
@@ -76,7 +77,7 @@ TEST_F(IsaEnvironment, WithoutTheVariableTheBestIsChosenAndTheVariablePinsAnothe
   setenv("EYECATCH_EMBREE_ISA", "", 1);  // empty: as if unset
   EXPECT_EQ(ChosenIsa(), BestSupportedIsa());
   setenv("EYECATCH_EMBREE_ISA", "sse2", 1);
-  EXPECT_EQ(ChosenIsa(), "sse2");
+  EXPECT_EQ(ChosenIsa(), EmbreeIsa::kSse2);
 }
 
 TEST_F(IsaEnvironment, AnUnknownIsaIsAnInputError) {
@@ -92,12 +93,12 @@ TEST_F(IsaEnvironment, AnUnknownIsaIsAnInputError) {
 
 TEST_F(IsaEnvironment, AnIsaThisCpuLacksIsAnInputError) {
   const auto lacking = std::find_if(kIsasBestFirst.begin(), kIsasBestFirst.end(),
-                                    [](const char* isa) { return !CpuSupportsIsa(isa); });
+                                    [](EmbreeIsa isa) { return !CpuSupportsIsa(isa); });
   if (lacking == kIsasBestFirst.end()) GTEST_SKIP() << "this CPU runs every ISA (the emulated-CPU e2e test covers it)";
-  setenv("EYECATCH_EMBREE_ISA", *lacking, 1);
+  setenv("EYECATCH_EMBREE_ISA", ToString(*lacking).c_str(), 1);
   try {
     ChosenIsa();
-    FAIL() << "no error for " << *lacking;
+    FAIL() << "no error for " << ToString(*lacking);
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "environment EYECATCH_EMBREE_ISA");
     EXPECT_NE(std::string(e.what()).find("cannot run the pinned Embree ISA"), std::string::npos) << e.what();

@@ -745,15 +745,16 @@ TEST(Renderer, RunsTheBestIsaAndEveryOtherMatchesItWithinTheRegressionTolerances
   const std::string restore = saved != nullptr ? saved : "";
   unsetenv("EYECATCH_EMBREE_ISA");
   RenderFixture best;
-  EXPECT_EQ(best.renderer.isa(), internal::BestSupportedIsa());
+  EXPECT_EQ(best.renderer.isa(), ToString(internal::BestSupportedIsa()));
   EXPECT_GT(best.renderer.num_triangles(), 5000);
   const auto camera = FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5));
   const Eigen::Vector3d ball(3.0, 0.1, 1.8);
   const Frame reference = best.Render(camera, best.EyeLookingAt(ball), ball);
   int others = 0;
-  for (const char* isa : internal::kIsasBestFirst) {
-    if (isa == best.renderer.isa() || !internal::CpuSupportsIsa(isa)) continue;
-    setenv("EYECATCH_EMBREE_ISA", isa, 1);
+  for (const internal::EmbreeIsa id : internal::kIsasBestFirst) {
+    const std::string isa = ToString(id);
+    if (isa == best.renderer.isa() || !internal::CpuSupportsIsa(id)) continue;
+    setenv("EYECATCH_EMBREE_ISA", isa.c_str(), 1);
     RenderFixture fx;
     EXPECT_EQ(fx.renderer.isa(), isa);
     const Frame frame = fx.Render(camera, fx.EyeLookingAt(ball), ball);
