@@ -252,6 +252,13 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   if (o.update) EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
   ordered_json ref_json;
   if (!o.update) {
+    // No reference directory at all is the wrong place, not a missing reference: --update would only
+    // make a new set that passes by construction.
+    if (!fs::is_directory(golden)) {
+      throw InputError(golden.string(), "",
+                       "no reference directory: run in the source checkout, pass --golden DIR, or run the "
+                       "installed program (it reads its installed references)");
+    }
     ref_json = ReadJsonFile(golden / "regress.json", kNoReference);
   }
   ordered_json out_json;

@@ -1,7 +1,8 @@
 #pragma once
 // The closed loop's private state and stages (sim/closed_loop.h), shared by closed_loop.cc (the tick
-// and its eight stages) and closed_loop_result.cc (the trial's result, the reference fit and the
-// public interface).
+// and its stages from estimate on), closed_loop_eyes.cc (the eyes' poses, frames and detections:
+// render and detect, with two eyes vergence and stereo) and closed_loop_result.cc (the trial's result,
+// the reference fit and the public interface).
 
 #include <chrono>
 #include <cstdint>

@@ -27,8 +27,9 @@ How the README is run:
 The tables checked elsewhere are not repeated: the perception grid (perception_grid_test) and the
 comparison with human catching (human_comparison_test) check theirs against their commands' output.
 Not checked, for their cost: the dataset example's frame count, size and COCO figures (4 trials at the
-full eye: a quarter of this test's CPU time again, so it runs small), the noise and delay sweeps'
-tables (300 trials) and the speed figures (bench/).
+full eye: a quarter of this test's CPU time again, so it runs small), the noise, delay and interocular
+sweeps' tables (440 trials; the two-eye claims are binocular_trial_test's and stereo_depth_test's) and
+the speed figures (bench/).
 
 Run by ctest (readme_commands) with EYECATCH_EXE and EYECATCH_SOURCE_DIR; exits 77 (skipped) under the
 sanitizers, where it would take minutes.

@@ -126,7 +126,15 @@ TEST_F(Regress, BadArgumentsExitWithTwo) {
   r = RunEyecatch("regress --images " + dir_.string());  // a directory without images
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no PNG images"), std::string::npos) << r.err;
+  // No reference directory: the wrong place, said so, never a hint to --update (which would pass).
   r = RunEyecatch("regress --golden " + (dir_ / "none").string() + " --report " + (dir_ / "report").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no reference directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--update"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "report"));
+  // A reference directory without its regress.json names the file.
+  fs::create_directories(dir_ / "empty");
+  r = RunEyecatch("regress --golden " + (dir_ / "empty").string() + " --report " + (dir_ / "report").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("regress.json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "report"));
