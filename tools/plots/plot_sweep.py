@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Plots of a sweep: catch rate (with its 95% Wilson interval) and median estimation error against each
-swept setting. Usage: plot_sweep.py SWEEP_DIR (reads sweep.csv, writes report.png)."""
+"""Plots of a sweep: catch rate (with its 95% Wilson interval) and the median errors (the estimate's
+position, and perception's range where the sweep has it) against each swept setting.
+Usage: plot_sweep.py SWEEP_DIR (reads sweep.csv, writes report.png)."""
 import csv
 import os
 import sys
@@ -42,7 +43,11 @@ def main(directory):
         name = ", ".join("%s=%s" % (k, v) for k, v in zip(others, label))
         ax[0].errorbar(x, rate, yerr=[lo, hi], marker="o", capsize=3, label=name or "catch rate (95% interval)")
         rmse = [number(r["rmse_median_m"]) for r in group]
-        ax[1].plot(x, rmse, marker="o", label=name or "median position RMSE")
+        line, = ax[1].plot(x, rmse, marker="o", label=(name + ": " if name else "") + "position (estimate)")
+        ranges = [number(r.get("range_rmse_median_m", "")) for r in group]
+        if any(v is not None for v in ranges):
+            ax[1].plot(x, ranges, marker="s", linestyle="--", color=line.get_color(),
+                       label=(name + ": " if name else "") + "range (perception)")
         if not numeric:
             for a in ax:
                 a.set_xticks(x)
@@ -55,8 +60,8 @@ def main(directory):
     ax[0].set_ylabel("catch rate")
     ax[0].set_title("catch rate", fontsize=9)
     ax[1].set_xlabel(first)
-    ax[1].set_ylabel("median position RMSE (m)")
-    ax[1].set_title("median position RMSE", fontsize=9)
+    ax[1].set_ylabel("median RMSE (m)")
+    ax[1].set_title("median RMSE over the flight", fontsize=9)
     for a in ax:
         a.legend(fontsize=7)
     fig.tight_layout()
