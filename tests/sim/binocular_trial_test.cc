@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "scenes/scene_loader.h"
+#include "scenes/trial_variation.h"
 #include "sim/closed_loop.h"
 #include "sim/trial_runner.h"
 #include "sim/trial_writer.h"
@@ -97,6 +99,33 @@ TEST(Binocular, SameOutputWithAnyThreadCount) {
   // The two eyes' frames differ (another place, another pixel stream).
   ASSERT_GE(h1.size(), 2u);
   EXPECT_NE(h1[0], h1[1]);
+}
+
+// The README's fast throws (0.6-0.9 s of flight), the same 30 with one eye's view twice and with two
+// eyes: two eyes catch at least as many (the README: 26 and 29 of 30) and measure the range better.
+TEST(Binocular, TwoEyesCatchTheFastThrowsAtLeastAsOften) {
+  EYECATCH_SKIP_UNDER_ASAN("60 trials; the release suite runs them");
+  int caught[2] = {0, 0};
+  std::vector<double> range[2];
+  for (int k = 0; k < 2; ++k) {
+    const scenes::Scene base = scenes::DefaultScene(std::vector<scenes::Override>{
+        scenes::ParseOverride("eye.binocular=true"), scenes::ParseOverride(k == 0 ? "eye.interocular_m=0" : "eye.interocular_m=0.063"),
+        scenes::ParseOverride("vary.flight_time_s=[0.6,0.9]"), scenes::ParseOverride("vary.target_offset_m=[0.15,0.2,0.15]"),
+        scenes::ParseOverride("vary.launch_offset_m=[0.3,0.5,0.1]")});
+    for (int i = 0; i < 30; ++i) {
+      const TrialResult r = RunTrial(scenes::VaryScene(base, static_cast<std::uint64_t>(i)), RunOptions{});
+      caught[k] += r.caught;
+      range[k].push_back(r.range_rmse_m);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("fast throws: one eye %d/30 caught, range RMSE median %.3f m; two eyes %d/30, %.3f m\n", caught[0],
+              median(range[0]), caught[1], median(range[1]));
+  EXPECT_GE(caught[1], caught[0]);
+  EXPECT_LT(median(range[1]), median(range[0]) / 2);
 }
 
 // A dataset labels both eyes' frames of a tick (the dominant eye's line first), each with its own
