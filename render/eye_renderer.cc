@@ -175,8 +175,9 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   return frame;
 }
 
-// Pass 1 over the whole frame, the neighbour tests and edge flags over all of it, then pass 2: each a loop over fixed
-// tiles or rows, so what is refined never depends on which thread ran which part.
+// Pass 1 over the traced tiles (the whole frame, or a region's), the neighbour tests and edge flags over the whole
+// frame, then pass 2 over the traced tiles: each a loop over fixed tiles or rows, so what is refined never depends
+// on which thread ran which part.
 void Renderer::Impl::RenderAdaptive(float threshold_levels, const std::vector<int>& traced, int tiles,
                                     internal::FrameJob* job) {
   internal::AdaptivePass& a = adaptive_;
@@ -186,9 +187,11 @@ void Renderer::Impl::RenderAdaptive(float threshold_levels, const std::vector<in
   a.right.resize(a.look.shape.size());
   a.down.resize(a.look.shape.size());
   a.edge.resize(a.look.shape.size());
-  // A region: the pixels not traced count as invalid, so they are no traced pixel's neighbour.
+  // A region: the pixels not traced count as invalid and still, so they are no traced pixel's
+  // neighbour and mark no edge (nothing of an earlier frame is left in them).
   if (traced.size() < static_cast<std::size_t>(tiles)) {
     std::fill(a.look.shape.begin(), a.look.shape.end(), internal::kInvalidPixel);
+    std::fill(a.look.moving.begin(), a.look.moving.end(), std::uint8_t{0});
   }
   job->adaptive = &a;
   const int n = static_cast<int>(traced.size());

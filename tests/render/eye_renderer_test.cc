@@ -283,6 +283,17 @@ TEST(Renderer, ARegionTracesOnlyTheTilesItMeets) {
     EXPECT_EQ(part.full_primary_rays, 4 * traced) << adaptive;
     if (!adaptive) EXPECT_EQ(part.primary_rays, 4 * traced);
     if (adaptive) EXPECT_LT(part.primary_rays, 4 * traced);  // sky and wall there: one sample
+    // Nothing of the frame before is left in a region's: after a whole frame with a ball moving over
+    // the exposure (edges everywhere it swept), the same region on a fresh renderer gives the same bytes.
+    const Eigen::Isometry3d X_WE = still.X_WC_close;
+    auto at_pixel = [&](double u, double v) { return X_WE * (0.6 * camera.PixelToRay({u, v})); };
+    Exposure sweep = Exposure::Still(X_WE, {at_pixel(30, 64), true, fx.pose.X_WL});
+    sweep.open.p_WBall = at_pixel(18, 64);  // just left of the traced tiles (x from 32)
+    renderer.Render(camera, sweep, AdaptiveRequest(true));
+    const Frame again = renderer.Render(camera, still, r);
+    Renderer fresh(fx.scene, fx.body);
+    const Frame first = fresh.Render(camera, still, r);
+    EXPECT_TRUE(again.rgb == first.rgb && again.samples == first.samples) << adaptive;
   }
 }
 
