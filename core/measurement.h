@@ -1,18 +1,36 @@
 #pragma once
 // What perception hands to the estimator: one eye-frame observation of the ball centre, made at the
 // instant of one frame, with its covariance and the eye pose of that frame (the efference copy the
-// estimator needs to work in the world frame).
+// estimator needs to work in the world frame); with an exposure, optionally the ball's image motion
+// over it (its streak), the velocity half of the report's Eq. 1.
+
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 namespace eyecatch {
 
+// The ball's retinal motion over one exposure: how far its direction moved on the retina, in [azimuth,
+// elevation] of the eye frame (core/eye_coordinates.h), from the ball at shutter open seen from the eye
+// then to the ball at close seen from the eye then, divided by the exposure (rad/s). It is retinal:
+// the eye's own rotation and translation are in it, and the estimator takes them out with the two
+// poses. A streak looks the same both ways, so the sign of `rate` is unknown: the estimator takes the
+// sign its prediction favours, or none when both fit (estimator/ball_tracker.h). A streak too short to
+// tell its direction is rate 0 with a covariance that holds every streak that short.
+struct RetinalMotion {
+  double exposure_s = 0.0;
+  Eigen::Isometry3d X_WE_open = Eigen::Isometry3d::Identity(), X_WE_close = Eigen::Isometry3d::Identity();
+  Eigen::Vector2d rate = Eigen::Vector2d::Zero();  // [d azimuth, d elevation] / exposure, rad/s
+  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();  // its covariance, (rad/s)^2
+};
+
 struct BallMeasurement {
   double t_s = 0.0;                                 // when the frame was taken
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();  // eye pose of that frame
   Eigen::Vector3d z = Eigen::Vector3d::Zero();      // [azimuth, elevation, range] in E (core/eye_coordinates.h)
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // covariance of z (rad^2, rad^2, m^2)
+  std::optional<RetinalMotion> motion;              // with an exposure and perception.retinal_motion
 };
 
 }  // namespace eyecatch

@@ -123,6 +123,68 @@ struct EyeMeasurementModel {
   }
 };
 
+// The measurement with the ball's retinal motion over an exposure (core/measurement.h): the report's
+// Eq. 1 as the eye can make it, z5 = [azimuth, elevation, range, d azimuth / dt, d elevation / dt]:
+// the first three as EyeMeasurementModel's at mid-exposure, the rates the difference of the ball's
+// [az, el] at close (seen from the eye at close) and at open (from the eye at open) over the exposure T,
+// the ball at open and close p -+ v T / 2 + g T^2 / 8 from the state at mid-exposure (drag over half an
+// exposure is below a micrometre). The range rate is not measured: within one exposure the ball's
+// growth is below what a streak's outline resolves.
+using Vector5d = Eigen::Matrix<double, 5, 1>;
+using Matrix5d = Eigen::Matrix<double, 5, 5>;
+using Matrix56d = Eigen::Matrix<double, 5, 6>;
+
+struct EyeMotionMeasurementModel {
+  Eigen::Isometry3d X_EW = Eigen::Isometry3d::Identity();       // world to eye at mid-exposure
+  Eigen::Isometry3d X_EW_open = Eigen::Isometry3d::Identity();  // ... at shutter open
+  Eigen::Isometry3d X_EW_close = Eigen::Isometry3d::Identity(); // ... at close
+  double exposure_s = 0.0;
+  Eigen::Vector3d g_W{0.0, 0.0, -9.81};
+
+  template <typename T>
+  Eigen::Matrix<T, 5, 1> operator()(const Eigen::Matrix<T, 6, 1>& x) const {
+    const double h = 0.5 * exposure_s;
+    const Eigen::Matrix<T, 3, 1> p = x.template head<3>(), v = x.template tail<3>();
+    const Eigen::Matrix<T, 3, 1> fall = (0.5 * h * h * g_W).template cast<T>();
+    const Eigen::Matrix<T, 3, 1> z = EyeMeasurementModel{X_EW}(x);
+    const Eigen::Matrix<T, 3, 1> a_open = EyeSphericalFromPoint<T>(Transform(X_EW_open, Eigen::Matrix<T, 3, 1>(p - v * T(h) + fall)));
+    const Eigen::Matrix<T, 3, 1> a_close = EyeSphericalFromPoint<T>(Transform(X_EW_close, Eigen::Matrix<T, 3, 1>(p + v * T(h) + fall)));
+    Eigen::Matrix<T, 5, 1> out;
+    out << z, (a_close.template head<2>() - a_open.template head<2>()) / T(exposure_s);
+    return out;
+  }
+
+  // H = dh/dx at x, by autodiff.
+  Matrix56d Jacobian(const Vector6d& x) const;
+
+  Vector5d Residual(const Vector5d& a, const Vector5d& b) const {
+    Vector5d r = a - b;
+    r.head<3>() = EyeMeasurementModel{}.Residual(a.head<3>(), b.head<3>());
+    return r;
+  }
+
+ private:
+  template <typename T>
+  static Eigen::Matrix<T, 3, 1> Transform(const Eigen::Isometry3d& X, const Eigen::Matrix<T, 3, 1>& p) {
+    return X.linear().template cast<T>() * p + X.translation().template cast<T>();
+  }
+};
+
+// The measurement's z5 and its covariance (position and motion independent: the streak's second
+// moments and the centroid are uncorrelated under noise symmetric about the ball).
+Vector5d MotionMeasurementVector(const BallMeasurement& m);
+Matrix5d MotionMeasurementCovariance(const BallMeasurement& m);
+EyeMotionMeasurementModel MotionModel(const BallMeasurement& m, const Eigen::Vector3d& g_W);
+
+// The streak's sign (core/measurement.h): the rate's sign that the belief (at m.t_s) predicts better
+// when the other is less likely by a factor of more than 1 / min_likelihood_ratio (the Mahalanobis
+// distances of +rate and -rate against the predicted rate, linearised at the belief); otherwise only
+// the streak's line is kept: rate 0 with a variance along the line of 100 times the rate's (across it
+// the rate's own), and *line_only is set (the measurement then tells 4 components, not 5). Unchanged
+// without motion.
+BallMeasurement ResolveStreakSign(const BallMeasurement& m, const BallEstimate& belief, const Eigen::Vector3d& g_W,
+                                  bool* line_only, double min_likelihood_ratio = 0.01);
+
 // dp_E/dz of p_E = PointFromEyeSpherical(z), z = [azimuth, elevation, range].
 Eigen::Matrix3d EyePointJacobian(const Eigen::Vector3d& z);
 

@@ -15,9 +15,15 @@ namespace {
 // Bounds the work of one out-of-order arrival whatever history_s says.
 constexpr std::size_t kMaxHistory = 512;
 
-bool PositiveDefinite(const Eigen::Matrix3d& R) {
+template <int K>
+bool PositiveDefinite(const Eigen::Matrix<double, K, K>& R) {
   if (!R.allFinite() || (R - R.transpose()).cwiseAbs().maxCoeff() > 1e-9 * R.cwiseAbs().maxCoeff()) return false;
-  return Eigen::LLT<Eigen::Matrix3d>(R).info() == Eigen::Success;
+  return Eigen::LLT<Eigen::Matrix<double, K, K>>(R).info() == Eigen::Success;
+}
+
+bool ValidMotion(const std::optional<RetinalMotion>& motion) {
+  return !motion || (motion->exposure_s > 0 && motion->rate.allFinite() && PositiveDefinite<2>(motion->R) &&
+                     motion->X_WE_open.matrix().allFinite() && motion->X_WE_close.matrix().allFinite());
 }
 
 }  // namespace
@@ -54,7 +60,7 @@ const char* OutcomeName(MeasurementOutcome outcome) {
 BallTracker::BallTracker(const TrackerOptions& options) : options_(options) {
   std::string why;
   EYECATCH_CHECK(options.IsValid(&why), why);
-  gate_nis_ = ChiSquareQuantile(options.gate_probability, 3);
+  for (int dof = 3; dof <= 5; ++dof) gate_nis_[dof - 3] = ChiSquareQuantile(options.gate_probability, dof);
   filter_ = internal::MakeBallFilter(
       options.filter, UkfOptions{options.ukf_alpha, options.ukf_beta, options.ukf_kappa, options.update_iterations},
       options.model, options.accel_noise_psd);
@@ -90,7 +96,11 @@ void BallTracker::Process(Entry& e, const std::optional<BallEstimate>& prior, in
     return;
   }
   BallEstimate b = filter_->Predict(*prior, e.m.t_s);
-  const auto inn = filter_->Update(b, e.m, gate_nis_);
+  e.dof = filter_->Dof(e.m);
+  bool line_only = false;
+  const BallMeasurement m = e.dof == 5 ? ResolveStreakSign(e.m, b, options_.model.g_W, &line_only) : e.m;
+  if (line_only) e.dof = 4;
+  const auto inn = filter_->Update(b, m, gate_nis(e.dof));
   if (!inn) {
     e.outcome = MeasurementOutcome::kUpdateFailed;
     e.posterior = prior;
@@ -116,8 +126,8 @@ void BallTracker::Process(Entry& e, const std::optional<BallEstimate>& prior, in
 UpdateReport BallTracker::Update(const BallMeasurement& m) {
   UpdateReport report;
   report.lateness_s = std::isfinite(now_) ? std::max(0.0, now_ - m.t_s) : 0.0;
-  if (!std::isfinite(m.t_s) || !m.z.allFinite() || !(m.z[2] > 0) || !PositiveDefinite(m.R) ||
-      !m.X_WE.matrix().allFinite()) {
+  if (!std::isfinite(m.t_s) || !m.z.allFinite() || !(m.z[2] > 0) || !PositiveDefinite<3>(m.R) ||
+      !m.X_WE.matrix().allFinite() || !ValidMotion(m.motion)) {
     report.outcome = MeasurementOutcome::kInvalid;
     return report;
   }
@@ -139,6 +149,7 @@ UpdateReport BallTracker::Update(const BallMeasurement& m) {
   }
   report.outcome = history_[i].outcome;
   report.nis = history_[i].nis;
+  report.dof = history_[i].dof;
   report.resequenced = static_cast<int>(history_.size() - i - 1);
   now_ = std::max(now_, m.t_s);
   Trim();

@@ -11,8 +11,12 @@
 // - Filters: `ukf` (default), `ekf` or `kf` (estimator/internal/ball_filter.h), on the ballistic model
 //   with the white-acceleration process noise of estimator/ball_models.h.
 // - Missing measurements: the estimate is only predicted (its covariance grows).
+// - Retinal motion (core/measurement.h): a measurement that carries it is the 5-D one of
+//   estimator/ball_models.h (ukf, ekf; the kf takes its position only), the streak's sign taken from
+//   the prediction (ResolveStreakSign) each time the measurement is run.
 // - Gate: a measurement whose NIS against the prediction exceeds the chi-square bound of
-//   gate_probability (3 degrees of freedom) is rejected and reported with its NIS. After
+//   gate_probability (3 degrees of freedom; with motion 5, or 4 when only the streak's line is kept)
+//   is rejected and reported with its NIS. After
 //   reacquire_after rejections in a row the track restarts from the newest measurement (a filter
 //   that has lost the ball would otherwise reject it for ever).
 // - Latency: measurements are applied at their own time. The tracker keeps the posteriors of the
@@ -20,6 +24,8 @@
 //   time order and the later ones are re-applied from the posterior before it; one older than the
 //   history is dropped as too late. The estimate is then re-predicted to the current time.
 
+#include <algorithm>
+#include <array>
 #include <deque>
 #include <limits>
 #include <memory>
@@ -69,6 +75,7 @@ const char* OutcomeName(MeasurementOutcome outcome);
 struct UpdateReport {
   MeasurementOutcome outcome = MeasurementOutcome::kInvalid;
   double nis = std::numeric_limits<double>::quiet_NaN();  // against the prediction (NaN when starting)
+  int dof = 3;              // the NIS's degrees of freedom: with retinal motion 5 (4: its line only)
   double lateness_s = 0.0;  // current time minus the measurement's time, on arrival
   int resequenced = 0;      // later measurements re-applied because this one came out of order
 
@@ -96,8 +103,8 @@ class BallTracker {
   // The belief at the newest measurement's time (or earlier, when that one was rejected).
   std::optional<BallEstimate> posterior() const;
   double now_s() const { return now_; }
-  // The NIS bound of the gate (infinity without a gate).
-  double gate_nis() const { return gate_nis_; }
+  // The NIS bound of the gate (infinity without a gate), of a measurement of dof (3 to 5) components.
+  double gate_nis(int dof = 3) const { return gate_nis_[std::clamp(dof, 3, 5) - 3]; }
   int covariance_repairs() const;
   const TrackerOptions& options() const { return options_; }
 
@@ -106,6 +113,7 @@ class BallTracker {
     BallMeasurement m;
     MeasurementOutcome outcome = MeasurementOutcome::kApplied;
     double nis = std::numeric_limits<double>::quiet_NaN();
+    int dof = 3;
     int rejected_in_row = 0;              // consecutive rejections ending with this entry
     std::optional<BallEstimate> posterior;
   };
@@ -116,7 +124,7 @@ class BallTracker {
   void Refresh();
 
   TrackerOptions options_;
-  double gate_nis_ = 0.0;
+  std::array<double, 3> gate_nis_{};  // of 3, 4 and 5 degrees of freedom
   std::unique_ptr<internal::BallFilter> filter_;
   std::optional<BallEstimate> base_;   // the belief before history_.front() (nullopt: no track yet)
   int base_rejected_in_row_ = 0;

@@ -434,6 +434,13 @@ void BallDetector::Impl::SetMeasurement(const Eigen::Vector3d& axis, double rho,
   m.R(2, 2) += std::pow(o_.depth_weber * range, 2);
   // The ball's size is known only to its range (vary.ball_radius_m): range scales with it.
   if (radius_rel_sigma_ > 0) m.R(2, 2) += std::pow(radius_rel_sigma_ * range, 2);
+  if (o_.retinal_motion && det->streak && frame.X_WE_open && frame.exposure_s > 0) {
+    RetinalMotion& motion = m.motion.emplace();
+    motion.exposure_s = frame.exposure_s;
+    motion.X_WE_open = *frame.X_WE_open, motion.X_WE_close = frame.X_WE;
+    motion.rate = det->streak->d_azel / frame.exposure_s;
+    motion.R = det->streak->cov / (frame.exposure_s * frame.exposure_s);
+  }
   det->image_measurement = m;
   det->measurement = neural_ ? neural_->Apply(m, frame.frame_index) : m;
 }

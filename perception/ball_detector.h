@@ -44,7 +44,17 @@
 //     evidence instead (internal/detector_impl.h, pooled_measure.cc): segmentation on the image
 //     box-filtered at the scale the noise needs, and the cap fitted to all raw pixels' coverages, whose
 //     noise the sensor model predicts; a ball the noise hides is low_snr.
-//  7. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
+//  7. Retinal motion (with an exposure; retinal_motion.cc): the streak's vector from the coverage's
+//     second moments about the axis: a disc swept by L along phi adds L^2 / 12 along phi, so their
+//     anisotropy a = (m00 - m11, 2 m01) = L^2 / 12 (cos 2 phi, sin 2 phi) tells L and phi (not the sign),
+//     each component with the noise the pixels' coverage noise gives it plus floors; the streak's
+//     components then have sigma 6 sigma_a / L. A streak whose a is within streak_sigmas of its noise is
+//     [0, 0] with a covariance that holds every streak that short. With retinal_motion the
+//     measurement carries it over the exposure as a rate (core/measurement.h). Not yet a scene key:
+//     on the perception grid the moments' streak is within 3 sigma in about 80% of frames only (the
+//     coverage's tails and shading move the second moments by up to several rho^2 / 4), short of
+//     what the filter needs; the perception grid scores it (GridFrame::streak_*).
+//  8. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
 
 #include <cstdint>
 #include <memory>
@@ -152,6 +162,14 @@ struct DetectorOptions {
   double streak_along_share = 0.25;
   double streak_along_unstamped = 0.5;
   double smeared_rho_share = 0.1;
+  // Retinal motion (step 7): whether the measurement carries it, the streak's significance, and the
+  // anisotropy's noise floors: streak_floor_px2 local pixels squared (the pixel grid's and the
+  // renderer's few time samples per pixel) and streak_rel of the disc's own moment rho^2 / 4 (shading
+  // and the coverage's tails: a streak is not exactly a swept disc).
+  bool retinal_motion = false;
+  double streak_sigmas = 3.0;
+  double streak_floor_px2 = 0.1;
+  double streak_rel = 0.05;
   NoiseModel noise_model = NoiseModel::kImage;
   NeuralNoiseOptions neural;
   // image: the observer's acuity still limits direction: noise of this spread across the line of sight,
@@ -187,6 +205,16 @@ struct FrameInfo {
   std::optional<Eigen::Isometry3d> X_WE_open;  // the eye pose at shutter open (with an exposure)
 };
 
+// The ball's streak over an exposure (step 7): [d azimuth, d elevation] from one end to the other
+// (rad; which end is first the image cannot tell) and its covariance. `resolved` false: too short to
+// tell its direction, [0, 0] with a covariance that holds every streak that short.
+struct Streak {
+  double length_rad = 0.0;  // the length the moments show, sqrt(12 |a|), resolved or not
+  Eigen::Vector2d d_azel = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();
+  bool resolved = false;
+};
+
 struct Detection {
   std::optional<BallMeasurement> measurement;        // as the observer sees it (its noise model's)
   std::optional<BallMeasurement> image_measurement;  // as the image shows it: before the observer's noise
@@ -207,6 +235,7 @@ struct Detection {
   Eigen::Matrix3d fit_unit_cov = Eigen::Matrix3d::Zero();  // the fit's (J^T J)^-1 (t_az, t_el, rho)
   double pixel_rad = 0.0;        // local pixel size at the centre
   double snr = 0.0;              // pooled: the fitted cap's matched-filter signal to noise (0: a clean image)
+  std::optional<Streak> streak;  // with an exposure, when the ball's coverage was measured
   int binning = 1;               // measured on the image binned this many pixels a side (pixel fields: the image's)
 };
 

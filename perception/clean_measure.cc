@@ -110,6 +110,7 @@ internal::CleanElongation CoverageElongation(const internal::CoveredPixels& cove
   e.lmin = std::max(0.0, eig.eigenvalues()[0]), e.lmax = std::max(0.0, eig.eigenvalues()[1]);
   e.sweep = std::sqrt(12.0 * std::max(0.0, e.lmax - e.lmin));
   e.major_E = eig.eigenvectors()(0, 1) * t_az + eig.eigenvectors()(1, 1) * t_el;
+  e.anisotropy = Eigen::Vector2d(M(0, 0) - M(1, 1), 2.0 * M(0, 1));
   e.edge_omega2 = edge_omega2;
   return e;
 }
@@ -176,6 +177,11 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   // and the centre follows the path. L: the eye's sweep (the efference copy) or, when the coverage
   // shows a tail (the ball's own motion, which nothing else tells), the streak the moments measure.
   const double streak = pass.coverage.grown ? std::max(elongation.sweep, eye_sweep) : eye_sweep;
+  if (frame.exposure_s > 0) {
+    const double sigma_alpha = std::max(o_.fit.prior_sigma, fit->sigma);
+    SetStreak(moments.axis0, fit->rho, elongation.anisotropy,
+              internal::CleanAnisotropySigma(pass.covered, moments.axis0, moments.omega, sigma_alpha), pixel, det);
+  }
   CleanVerdict(moments, elongation, cap, occluded_below, eye_sweep, frame, CleanCovariance(cap.fit, pixel, streak), det);
 }
 

@@ -17,6 +17,7 @@ bool NeuralNoiseOptions::IsValid(std::string* why) const {
   if (!(acuity_rad > 0)) return fail("acuity_rad must be > 0");
   if (!(e2_rad > 0)) return fail("e2_rad must be > 0");
   if (!(depth_weber >= 0)) return fail("depth_weber must be >= 0");
+  if (!(speed_weber >= 0)) return fail("speed_weber must be >= 0");
   return true;
 }
 
@@ -41,6 +42,14 @@ BallMeasurement NeuralNoise::Apply(const BallMeasurement& m, std::uint64_t frame
   for (int k = 0; k < 3; ++k) out.z[k] += std::sqrt(R(k, k)) * rng.Normal();
   out.z[2] = std::max(out.z[2], 1e-3);  // a range stays positive
   out.R += R;
+  if (out.motion) {
+    const double cos_el = std::max(0.05, std::cos(m.z[1]));
+    const Eigen::Vector2d& rate = m.motion->rate;
+    const double sigma = options_.speed_weber * std::hypot(rate.x() * cos_el, rate.y());
+    const Eigen::Vector2d sd(sigma / cos_el, sigma);
+    for (int k = 0; k < 2; ++k) out.motion->rate[k] += sd[k] * rng.Normal();
+    out.motion->R += sd.cwiseAbs2().asDiagonal();
+  }
   return out;
 }
 

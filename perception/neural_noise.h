@@ -10,6 +10,9 @@
 // sigma_spatial^2, sigma_depth^2). Apply() draws n ~ N(0, R_neural) from the stream keyed by (seed,
 // frame index) (StreamPurpose::kPerceptionNoise), adds it to z and R_neural to z's covariance: one
 // frame's noise is the same whichever thread computes it.
+// Retinal motion (core/measurement.h), sensed by its own channel: noise of speed_weber times the
+// retinal speed, the same along and across the motion (speed discrimination's Weber fraction, 0.06-0.07
+// over 0.1-20 deg/s: McKee 1981, Vision Res 21:491), drawn after z's from the same stream.
 
 #include <cstdint>
 #include <string>
@@ -22,6 +25,7 @@ struct NeuralNoiseOptions {
   double acuity_rad = 2.908882086657216e-4;  // MAR0: 1 arcmin (20/20)
   double e2_rad = 0.04363323129985824;       // eccentricity at which the spread doubles: 2.5 degrees
   double depth_weber = 0.05;                 // sigma_depth / range
+  double speed_weber = 0.065;                // sigma of a retinal motion / its speed
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* why) const;

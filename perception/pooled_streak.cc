@@ -41,6 +41,8 @@ internal::PooledStreak internal::CoverageStreak(const PooledPass& pass, const Ca
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(M);
   s.length = std::sqrt(12.0 * std::max(0.0, spread - noise));
   s.major = eig.eigenvectors().col(1);
+  s.anisotropy = Eigen::Vector2d(M(0, 0) - M(1, 1), 2.0 * M(0, 1));
+  s.anisotropy_sigma = std::sqrt(0.5 * (var_diff + var_cross)) / w;
   return s;
 }
 

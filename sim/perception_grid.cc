@@ -26,6 +26,27 @@ struct Draw {
   Eigen::Vector3d p_open, p_close;
 };
 
+// The streak against the ball's true retinal path over the exposure (GridFrame).
+void ScoreStreak(const perception::Streak& s, const Draw& d, GridFrame* fr, GridCell* cell) {
+  const Eigen::Vector3d a_open = EyeSphericalFromPoint<double>(Eigen::Vector3d(d.X_open.inverse() * d.p_open));
+  const Eigen::Vector3d a_close = EyeSphericalFromPoint<double>(Eigen::Vector3d(d.X_close.inverse() * d.p_close));
+  const Eigen::Vector2d truth(WrapAngle(a_close[0] - a_open[0]), a_close[1] - a_open[1]);
+  const Eigen::Vector2d err = (s.d_azel - truth).norm() <= (s.d_azel + truth).norm() ? Eigen::Vector2d(s.d_azel - truth)
+                                                                                      : Eigen::Vector2d(-s.d_azel - truth);
+  const Eigen::Matrix2d info = s.cov.inverse();
+  fr->streak = true, fr->streak_resolved = s.resolved;
+  fr->streak_md = std::sqrt(err.dot(info * err));
+  const double cos_el = std::cos(a_close[1]);
+  auto length = [&](const Eigen::Vector2d& v) { return RadToDeg(std::hypot(v.x() * cos_el, v.y())) * 60.0; };
+  fr->streak_true_arcmin = length(truth), fr->streak_arcmin = RadToDeg(s.length_rad) * 60.0;
+  if (truth.norm() > 0) {
+    const Eigen::Vector2d u = truth.normalized();
+    fr->streak_along_z = err.dot(u) / std::sqrt(u.dot(s.cov * u));
+  }
+  ++cell->streaks;
+  cell->streak_inside += fr->streak_md <= 3.0;
+}
+
 // Whether the ball is wholly visible at close (every pixel whose centre ray lies inside its cap sees
 // it, and there are at least min_pixels of them) and clear of the image's border at both ends (its cap, 1.3 times wider plus
 // a degree, lands on the image).
@@ -198,6 +219,7 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           fr.reason = det.reason;
           fr.radius_px = det.radius_px;
           fr.snr = det.snr;
+          if (det.streak) ScoreStreak(*det.streak, d, &fr, &cell);
           if (!det.measurement) continue;
           fr.measured = true;
           ++cell.measured;
@@ -269,13 +291,13 @@ double Share(int n, int of) { return of > 0 ? static_cast<double>(n) / of : std:
 std::string GridCsv(const std::vector<GridCell>& cells) {
   std::string out =
       "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,frames,measured,measured_share,direction_inside_3sigma,"
-      "range_inside_3sigma,median_direction_arcmin,median_direction_px,median_range_percent,reasons\n";
+      "range_inside_3sigma,median_direction_arcmin,median_direction_px,median_range_percent,streaks,streak_inside_3sigma,reasons\n";
   char b[256];
   for (const GridCell& c : cells) {
-    std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,", c.light_level, c.exposure.exposure_s,
+    std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,", c.light_level, c.exposure.exposure_s,
                   EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(), c.color.z(), c.frames, c.measured, Share(c.measured, c.frames),
                   Share(c.direction_inside, c.measured), Share(c.range_inside, c.measured), c.median_direction_arcmin,
-                  c.median_direction_px, c.median_range_percent);
+                  c.median_direction_px, c.median_range_percent, c.streaks, Share(c.streak_inside, c.streaks));
     out += b + Reasons(c) + "\n";
   }
   return out;
@@ -284,15 +306,17 @@ std::string GridCsv(const std::vector<GridCell>& cells) {
 std::string GridFramesCsv(const std::vector<GridCell>& cells) {
   std::string out =
       "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,distance_m,ecc_deg,measured,reason,radius_px,snr,"
-      "direction_md,range_z,direction_arcmin,range_percent,direction_sigma_arcmin,range_sigma_percent,rho_arcmin\n";
-  char b[320];
+      "direction_md,range_z,direction_arcmin,range_percent,direction_sigma_arcmin,range_sigma_percent,rho_arcmin,streak,"
+      "streak_resolved,streak_md,streak_along_z,streak_true_arcmin,streak_arcmin\n";
+  char b[400];
   for (const GridCell& c : cells) {
     for (const GridFrame& f : c.frame_results) {
-      std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
+      std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
                     c.exposure.exposure_s, EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(),
                     c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, perception::ReasonName(f.reason), f.radius_px, f.snr,
                     f.direction_md, f.range_z, f.direction_arcmin, f.range_percent, f.direction_sigma_arcmin,
-                    f.range_sigma_percent, f.rho_arcmin);
+                    f.range_sigma_percent, f.rho_arcmin, f.streak ? 1 : 0, f.streak_resolved ? 1 : 0, f.streak_md,
+                    f.streak_along_z, f.streak_true_arcmin, f.streak_arcmin);
       out += b;
     }
   }

@@ -67,6 +67,13 @@ struct GridFrame {
   double direction_arcmin = 0.0, range_percent = 0.0;
   double direction_sigma_arcmin = 0.0, range_sigma_percent = 0.0;  // the measurement's (direction: RMS of its axes)
   double rho_arcmin = 0.0;     // the ball's measured angular radius
+  // With an exposure and the ball's coverage measured: its streak (perception::Streak) against the true
+  // one (the ball's [az, el] at close from the eye at close less at open from the eye at open), the
+  // sign taken nearer the truth (a streak has none): Mahalanobis distance (2 dof), the error along the
+  // true streak in its sigmas (signed: + too long), the true length and the moments' (arcmin, resolved or not).
+  bool streak = false, streak_resolved = false;
+  double streak_md = 0.0, streak_along_z = 0.0;
+  double streak_true_arcmin = 0.0, streak_arcmin = 0.0;
 };
 
 struct GridCell {
@@ -78,6 +85,7 @@ struct GridCell {
   int measured = 0;
   int direction_inside = 0;    // of the measured: inside 3 sigma in direction (Mahalanobis, 2 dof)
   int range_inside = 0;        // ... and in range
+  int streaks = 0, streak_inside = 0;  // frames with a streak measured, and inside 3 sigma (2 dof)
   double median_direction_arcmin = 0.0, median_range_percent = 0.0;  // of the measured
   double median_direction_px = 0.0;  // in local pixels (the camera's angular pixel size there)
   std::int64_t primary_rays = 0, full_primary_rays = 0;  // rendered, of the counted frames (render::Frame)

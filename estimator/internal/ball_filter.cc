@@ -8,42 +8,61 @@
 namespace eyecatch::estimator::internal {
 namespace {
 
-// The UKF and EKF share their models and differ only in the filter type.
-template <typename Filter>
+template <int M>
+std::optional<BallFilter::Result> ResultOf(const std::optional<Innovation<M>>& inn) {
+  if (!inn) return std::nullopt;
+  return BallFilter::Result{inn->nis, inn->applied};
+}
+
+// The UKF and EKF share their models and differ only in the filter type, one for each measurement
+// size.
+template <template <int, int> class Filter>
 class ModelFilter final : public BallFilter {
  public:
-  ModelFilter(Filter filter, const BallisticParams& model, double q) : filter_(std::move(filter)), f_{model}, q_(q) {}
+  ModelFilter(Filter<6, 3> f3, Filter<6, 5> f5, const BallisticParams& model, double q)
+      : f3_(std::move(f3)), f5_(std::move(f5)), f_{model}, q_(q) {}
 
   BallEstimate Predict(const BallEstimate& belief, double t_s) override {
     if (!(t_s > belief.t_s)) return belief;
     const double dt = t_s - belief.t_s;
-    filter_.Reset(belief.x, belief.P);
-    filter_.Predict(f_, dt, WhiteAccelerationNoise(q_, dt));
+    f3_.Reset(belief.x, belief.P);
+    f3_.Predict(f_, dt, WhiteAccelerationNoise(q_, dt));
     BallEstimate out;
     out.t_s = t_s;
-    out.x = filter_.x();
-    out.P = filter_.P();
+    out.x = f3_.x();
+    out.P = f3_.P();
     return out;
   }
 
-  std::optional<Innovation<3>> Update(BallEstimate& belief, const BallMeasurement& m, double max_nis) override {
-    filter_.Reset(belief.x, belief.P);
-    auto inn = filter_.Update(EyeMeasurementModel{m.X_WE.inverse()}, m.z, m.R, max_nis);
-    belief.x = filter_.x();
-    belief.P = filter_.P();  // a repaired P is kept even when the update was gated
-    return inn;
+  int Dof(const BallMeasurement& m) const override { return m.motion ? 5 : 3; }
+
+  std::optional<Result> Update(BallEstimate& belief, const BallMeasurement& m, double max_nis) override {
+    if (m.motion) {
+      f5_.Reset(belief.x, belief.P);
+      const auto inn = f5_.Update(MotionModel(m, f_.params.g_W), MotionMeasurementVector(m),
+                                  MotionMeasurementCovariance(m), max_nis);
+      belief.x = f5_.x();
+      belief.P = f5_.P();
+      return ResultOf(inn);
+    }
+    f3_.Reset(belief.x, belief.P);
+    const auto inn = f3_.Update(EyeMeasurementModel{m.X_WE.inverse()}, m.z, m.R, max_nis);
+    belief.x = f3_.x();
+    belief.P = f3_.P();  // a repaired P is kept even when the update was gated
+    return ResultOf(inn);
   }
 
   int repairs() const override {
-    if constexpr (requires { filter_.repairs(); }) {
-      return filter_.repairs();
+    if constexpr (requires { f3_.repairs(); }) {
+      return f3_.repairs() + f5_.repairs();
     } else {
       return 0;
     }
   }
 
  private:
-  Filter filter_;
+  Filter<6, 3> f3_;
+  Filter<6, 5> f5_;
   const BallisticProcessModel f_;
   const double q_;
 };
@@ -65,15 +84,17 @@ class ConvertedKf final : public BallFilter {
     return out;
   }
 
-  std::optional<Innovation<3>> Update(BallEstimate& belief, const BallMeasurement& m, double max_nis) override {
+  int Dof(const BallMeasurement&) const override { return 3; }
+
+  std::optional<Result> Update(BallEstimate& belief, const BallMeasurement& m, double max_nis) override {
     const ConvertedMeasurement c = ConvertToWorld(m);
     Matrix36d H = Matrix36d::Zero();
     H.leftCols<3>().setIdentity();
     kf_.Reset(belief.x, belief.P);
-    auto inn = kf_.Update(H, c.p_W, c.R_W, max_nis);
+    const auto inn = kf_.Update(H, c.p_W, c.R_W, max_nis);
     belief.x = kf_.x();
     belief.P = kf_.P();
-    return inn;
+    return ResultOf(inn);
   }
 
  private:
@@ -88,11 +109,12 @@ std::unique_ptr<BallFilter> MakeBallFilter(FilterKind kind, const UkfOptions& uk
                                            double accel_noise_psd) {
   switch (kind) {
     case FilterKind::kUkf:
-      return std::make_unique<ModelFilter<UnscentedKalmanFilter<6, 3>>>(UnscentedKalmanFilter<6, 3>(ukf), model,
-                                                                       accel_noise_psd);
+      return std::make_unique<ModelFilter<UnscentedKalmanFilter>>(
+          UnscentedKalmanFilter<6, 3>(ukf), UnscentedKalmanFilter<6, 5>(ukf), model, accel_noise_psd);
     case FilterKind::kEkf:
-      return std::make_unique<ModelFilter<ExtendedKalmanFilter<6, 3>>>(
-          ExtendedKalmanFilter<6, 3>(ukf.update_iterations), model, accel_noise_psd);
+      return std::make_unique<ModelFilter<ExtendedKalmanFilter>>(ExtendedKalmanFilter<6, 3>(ukf.update_iterations),
+                                                                 ExtendedKalmanFilter<6, 5>(ukf.update_iterations),
+                                                                 model, accel_noise_psd);
     case FilterKind::kKf:
       return std::make_unique<ConvertedKf>(model, accel_noise_psd);
   }

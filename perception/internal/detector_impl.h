@@ -117,6 +117,7 @@ struct CleanMoments {
 struct CleanElongation {
   double lmin = 0.0, lmax = 0.0, sweep = 0.0;
   Eigen::Vector3d major_E = Eigen::Vector3d::UnitY();
+  Eigen::Vector2d anisotropy = Eigen::Vector2d::Zero();  // (m00 - m11, 2 m01) (retinal_motion.cc)
   double edge_omega2 = 0.0;
 };
 
@@ -163,7 +164,14 @@ struct PooledCap {
 struct PooledStreak {
   double length = 0.0;
   Eigen::Vector2d major = Eigen::Vector2d::UnitX();
+  // CoverageStreak's: the moments' anisotropy (m00 - m11, 2 m01) and the sigma of each component.
+  Eigen::Vector2d anisotropy = Eigen::Vector2d::Zero();
+  double anisotropy_sigma = 0.0;
 };
+
+// The sigma of each component of the clean coverage's anisotropy about `axis` (retinal_motion.cc):
+// the edge band's coverage noise sigma_alpha through each pixel's weight in it.
+double CleanAnisotropySigma(const CoveredPixels& covered, const Eigen::Vector3d& axis, double omega, double sigma_alpha);
 
 // The streak the unmixed coverages of a pass show around its fitted cap (pooled_streak.cc).
 PooledStreak CoverageStreak(const PooledPass& pass, const CapFit& fit);
@@ -268,6 +276,12 @@ class BallDetector::Impl {
   // detection keeps it as the image showed it and as the observer sees it (neural noise added).
   void SetMeasurement(const Eigen::Vector3d& axis, double rho, const Eigen::Matrix3d& cov, const FrameInfo& frame,
                       Detection* det) const;
+  // With an exposure (retinal_motion.cc): the streak from the coverage's anisotropy about `axis` (its
+  // second moments' (m00 - m11, 2 m01) in the tangent plane there, L^2 / 12 (cos 2 phi, sin 2 phi) for
+  // a disc swept by L along phi) with the sigma of its components from the pixels' noise; rho the
+  // ball's angular radius (a share of its disc's moment rho^2 / 4 is the anisotropy's floor).
+  void SetStreak(const Eigen::Vector3d& axis, double rho, const Eigen::Vector2d& anisotropy, double sigma, double pixel,
+                 Detection* det) const;
   // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
   bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
   // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.

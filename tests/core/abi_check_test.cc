@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,7 +18,8 @@ TEST(AbiCheck, AnotherAlignmentIsReportedWithTheFix) {
     FAIL() << "no error";
   } catch (const std::logic_error& e) {
     EXPECT_THAT(e.what(), testing::HasSubstr("sizeof(BallMeasurement) 320"));
-    EXPECT_THAT(e.what(), testing::HasSubstr("sizeof(BallMeasurement) 240"));
+    // The library's own layout: this test is compiled with its definitions (TheSameLayoutPasses).
+    EXPECT_THAT(e.what(), testing::HasSubstr("sizeof(BallMeasurement) " + std::to_string(sizeof(BallMeasurement))));
     EXPECT_THAT(e.what(), testing::HasSubstr("find_package(eyecatch)"));
   }
 }

@@ -8,6 +8,9 @@
 //   sigma = acuity (1 + e / E2) at eccentricity e (sigma / cos(elevation) for the azimuth), range with a
 //   Weber fraction; R is the noise's true covariance; frames every 10 ms for 0.3 s, then every 20 ms
 //   (the report's steps). Every draw comes from a stream keyed by (seed, run, what, frame).
+// - retinal motion (exposure_s > 0): the ball's [az, el] at shutter close from the eye then less at open
+//   from the eye then, over the exposure (core/measurement.h), with noise of speed_weber times the
+//   retinal speed plus motion_floor_rad_s, and its sign dropped at random (a streak has none).
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +38,9 @@ struct Scenario {
   double acuity_rad = 1.0 * kArcmin;
   double e2_rad = 2.5 * 3.14159265358979323846 / 180.0;
   double depth_weber = 0.05;
+  double exposure_s = 0.0;               // > 0: measurements carry the retinal motion
+  double speed_weber = 0.065;
+  double motion_floor_rad_s = 0.01;
   std::vector<double> checkpoints{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
   double end_s = 1.1;
   std::uint64_t seed = 2024;
@@ -81,6 +87,29 @@ inline Eigen::Isometry3d EyePose(const Eigen::Vector3d& p_WE, const Eigen::Vecto
   return X;
 }
 
+// The retinal motion over an exposure centred on frame k (the eye turning with its lagged target).
+inline void AddMotion(const Scenario& s, const std::vector<Frame>& truth, std::size_t k, std::size_t lag,
+                      RandomStream* rng, BallMeasurement* m) {
+  const double h = 0.5 * s.exposure_s;
+  auto ball_at = [&](std::size_t i, double dt) {
+    return Eigen::Vector3d(truth[i].x.head<3>() + truth[i].x.tail<3>() * dt + 0.5 * dt * dt * s.model.g_W);
+  };
+  RetinalMotion& motion = m->motion.emplace();
+  motion.exposure_s = s.exposure_s;
+  motion.X_WE_open = EyePose(s.p_WE, ball_at(lag, -h));
+  motion.X_WE_close = EyePose(s.p_WE, ball_at(lag, h));
+  const Eigen::Vector3d a_open = EyeSphericalFromPoint<double>(Eigen::Vector3d(motion.X_WE_open.inverse() * ball_at(k, -h)));
+  const Eigen::Vector3d a_close = EyeSphericalFromPoint<double>(Eigen::Vector3d(motion.X_WE_close.inverse() * ball_at(k, h)));
+  const Eigen::Vector2d rate = (a_close - a_open).head<2>() / s.exposure_s;
+  const double cos_el = std::cos(m->z[1]);
+  const double sigma = s.speed_weber * std::hypot(rate.x() * cos_el, rate.y()) + s.motion_floor_rad_s;
+  const Eigen::Vector2d sd(sigma / cos_el, sigma);
+  motion.R = sd.cwiseAbs2().asDiagonal();
+  motion.rate = rate;
+  for (int i = 0; i < 2; ++i) motion.rate[i] += sd[i] * rng->Normal();
+  if (rng->Uniform() < 0.5) motion.rate = -motion.rate;
+}
+
 inline BallMeasurement Measure(const Scenario& s, const std::vector<Frame>& truth, std::size_t k, int run) {
   // The eye looks where the ball was gaze_lag_s ago.
   std::size_t lag = k;
@@ -97,6 +126,7 @@ inline BallMeasurement Measure(const Scenario& s, const std::vector<Frame>& trut
   RandomStream rng(s.seed, StreamPurpose::kTest, {static_cast<std::uint64_t>(run), 2, k});
   m.z = z;
   for (int i = 0; i < 3; ++i) m.z[i] += sd[i] * rng.Normal();
+  if (s.exposure_s > 0) AddMotion(s, truth, k, lag, &rng, &m);
   return m;
 }
 
