@@ -16,7 +16,7 @@ option(EYECATCH_PYTHON "Build the Python package eyecatch (pybind11; not with EY
 # Third-party libraries, all Debian 12 packages (tools/debian-packages.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(embree 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(OpenImageIO REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
@@ -24,6 +24,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+# The video writer (render/video_writer.h) uses FFmpeg's libraries directly (libx264 through libavcodec).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFmpeg REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 
 include(GNUInstallDirs)
 include(cmake/EyecatchFlags.cmake)
