@@ -44,16 +44,19 @@
 //     evidence instead (internal/detector_impl.h, pooled_measure.cc): segmentation on the image
 //     box-filtered at the scale the noise needs, and the cap fitted to all raw pixels' coverages, whose
 //     noise the sensor model predicts; a ball the noise hides is low_snr.
-//  7. Retinal motion (with an exposure; retinal_motion.cc): the streak's vector from the coverage's
-//     second moments about the axis: a disc swept by L along phi adds L^2 / 12 along phi, so their
-//     anisotropy a = (m00 - m11, 2 m01) = L^2 / 12 (cos 2 phi, sin 2 phi) tells L and phi (not the sign),
-//     each component with the noise the pixels' coverage noise gives it plus floors; the streak's
-//     components then have sigma 6 sigma_a / L. A streak whose a is within streak_sigmas of its noise is
-//     [0, 0] with a covariance that holds every streak that short. With retinal_motion the
-//     measurement carries it over the exposure as a rate (core/measurement.h). Not yet a scene key:
-//     on the perception grid the moments' streak is within 3 sigma in about 80% of frames only (the
-//     coverage's tails and shading move the second moments by up to several rho^2 / 4), short of
-//     what the filter needs; the perception grid scores it (GridFrame::streak_*).
+//  7. Retinal motion (with an exposure; retinal_motion.cc): the streak's vector, first from the
+//     coverage's second moments about the axis (a disc swept by L along phi adds L^2 / 12 along phi:
+//     their anisotropy (m00 - m11, 2 m01) = L^2 / 12 (cos 2 phi, sin 2 phi) tells L and phi, not the
+//     sign), then from the swept cap fitted to the coverages from there (perception/swept_cap_fit.h;
+//     on a clean image the blob's interior unmixed too, since a streak's ball covers it only part of
+//     the exposure), its covariance the fit's plus streak_length_share of L and streak_radius_share
+//     of rho every way. A streak whose anisotropy is within streak_sigmas of its noise is [0, 0] with
+//     a covariance that holds every streak that short; one the fit cannot hold (it runs off the
+//     region, or is longer than streak_max_diameters, its faint middle lost) is none. With
+//     retinal_motion the measurement carries it over the exposure as a rate (core/measurement.h). Not
+//     yet a scene key: on the perception grid (seeds 1 and 2, bright and 40 e-, 5-20 ms) a measured
+//     frame's streak holds the truth within 3 sigma in 93% of frames (resolved ones 89-91%), short of
+//     the 97% the filter needs; the grid scores it (GridFrame::streak_*).
 //  8. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
 
 #include <cstdint>
@@ -170,6 +173,20 @@ struct DetectorOptions {
   double streak_sigmas = 3.0;
   double streak_floor_px2 = 0.1;
   double streak_rel = 0.05;
+  // The swept cap fitted from the moments' streak (perception/swept_cap_fit.h): its caps at most
+  // streak_spacing_px local pixels apart, at most streak_max_positions of them; a fit with less than
+  // streak_inside_fraction of it on the region's pixels gives no streak.
+  double streak_spacing_px = 0.35;
+  int streak_max_positions = 32;
+  double streak_inside_fraction = 0.98;  // of the swept cap on the region's pixels, else no streak
+  // What the swept cap does not model (the ball's shading, the coverage's systematic errors, which
+  // the residuals take for independent noise): the streak's sigma every way grows by
+  // streak_length_share of its length and streak_radius_share of the ball's angular radius.
+  double streak_length_share = 0.2;
+  double streak_radius_share = 0.25;
+  // A streak longer than this many diameters (its middle covered for less than 1 / that of the
+  // exposure, fading into the background where the coverage is measured) gives no streak.
+  double streak_max_diameters = 2.0;
   NoiseModel noise_model = NoiseModel::kImage;
   NeuralNoiseOptions neural;
   // image: the observer's acuity still limits direction: noise of this spread across the line of sight,

@@ -9,77 +9,10 @@
 #include <Eigen/Geometry>
 
 #include "core/units.h"
-#include "perception/internal/footprint_model.h"
+#include "perception/internal/cap_models.h"
 
 namespace eyecatch::perception {
 namespace {
-
-struct Model {
-  double alpha;   // predicted coverage
-  double grad[3]; // d alpha / d (delta_az, delta_el, rho)
-  bool transitional;
-};
-
-// The cap and what every pixel's model needs of it.
-struct Cap {
-  Eigen::Vector3d a;
-  internal::CapTerms terms;
-  Cap(const Eigen::Vector3d& axis, double r) : a(axis), terms(axis, r) {}
-};
-
-// A pixel's footprints: on a cap smaller than a few pixels the straight edge is a poor model of the
-// pixel's share, so the footprint is split into k x k sub-pixels (k up to 4, by the cap's size in
-// pixels), each modelled alike and averaged. Appends them, returns k.
-int AddFootprints(const CoverageSample& px, const Cap& cap, internal::Footprints* out) {
-  const Eigen::Vector3d c = px.ray.cast<double>();
-  const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
-  const double size2 = std::max(du.squaredNorm(), dv.squaredNorm());
-  int k = 1;
-  if (4.0 * size2 > cap.terms.rho * cap.terms.rho) {  // else k = 1, without a root
-    const double size = std::sqrt(size2);
-    k = std::clamp(static_cast<int>(std::ceil(2.0 * size / cap.terms.rho)), 1, 4);
-    // Skip the split where the cap is far: the whole pixel is outside (or inside) it.
-    if (k > 1) {
-      const double phi = std::atan2(cap.a.cross(c).norm(), cap.a.dot(c));
-      if (phi > cap.terms.rho + size || phi < cap.terms.rho - size) k = 1;
-    }
-  }
-  if (k == 1) {
-    out->push_back(c, du, dv);
-    return 1;
-  }
-  for (int i = 0; i < k; ++i) {
-    for (int j = 0; j < k; ++j) {
-      const double x = (i + 0.5) / k - 0.5, y = (j + 0.5) / k - 0.5;
-      out->push_back((c + x * du + y * dv).normalized(), du / k, dv / k);
-    }
-  }
-  return k;
-}
-
-// The mean of a pixel's k x k footprint models, from `first` on.
-inline Model Average(const internal::FootprintModels& m, std::size_t first, int k) {
-  if (k == 1) return {m.alpha[first], {m.grad0[first], m.grad1[first], m.grad2[first]}, m.f[first] > 0.0};
-  Model sum{};
-  for (std::size_t e = first; e < first + static_cast<std::size_t>(k * k); ++e) {
-    sum.alpha += m.alpha[e];
-    sum.grad[0] += m.grad0[e], sum.grad[1] += m.grad1[e], sum.grad[2] += m.grad2[e];
-    sum.transitional = sum.transitional || m.f[e] > 0.0;
-  }
-  const double n = k * k;
-  sum.alpha /= n;
-  for (int q = 0; q < 3; ++q) sum.grad[q] /= n;
-  return sum;
-}
-
-// One pixel's model (what the fit's passes compute in a batch).
-Model Evaluate(const CoverageSample& px, const Cap& cap) {
-  internal::Footprints f;
-  const int k = AddFootprints(px, cap, &f);
-  internal::FootprintModels m;
-  internal::EvaluateFootprints(cap.terms, f, &m);
-  return Average(m, 0, k);
-}
 
 struct Pass {
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -89,78 +22,27 @@ struct Pass {
   double seen = 0.0, predicted = 0.0;  // sum alpha Omega, sum alpha_hat Omega
 };
 
-// A fit's scratch, kept across its passes: the pixels' footprints, and per pass each pixel's side of the
-// edge, its footprints to model (k x k from `first` on; k = 0: decided by the side alone) and their
-// models.
-struct Scratch {
-  void Reset(std::span<const CoverageSample> pixels) {
-    const std::size_t n = pixels.size();
-    whole.clear();
-    k.resize(n), first.resize(n), reach.resize(n), size2.resize(n);
-    whole.reserve(n), footprints.reserve(n);
-    // The sum in a local and the arrays by index: a double member or a vector's end, written through
-    // memory every pixel, would chain each pixel's work to the last's.
-    double sum = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const CoverageSample& px = pixels[i];
-      reach[i] = px.reach;
-      sum += static_cast<double>(px.alpha) * px.solid_angle;
-      const Eigen::Vector3d du = px.d_du.cast<double>(), dv = px.d_dv.cast<double>();
-      whole.push_back(px.ray.cast<double>(), du, dv);
-      size2[i] = std::max(du.squaredNorm(), dv.squaredNorm());
-    }
-    seen = sum;
-  }
-  double seen = 0.0;             // sum alpha Omega (the same in every pass)
-  internal::Footprints whole;    // each pixel's whole footprint, in double
-  std::vector<double> reach;     // its reach (|du| + |dv|)
-  std::vector<double> size2;     // and its largest squared axis
-  std::vector<std::int32_t> side;
-  std::vector<int> k;
-  std::vector<std::size_t> first;
-  internal::Footprints footprints;
-  internal::FootprintModels models;
-};
-
 Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a, double rho, double trim,
-                Scratch* scratch) {
-  const Cap cap(a, rho);
-  Scratch& s = *scratch;
-  // First which pixels need the model (wholly inside or outside: exactly 1 or 0 with no gradient,
-  // without evaluating it), then all their models at once, then the sums in the pixels' order.
-  internal::FootprintSides(cap.terms, s.whole, s.reach, &s.side);
-  s.footprints.clear();
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    s.first[i] = s.footprints.size();
-    s.k[i] = 0;
-    if (s.side[i] != 0) continue;
-    // A pixel small on the cap is one footprint (AddFootprints' first test), copied as it is.
-    if (4.0 * s.size2[i] <= cap.terms.rho * cap.terms.rho) {
-      s.footprints.push_back(s.whole, i);
-      s.k[i] = 1;
-    } else {
-      s.k[i] = AddFootprints(pixels[i], cap, &s.footprints);
-    }
-  }
-  internal::EvaluateFootprints(cap.terms, s.footprints, &s.models);
-  // The sums in scalar locals (Eigen's J J^T would go through a temporary on the stack, and the
+                internal::CapModeller* modeller) {
+  modeller->Evaluate(pixels, a, internal::CapTerms(a, rho));
+  // The sums in the pixels' order, in scalar locals (Eigen's J J^T would go through a temporary on the stack, and the
   // returned Pass would keep them in memory): the same products and sums, element by element.
   double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0, b0 = 0, b1 = 0, b2 = 0;
   double ssr = 0.0, predicted = 0.0;
   int n = 0, hidden = 0;
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     const CoverageSample& px = pixels[i];
-    const int side = s.side[i];
+    const int side = modeller->side(i);
     // Known 0 or 1 as well and predicted the same: no information.
     if (!px.edge && side != 0 && (side > 0) == (px.alpha > 0.5f)) {
       if (side > 0) predicted += px.solid_angle;
       continue;
     }
-    Model m{};
+    internal::PixelModel m{};
     if (side != 0) {
       m.alpha = side > 0 ? 1.0 : 0.0;
     } else {
-      m = Average(s.models, s.first[i], s.k[i]);
+      m = modeller->model(i);
     }
     predicted += m.alpha * px.solid_angle;
     const double r = px.alpha - m.alpha;
@@ -182,7 +64,7 @@ Pass Accumulate(std::span<const CoverageSample> pixels, const Eigen::Vector3d& a
   const Eigen::Vector3d b(b0, b1, b2);
   Pass p;
   p.H = H, p.b = b, p.ssr = ssr, p.n = n, p.hidden = hidden;
-  p.seen = s.seen, p.predicted = predicted;
+  p.seen = modeller->seen(), p.predicted = predicted;
   return p;
 }
 
@@ -208,7 +90,8 @@ void AzElTangents(const Eigen::Vector3d& dir, Eigen::Vector3d* t_az, Eigen::Vect
 }
 
 double CapCoverage(const CoverageSample& px, const Eigen::Vector3d& axis, double rho) {
-  return Evaluate(px, Cap(axis.normalized(), rho)).alpha;
+  const Eigen::Vector3d a = axis.normalized();
+  return internal::ModelPixel(px, a, internal::CapTerms(a, rho)).alpha;
 }
 
 std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen::Vector3d& axis0, double rho0,
@@ -216,9 +99,9 @@ std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen
   Eigen::Vector3d a = axis0.normalized();
   double rho = rho0;
   // Kept per thread across fits (a detection fits once or twice: allocating would cost more than a pass).
-  thread_local Scratch scratch;
-  scratch.Reset(pixels);
-  Pass p = Accumulate(pixels, a, rho, o.trim, &scratch);
+  thread_local internal::CapModeller modeller;
+  modeller.Reset(pixels);
+  Pass p = Accumulate(pixels, a, rho, o.trim, &modeller);
   auto moved = [](const Eigen::Vector3d& axis, const Eigen::Vector3d& step) {
     Eigen::Vector3d t_az, t_el;
     AzElTangents(axis, &t_az, &t_el);
@@ -241,7 +124,7 @@ std::optional<CapFit> FitCap(std::span<const CoverageSample> pixels, const Eigen
     for (int half = 0; half < 5 && !accepted; ++half) {
       if (rho + step[2] > 0.0 && rho + step[2] < 0.5 * kPi) {
         const Eigen::Vector3d a_new = moved(a, step);
-        const Pass q = Accumulate(pixels, a_new, rho + step[2], o.trim, &scratch);
+        const Pass q = Accumulate(pixels, a_new, rho + step[2], o.trim, &modeller);
         // Compare like with like: a trimmed pixel counts as a residual of size `trim`.
         const double cost_old = p.ssr + p.hidden * o.trim * o.trim, cost_new = q.ssr + q.hidden * o.trim * o.trim;
         if (cost_new <= cost_old * (1 + 1e-12)) {

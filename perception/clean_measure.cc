@@ -181,6 +181,7 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     const double sigma_alpha = std::max(o_.fit.prior_sigma, fit->sigma);
     SetStreak(moments.axis0, fit->rho, elongation.anisotropy,
               internal::CleanAnisotropySigma(pass.covered, moments.axis0, moments.omega, sigma_alpha), pixel, det);
+    FitStreak(pass.swept_samples, cap.fit.axis, cap.fit.rho, elongation.anisotropy, pixel, det);
   }
   CleanVerdict(moments, elongation, cap, occluded_below, eye_sweep, frame, CleanCovariance(cap.fit, pixel, streak), det);
 }
@@ -220,7 +221,8 @@ void BallDetector::Impl::MeasureRegion(const ImageView<const std::uint8_t>& rgb,
         o[x] = (lab != 0) & (lab != label);
       }
     }
-    internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth, &pass->coverage);
+    internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth, frame.exposure_s > 0,
+                              &pass->coverage);
     const bool whole_window = x0 == win.x && y0 == win.y && w == win.width && h == win.height;
     if (!pass->coverage.reaches_region_edge || whole_window || pad > max_growth) break;
   }
@@ -235,7 +237,8 @@ void BallDetector::Impl::CollectPixels(internal::CleanPass* pass) const {
   const float outline_max = static_cast<float>(o_.outline_coverage_max);
   const std::size_t box_area = static_cast<std::size_t>(std::max(0, bx1 - bx0) * std::max(0, by1 - by0));
   pass->covered.Start(box_area);
-  pass->samples.clear(), pass->outline.clear(), pass->inner.clear();
+  pass->samples.clear(), pass->outline.clear(), pass->inner.clear(), pass->swept_samples.clear();
+  const bool swept = !cov_px.swept_alpha.empty();
   pass->samples.reserve(box_area);
   for (int y = by0; y < by1; ++y) {
     for (int x = bx0; x < bx1; ++x) {
@@ -249,6 +252,9 @@ void BallDetector::Impl::CollectPixels(internal::CleanPass* pass) const {
       if (a != 0.0f) pass->covered.Add(g, a, x0 + x, y0 + y, band);
       // The fit's pixels: within 2 px of the blob's edge on either side.
       if (out <= 2 && in <= 2) pass->samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, a, band, g.reach});
+      if (swept && out <= 2) {
+        pass->swept_samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, cov_px.swept_alpha[i], band || in >= 2, g.reach});
+      }
       if (band && a > outline_min && a < outline_max) pass->outline.push_back({g.ray.cast<double>(), g.size});
       if (in == 2) pass->inner.push_back({g.ray.cast<double>(), g.size});
     }

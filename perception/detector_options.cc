@@ -60,6 +60,15 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(streak_along_share >= 0)) return fail("streak_along_share must be >= 0");
   if (!(streak_along_unstamped >= 0)) return fail("streak_along_unstamped must be >= 0");
   if (!(smeared_rho_share >= 0)) return fail("smeared_rho_share must be >= 0");
+  if (!(streak_sigmas > 0)) return fail("streak_sigmas must be > 0");
+  if (!(streak_floor_px2 >= 0)) return fail("streak_floor_px2 must be >= 0");
+  if (!(streak_rel >= 0)) return fail("streak_rel must be >= 0");
+  if (!(streak_spacing_px > 0)) return fail("streak_spacing_px must be > 0");
+  if (streak_max_positions < 2) return fail("streak_max_positions must be >= 2");
+  if (!(streak_length_share >= 0)) return fail("streak_length_share must be >= 0");
+  if (!(streak_radius_share >= 0)) return fail("streak_radius_share must be >= 0");
+  if (!(streak_max_diameters > 0)) return fail("streak_max_diameters must be > 0");
+  if (!(streak_inside_fraction >= 0 && streak_inside_fraction <= 1)) return fail("streak_inside_fraction must be in [0, 1]");
   return true;
 }
 

@@ -319,6 +319,7 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
     const internal::PooledStreak c = internal::CoverageStreak(pass, *fit);
     if (c.length > seen.length) seen = c;
     SetStreak(fit->axis, fit->rho, c.anisotropy, c.anisotropy_sigma, pixel, det);
+    FitStreak(pass.samples, fit->axis, fit->rho, c.anisotropy, pixel, det);
   }
   // (6) The occlusion check, on a cap with image all around its ring and no sweep to explain its shape.
   internal::PooledCap cap{*fit, 1.0, false};

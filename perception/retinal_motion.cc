@@ -1,10 +1,12 @@
-// Step 7 of perception/ball_detector.h: the ball's streak over an exposure from the anisotropy of its
-// coverage's second moments, and the noise of that anisotropy on a clean image.
+// Step 7 of perception/ball_detector.h: the ball's streak over an exposure, first from the anisotropy
+// of its coverage's second moments (with the noise of that anisotropy on a clean image), then from the
+// swept cap fitted to the coverages from there.
 
 #include <algorithm>
 #include <cmath>
 
 #include "perception/internal/detector_impl.h"
+#include "perception/swept_cap_fit.h"
 
 namespace eyecatch::perception {
 
@@ -31,26 +33,62 @@ void BallDetector::Impl::SetStreak(const Eigen::Vector3d& axis, double rho, cons
   const double a = anisotropy.norm();
   const double sigma_a = std::sqrt(sigma * sigma + std::pow(o_.streak_floor_px2 * pixel * pixel, 2) +
                                    std::pow(o_.streak_rel * 0.25 * rho * rho, 2));
-  Streak s;
-  s.length_rad = std::sqrt(12.0 * a);
-  Eigen::Vector2d t = Eigen::Vector2d::Zero();  // in the tangent plane (t_az, t_el) at the axis
-  double sigma_t = 0.0;
   if (a > o_.streak_sigmas * sigma_a) {
     // L = sqrt(12 |a|) along half a's angle; |a| and a's angle move by sigma_a / |a| each, so both
     // components of the streak by 6 sigma_a / L.
     const double L = std::sqrt(12.0 * a), phi = 0.5 * std::atan2(anisotropy.y(), anisotropy.x());
-    t = L * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-    sigma_t = 6.0 * sigma_a / L;
-    s.resolved = true;
+    const double sigma_t = 6.0 * sigma_a / L;
+    StoreStreak(axis, L, L * Eigen::Vector2d(std::cos(phi), std::sin(phi)),
+                Eigen::Matrix2d::Identity() * sigma_t * sigma_t, true, det);
   } else {
     // Every streak up to the longest this anisotropy allows, 3 sigma out.
-    sigma_t = std::sqrt(12.0 * (a + o_.streak_sigmas * sigma_a)) / 3.0;
+    const double sigma_t = std::sqrt(12.0 * (a + o_.streak_sigmas * sigma_a)) / 3.0;
+    StoreStreak(axis, std::sqrt(12.0 * a), Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity() * sigma_t * sigma_t,
+                false, det);
   }
+}
+
+void BallDetector::Impl::FitStreak(std::span<const CoverageSample> samples, const Eigen::Vector3d& axis, double rho,
+                                   const Eigen::Vector2d& anisotropy, double pixel, Detection* det) const {
+  const double L0 = std::sqrt(12.0 * anisotropy.norm()), phi = 0.5 * std::atan2(anisotropy.y(), anisotropy.x());
+  SweptCapOptions options;
+  options.fit = FitOptions(pixel);
+  options.spacing_rad = o_.streak_spacing_px * pixel;
+  options.max_positions = o_.streak_max_positions;
+  const auto fit = FitSweptCap(samples, axis, rho, L0 * Eigen::Vector2d(std::cos(phi), std::sin(phi)), options);
+  // A fit that fails, or whose streak runs beyond the pixels measured, says nothing reliable: no
+  // streak (the moments', its start, are biased by the tails and the shading).
+  // Nor does a streak so long that its middle, covered a diameter's share of the exposure, fades into
+  // the background: its faint stretches are not part of the coverage, so the fit would cut it short.
+  if (!fit || !(fit->inside_fraction >= o_.streak_inside_fraction) ||
+      fit->streak.norm() > o_.streak_max_diameters * 2.0 * fit->rho) {
+    det->streak.reset();
+    return;
+  }
+  // Whether the streak is beyond its noise the fit's own covariance says (s is not linear in the image
+  // near 0: StreakResolved); what the model misses then adds to its sigma every way.
+  const double floor = std::hypot(o_.streak_length_share * fit->streak.norm(), o_.streak_radius_share * fit->rho);
+  const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() * floor * floor;
+  if (StreakResolved(*fit, o_.streak_sigmas)) {
+    StoreStreak(fit->axis, fit->streak.norm(), fit->streak, fit->cov.bottomRightCorner<2, 2>() + F, true, det);
+  } else {
+    // Every streak up to the longest the fit allows, 3 sigma out.
+    const double sigma_t = StreakBound(*fit, o_.streak_sigmas) / o_.streak_sigmas;
+    StoreStreak(fit->axis, fit->streak.norm(), Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity() * sigma_t * sigma_t + F,
+                false, det);
+  }
+}
+
+void BallDetector::Impl::StoreStreak(const Eigen::Vector3d& axis, double length, const Eigen::Vector2d& t,
+                                     const Eigen::Matrix2d& C, bool resolved, Detection* det) const {
   // The tangent plane to [az, el]: d az = t_az / cos(el), d el = t_el.
   const double el = std::atan2(axis.z(), std::hypot(axis.x(), axis.y()));
-  const double inv_cos = 1.0 / std::max(0.05, std::cos(el));
-  s.d_azel = Eigen::Vector2d(t.x() * inv_cos, t.y());
-  s.cov = Eigen::Vector2d(sigma_t * sigma_t * inv_cos * inv_cos, sigma_t * sigma_t).asDiagonal();
+  const Eigen::Matrix2d J = Eigen::Vector2d(1.0 / std::max(0.05, std::cos(el)), 1.0).asDiagonal();
+  Streak s;
+  s.length_rad = length;
+  s.d_azel = J * t;
+  s.cov = J * C * J.transpose();
+  s.resolved = resolved;
   det->streak = s;
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -99,6 +100,9 @@ struct CleanPass {
   std::vector<CoverageSample> samples;
   std::vector<OutlineRay> outline, inner;
   ElongationTerms terms;
+  // With an exposure: the swept-cap fit's pixels, every pixel within 2 px outside the edge and all
+  // inside it, each with its unmixed coverage (EdgeCoverage::swept_alpha).
+  std::vector<CoverageSample> swept_samples;
 };
 
 // The coverage's moments (step 4): the seen solid angle and area, the centroid's sums, and the first
@@ -282,6 +286,13 @@ class BallDetector::Impl {
   // ball's angular radius (a share of its disc's moment rho^2 / 4 is the anisotropy's floor).
   void SetStreak(const Eigen::Vector3d& axis, double rho, const Eigen::Vector2d& anisotropy, double sigma, double pixel,
                  Detection* det) const;
+  // Then the swept cap (perception/swept_cap_fit.h) fitted to the same coverages from that streak:
+  // its streak and covariance replace the moments' when the fit holds.
+  void FitStreak(std::span<const CoverageSample> samples, const Eigen::Vector3d& axis, double rho,
+                 const Eigen::Vector2d& anisotropy, double pixel, Detection* det) const;
+  // A streak t (rad, in the tangent basis at axis) with covariance C, resolved or an upper bound only.
+  void StoreStreak(const Eigen::Vector3d& axis, double length, const Eigen::Vector2d& t, const Eigen::Matrix2d& C,
+                   bool resolved, Detection* det) const;
   // Whether the cap, with a pixel's margin, lies wholly on valid pixels of the image.
   bool CapInsideImage(const Eigen::Vector3d& axis, double rho, double pixel) const;
   // Predicted coverage of the cap summed over the image's pixels (solid angle): the part inside.

@@ -268,7 +268,7 @@ struct CoverageScratch {
 
 void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
                      const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                     const ChromaClassifier& chroma, int max_growth, EdgeCoverage* out) {
+                     const ChromaClassifier& chroma, int max_growth, bool unmix_interior, EdgeCoverage* out) {
   thread_local CoverageScratch s;
   EdgeCoverage& c = *out;
   c.resolved = c.grown = c.reaches_region_edge = false;
@@ -385,6 +385,21 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
     c.alpha[i] = ok[k] ? std::clamp(alpha[k], -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
+  }
+  c.swept_alpha.clear();
+  if (!unmix_interior) return;
+  c.swept_alpha = c.alpha;
+  pixels.clear();
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (c.outside[i] <= 1 && c.inside[i] >= 2) pixels.push_back({x, y});
+    }
+  }
+  unmix(background);
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
+    if (ok[k]) c.swept_alpha[i] = std::clamp(alpha[k], -0.5f, 1.5f);
   }
 }
 

@@ -39,6 +39,9 @@ struct EdgeCoverage {
   std::vector<std::uint8_t> band;          // 1 where alpha was measured: outside <= 1, inside < 2
   std::vector<std::uint8_t> outside;       // distance from the blob (0 on it)
   std::vector<std::uint8_t> inside;        // distance from the non-blob (0 off the blob)
+  // With unmix_interior: alpha with the interior unmixed too (where a streak's ball was only part of
+  // the exposure: its coverage is not 1); else empty.
+  std::vector<float> swept_alpha;
   bool resolved = false;                   // the blob has interior pixels (pure ball colour)
   bool grown = false;                      // a streak's tail was taken in (see MeasureCoverage)
   bool reaches_region_edge = false;        // ... up to 5 px from the region's edge (it may go on)
@@ -49,10 +52,11 @@ struct EdgeCoverage {
 // the band, its tail too mixed to pass the chroma test; the band is then grown outwards (up to
 // max_growth pixels) over the pixels that still unmix to a clear share of the ball, the ring and
 // `outside` taken from the grown set (`inside` stays the chroma blob's). A sharp edge does not grow.
+// unmix_interior: the interior unmixed as well, into swept_alpha (the swept-cap fit's coverage).
 // Into *out, whose storage is reused (a detection measures a few hundred pixels; allocating for them
 // would cost a tenth of it).
 void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
                      const std::vector<std::uint8_t>& blob, const std::vector<std::uint8_t>& other,
-                     const ChromaClassifier& chroma, int max_growth, EdgeCoverage* out);
+                     const ChromaClassifier& chroma, int max_growth, bool unmix_interior, EdgeCoverage* out);
 
 }  // namespace eyecatch::perception::internal

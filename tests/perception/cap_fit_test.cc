@@ -13,6 +13,7 @@
 #include "core/random.h"
 #include "core/rotation.h"
 #include "core/units.h"
+#include "tests/perception/coverage_samples.h"
 
 namespace eyecatch::perception {
 namespace {
@@ -29,58 +30,21 @@ double ExactCoverage(const CameraModel& camera, int x, int y, const Eigen::Vecto
   return static_cast<double>(inside) / (n * n);
 }
 
-CoverageSample SampleAt(const CameraModel& camera, int x, int y, float alpha) {
-  const Eigen::Vector2d uv(x, y);
-  const Eigen::Vector3d du = camera.PixelToRay(uv + Eigen::Vector2d(0.5, 0)) - camera.PixelToRay(uv - Eigen::Vector2d(0.5, 0));
-  const Eigen::Vector3d dv = camera.PixelToRay(uv + Eigen::Vector2d(0, 0.5)) - camera.PixelToRay(uv - Eigen::Vector2d(0, 0.5));
-  CoverageSample s;
-  s.ray = camera.PixelToRay(uv).cast<float>();
-  s.d_du = du.cast<float>();
-  s.d_dv = dv.cast<float>();
-  s.solid_angle = static_cast<float>(du.cross(dv).norm());
-  s.alpha = alpha;
-  s.edge = true;
-  s.reach = static_cast<float>(du.norm() + dv.norm());
-  return s;
-}
-
-struct Scene {
-  std::vector<CoverageSample> samples;
-  std::vector<double> exact;
-};
+using testing::SampleAt;
+using Scene = testing::Samples;
 
 // Every pixel within `margin` pixels of the cap's edge, with its exact coverage.
 Scene MakeSamples(const CameraModel& camera, const Eigen::Vector3d& axis, double rho, double margin) {
-  Scene s;
   const Eigen::Vector2d c = *camera.RayToPixel(axis);
-  const double px = camera.PixelAngularSize(c);
-  const int reach = static_cast<int>(std::ceil(4.0 * rho / px)) + 4;
-  for (int y = static_cast<int>(c.y()) - reach; y <= static_cast<int>(c.y()) + reach; ++y) {
-    for (int x = static_cast<int>(c.x()) - reach; x <= static_cast<int>(c.x()) + reach; ++x) {
-      if (x < 0 || y < 0 || x >= camera.width() || y >= camera.height()) continue;
-      const double d = AngleBetween(camera.PixelToRay({double(x), double(y)}), axis) - rho;
-      if (std::abs(d) > margin * camera.PixelAngularSize({double(x), double(y)})) continue;
-      const double a = ExactCoverage(camera, x, y, axis, rho);
-      s.samples.push_back(SampleAt(camera, x, y, static_cast<float>(a)));
-      s.exact.push_back(a);
-    }
-  }
-  return s;
+  const int reach = static_cast<int>(std::ceil(4.0 * rho / camera.PixelAngularSize(c))) + 4;
+  auto near_edge = [&](int x, int y, const Eigen::Vector3d& ray) {
+    return std::abs(AngleBetween(ray, axis) - rho) <= margin * camera.PixelAngularSize({double(x), double(y)});
+  };
+  return testing::Collect(camera, c, reach, near_edge, [&](int x, int y) { return ExactCoverage(camera, x, y, axis, rho); });
 }
 
-// The cameras of the tests: a pinhole, and the foveated retina looked at 30 degrees out (pixels 3x
-// longer radially than across).
-struct Case {
-  std::string name;
-  std::shared_ptr<CameraModel> camera;
-  Eigen::Vector3d axis;
-};
-std::vector<Case> Cases() {
-  auto pin = std::make_shared<PinholeCamera>(PinholeCamera::FromFieldOfView(96, 96, DegToRad(40)));
-  auto fov = std::make_shared<FoveatedCamera>(FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), DegToRad(2.5)));
-  return {{"pinhole", pin, DirectionFromAzEl(DegToRad(2.1), DegToRad(-3.3))},
-          {"foveated_30deg", fov, DirectionFromAzEl(DegToRad(21.3), DegToRad(21.7))}};
-}
+using testing::Case;
+using testing::Cases;
 
 TEST(CapFit, PredictedCoverageIsThePixelsShareOfTheCap) {
   for (const Case& k : Cases()) {

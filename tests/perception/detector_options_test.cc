@@ -56,6 +56,15 @@ TEST(DetectorOptions, IsValidRefusesEachCalibrationOutOfRangeAndNamesIt) {
       {"streak_along_share", [](DetectorOptions& o) { o.streak_along_share = -0.25; }},
       {"streak_along_unstamped", [](DetectorOptions& o) { o.streak_along_unstamped = -0.5; }},
       {"smeared_rho_share", [](DetectorOptions& o) { o.smeared_rho_share = -0.1; }},
+      {"streak_sigmas", [](DetectorOptions& o) { o.streak_sigmas = 0.0; }},
+      {"streak_floor_px2", [](DetectorOptions& o) { o.streak_floor_px2 = -0.1; }},
+      {"streak_rel", [nan](DetectorOptions& o) { o.streak_rel = nan; }},
+      {"streak_spacing_px", [](DetectorOptions& o) { o.streak_spacing_px = 0.0; }},
+      {"streak_max_positions", [](DetectorOptions& o) { o.streak_max_positions = 1; }},
+      {"streak_inside_fraction", [](DetectorOptions& o) { o.streak_inside_fraction = 1.5; }},
+      {"streak_length_share", [](DetectorOptions& o) { o.streak_length_share = -0.2; }},
+      {"streak_radius_share", [](DetectorOptions& o) { o.streak_radius_share = -0.25; }},
+      {"streak_max_diameters", [](DetectorOptions& o) { o.streak_max_diameters = 0.0; }},
   };
   for (const auto& c : cases) {
     DetectorOptions o;
