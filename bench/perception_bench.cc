@@ -2,7 +2,8 @@
 // baseline measured in the same run: report ratios to it). Frames are rendered once by the real
 // renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
 // (r ~ 45 px, just before the catch; gated, it is measured on 4 x 4 bins: beside it the same on every
-// pixel, as before binning) and 20 degrees out (r ~ 1.5 px, before the first saccade).
+// pixel, as before binning), 20 degrees out (r ~ 1.5 px, before the first saccade) and at 4 m again
+// over a 10 ms exposure, crossing at 8 m/s (the swept-cap streak fit, beside the still one).
 //
 //   build/release/bin/perception_bench --benchmark_repetitions=8 --benchmark_enable_random_interleaving=true
 // (on a shared machine, compare the least time of each against BM_InRange's).
@@ -30,10 +31,12 @@ struct Setup {
   FoveatedCamera camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
   perception::BallDetector detector{camera, Options()};
   perception::BallDetector unbinned{camera, Unbinned()};  // the previous version: every ball on pixels
+  perception::BallDetector swept{camera, SweptFit()};     // the streak from the swept cap
   struct Case {
     render::Frame frame;
     Eigen::Isometry3d X_WE;
     BallEstimate estimate;  // what the tracker would predict: the truth with a typical covariance
+    double exposure_s = 0.0;
   };
   std::map<int, Case> cases;
 
@@ -41,6 +44,12 @@ struct Setup {
     perception::DetectorOptions o;
     o.ball_color = scene.ball.color;
     o.ball_radius_m = scene.ball.radius_m;
+    return o;
+  }
+
+  perception::DetectorOptions SweptFit() const {
+    perception::DetectorOptions o = Options();
+    o.streak_fit = true;
     return o;
   }
 
@@ -56,8 +65,8 @@ struct Setup {
     const Eigen::Vector3d eye = pose.X_WL[scenes::kHead] * body.X_HE0().translation();
     const struct {
       int id;
-      double range, ecc_deg;
-    } kinds[] = {{0, 4.0, 0.5}, {1, 0.8, 0.5}, {2, 4.0, 20.0}};
+      double range, ecc_deg, exposure_s;
+    } kinds[] = {{0, 4.0, 0.5, 0.0}, {1, 0.8, 0.5, 0.0}, {2, 4.0, 20.0, 0.0}, {3, 4.0, 0.5, 0.01}};
     for (const auto& k : kinds) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.translation() = eye;
@@ -66,8 +75,12 @@ struct Setup {
       const Eigen::Vector3d p_W = X * (k.range * p_E);
       render::FrameRequest r;
       Case c;
-      c.frame = renderer.Render(camera, render::Exposure::Still(X, {p_W, true, pose.X_WL}), r);
+      render::Exposure ex = render::Exposure::Still(X, {p_W, true, pose.X_WL});
+      // With an exposure the ball crosses the line of sight at 8 m/s: a streak of about a diameter.
+      ex.open.p_WBall = p_W - k.exposure_s * (X.linear() * Eigen::Vector3d(0.0, 8.0, 0.0));
+      c.frame = renderer.Render(camera, ex, r);
       c.X_WE = X;
+      c.exposure_s = k.exposure_s;
       c.estimate.x << p_W + Eigen::Vector3d(0.01, -0.01, 0.01), Eigen::Vector3d(-3, 0, 1);
       c.estimate.P = Matrix6d::Identity() * 1e-4;
       cases[k.id] = std::move(c);
@@ -92,21 +105,23 @@ void BM_InRange(benchmark::State& state) {
 }
 BENCHMARK(BM_InRange);
 
-void Detect(benchmark::State& state, int id, bool gated, bool binned = true) {
+void Detect(benchmark::State& state, int id, bool gated, bool binned = true, bool swept = false) {
   Setup& s = Get();
-  const perception::BallDetector& detector = binned ? s.detector : s.unbinned;
+  const perception::BallDetector& detector = swept ? s.swept : binned ? s.detector : s.unbinned;
   const auto& c = s.cases.at(id);
   std::optional<perception::Gate> gate;
   if (gated) gate = perception::PredictGate(c.estimate, c.X_WE, s.camera, s.scene.ball.radius_m);
   if (gated && !gate) state.SkipWithError("no gate");
   perception::Detection d;
   for (auto _ : state) {
-    d = detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0}, gate);
+    d = c.exposure_s > 0 ? detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0, c.exposure_s, c.X_WE}, gate)
+                         : detector.Detect(c.frame.rgb.view(), {c.X_WE, 0.0, 0}, gate);
     benchmark::DoNotOptimize(d);
   }
   if (!d.measurement) state.SkipWithError(perception::ReasonName(d.reason));
   state.counters["area_px"] = d.area_px;
   state.counters["binning"] = d.binning;
+  if (d.streak) state.counters["streak_px"] = d.streak->length_rad / d.pixel_rad;
 }
 
 void BM_DetectGated_Fovea4m(benchmark::State& s) { Detect(s, 0, true); }
@@ -116,6 +131,10 @@ void BM_DetectGated_Fovea80cm_Unbinned(benchmark::State& s) { Detect(s, 1, true,
 void BM_DetectFull_Fovea80cm(benchmark::State& s) { Detect(s, 1, false); }
 void BM_DetectGated_Periphery20deg(benchmark::State& s) { Detect(s, 2, true); }
 void BM_DetectFull_Periphery20deg(benchmark::State& s) { Detect(s, 2, false); }
+// The ball at 4 m streaking over a 10 ms exposure: the streak from the moments, and from the swept
+// cap's fit on top (beside the still Fovea4m).
+void BM_DetectGated_Fovea4m_Streak10ms(benchmark::State& s) { Detect(s, 3, true); }
+void BM_DetectGated_Fovea4m_Streak10ms_SweptFit(benchmark::State& s) { Detect(s, 3, true, true, true); }
 BENCHMARK(BM_DetectGated_Fovea4m);
 BENCHMARK(BM_DetectFull_Fovea4m);
 BENCHMARK(BM_DetectGated_Fovea80cm);
@@ -123,6 +142,8 @@ BENCHMARK(BM_DetectGated_Fovea80cm_Unbinned);
 BENCHMARK(BM_DetectFull_Fovea80cm);
 BENCHMARK(BM_DetectGated_Periphery20deg);
 BENCHMARK(BM_DetectFull_Periphery20deg);
+BENCHMARK(BM_DetectGated_Fovea4m_Streak10ms);
+BENCHMARK(BM_DetectGated_Fovea4m_Streak10ms_SweptFit);
 
 }  // namespace
 }  // namespace eyecatch

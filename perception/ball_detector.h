@@ -47,7 +47,7 @@
 //  7. Retinal motion (with an exposure; retinal_motion.cc): the streak's vector, first from the
 //     coverage's second moments about the axis (a disc swept by L along phi adds L^2 / 12 along phi:
 //     their anisotropy (m00 - m11, 2 m01) = L^2 / 12 (cos 2 phi, sin 2 phi) tells L and phi, not the
-//     sign), then from the swept cap fitted to the coverages from there (perception/swept_cap_fit.h;
+//     sign), then with streak_fit from the swept cap fitted to the coverages (perception/swept_cap_fit.h;
 //     on a clean image the blob's interior unmixed too, since a streak's ball covers it only part of
 //     the exposure), its covariance the fit's plus streak_length_share of L and streak_radius_share
 //     of rho every way. A streak whose anisotropy is within streak_sigmas of its noise is [0, 0] with
@@ -173,9 +173,11 @@ struct DetectorOptions {
   double streak_sigmas = 3.0;
   double streak_floor_px2 = 0.1;
   double streak_rel = 0.05;
-  // The swept cap fitted from the moments' streak (perception/swept_cap_fit.h): its caps at most
-  // streak_spacing_px local pixels apart, at most streak_max_positions of them; a fit with less than
-  // streak_inside_fraction of it on the region's pixels gives no streak.
+  // streak_fit: the swept cap fitted from the moments' streak (perception/swept_cap_fit.h; about
+  // 0.5 ms a streaked frame, so only where the streak is used: retinal_motion needs it), its caps at
+  // most streak_spacing_px local pixels apart, at most streak_max_positions of them; a fit with less
+  // than streak_inside_fraction of it on the region's pixels gives no streak.
+  bool streak_fit = false;
   double streak_spacing_px = 0.35;
   int streak_max_positions = 32;
   double streak_inside_fraction = 0.98;  // of the swept cap on the region's pixels, else no streak

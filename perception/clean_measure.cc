@@ -221,8 +221,8 @@ void BallDetector::Impl::MeasureRegion(const ImageView<const std::uint8_t>& rgb,
         o[x] = (lab != 0) & (lab != label);
       }
     }
-    internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth, frame.exposure_s > 0,
-                              &pass->coverage);
+    internal::MeasureCoverage(rgb, x0, y0, w, h, in_blob, other, chroma_, max_growth,
+                              o_.streak_fit && frame.exposure_s > 0, &pass->coverage);
     const bool whole_window = x0 == win.x && y0 == win.y && w == win.width && h == win.height;
     if (!pass->coverage.reaches_region_edge || whole_window || pad > max_growth) break;
   }

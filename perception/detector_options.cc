@@ -60,6 +60,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(streak_along_share >= 0)) return fail("streak_along_share must be >= 0");
   if (!(streak_along_unstamped >= 0)) return fail("streak_along_unstamped must be >= 0");
   if (!(smeared_rho_share >= 0)) return fail("smeared_rho_share must be >= 0");
+  if (retinal_motion && !streak_fit) return fail("retinal_motion needs streak_fit (the moments' streak is not calibrated)");
   if (!(streak_sigmas > 0)) return fail("streak_sigmas must be > 0");
   if (!(streak_floor_px2 >= 0)) return fail("streak_floor_px2 must be >= 0");
   if (!(streak_rel >= 0)) return fail("streak_rel must be >= 0");

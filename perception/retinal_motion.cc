@@ -50,6 +50,7 @@ void BallDetector::Impl::SetStreak(const Eigen::Vector3d& axis, double rho, cons
 
 void BallDetector::Impl::FitStreak(std::span<const CoverageSample> samples, const Eigen::Vector3d& axis, double rho,
                                    const Eigen::Vector2d& anisotropy, double pixel, Detection* det) const {
+  if (!o_.streak_fit) return;
   const double L0 = std::sqrt(12.0 * anisotropy.norm()), phi = 0.5 * std::atan2(anisotropy.y(), anisotropy.x());
   SweptCapOptions options;
   options.fit = FitOptions(pixel);

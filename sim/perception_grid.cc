@@ -146,6 +146,7 @@ Rig MakeRig(const scenes::Scene& base, const PerceptionGridOptions& o) {
       // What the image shows: the image-limited observer, its acuity off (a person's noise on top is
       // Gaussian by construction and would only blur the score).
       perception::DetectorOptions options = DetectorOptionsFor(s);
+      options.streak_fit = true;  // the streak is scored (GridFrame::streak_*)
       options.noise_model = NoiseModel::kImage;
       options.image_acuity_rad = 0.0;
       for (const auto& camera : rig.cameras) {

@@ -56,6 +56,7 @@ TEST(DetectorOptions, IsValidRefusesEachCalibrationOutOfRangeAndNamesIt) {
       {"streak_along_share", [](DetectorOptions& o) { o.streak_along_share = -0.25; }},
       {"streak_along_unstamped", [](DetectorOptions& o) { o.streak_along_unstamped = -0.5; }},
       {"smeared_rho_share", [](DetectorOptions& o) { o.smeared_rho_share = -0.1; }},
+      {"retinal_motion", [](DetectorOptions& o) { o.retinal_motion = true; }},
       {"streak_sigmas", [](DetectorOptions& o) { o.streak_sigmas = 0.0; }},
       {"streak_floor_px2", [](DetectorOptions& o) { o.streak_floor_px2 = -0.1; }},
       {"streak_rel", [nan](DetectorOptions& o) { o.streak_rel = nan; }},
