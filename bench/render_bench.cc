@@ -18,6 +18,12 @@
 //   adaptive_speedup  full frame time / adaptive frame time, the median of back-to-back pairs
 //   full_ms, adaptive_ms; primary_full, primary_adaptive, shadow_full, shadow_adaptive (rays per frame);
 //   primary_share     primary_adaptive / primary_full
+// BM_SmearTierPaired renders a 10 ms exposure of the flying ball with and without the smear tier
+// (16 samples near the moving ball: eye.smear_samples_per_pixel, off by default)
+// alternately, adaptive sampling as the scene sets it; argument 0: the eye still (adaptive), 1: a
+// 400 deg/s saccade (every pixel at spp):
+//   smear_cost        tier frame time / no-tier frame time, the median of back-to-back pairs
+//   primary_tier, primary_off (rays per frame), tier_pixels (pixels the tier sampled)
 // BM_IsaPaired renders the frame with the best-ISA (avx512) and an avx2 renderer alternately: avx2_over_avx512 is
 // the median ratio of their frame times. BM_UniformEquivalent renders the uniform image above, for the
 // time it would cost.
@@ -181,6 +187,24 @@ void BM_IsaPaired(benchmark::State& state) {
 }
 BENCHMARK(BM_IsaPaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// Runs a then b back to back each iteration; returns the median of time(a) / time(b), and their total times.
+template <class A, class B>
+double PairedRatio(benchmark::State& state, const A& a, const B& b, double* a_s, double* b_s) {
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    a();
+    const auto t1 = Clock::now();
+    b();
+    const auto t2 = Clock::now();
+    const double ta = std::chrono::duration<double>(t1 - t0).count(), tb = std::chrono::duration<double>(t2 - t1).count();
+    *a_s += ta, *b_s += tb;
+    ratios.push_back(ta / tb);
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 void BM_AdaptivePaired(benchmark::State& state) {
   Setup setup;
   render::Renderer renderer(setup.scene, setup.body);
@@ -188,24 +212,13 @@ void BM_AdaptivePaired(benchmark::State& state) {
   full.adaptive_sampling = false;
   adaptive.adaptive_sampling = setup.scene.eye.adaptive_sampling;
   adaptive.adaptive_threshold = static_cast<float>(setup.scene.eye.adaptive_threshold);
-  std::vector<double> ratios;
   double full_s = 0, adaptive_s = 0;
   render::Frame f, a;
-  for (auto _ : state) {
-    const auto t0 = Clock::now();
-    f = renderer.Render(*setup.camera, setup.exposure, full);
-    const auto t1 = Clock::now();
-    a = renderer.Render(*setup.camera, setup.exposure, adaptive);
-    const auto t2 = Clock::now();
-    benchmark::DoNotOptimize(f.rgb.data());
-    benchmark::DoNotOptimize(a.rgb.data());
-    const double tf = std::chrono::duration<double>(t1 - t0).count(), ta = std::chrono::duration<double>(t2 - t1).count();
-    full_s += tf, adaptive_s += ta;
-    ratios.push_back(tf / ta);
-  }
+  const double speedup = PairedRatio(
+      state, [&] { f = renderer.Render(*setup.camera, setup.exposure, full); },
+      [&] { a = renderer.Render(*setup.camera, setup.exposure, adaptive); }, &full_s, &adaptive_s);
   const double n = static_cast<double>(state.iterations());
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["adaptive_speedup"] = ratios[ratios.size() / 2];
+  state.counters["adaptive_speedup"] = speedup;
   state.counters["full_ms"] = 1e3 * full_s / n;
   state.counters["adaptive_ms"] = 1e3 * adaptive_s / n;
   state.counters["primary_full"] = static_cast<double>(f.primary_rays);
@@ -215,6 +228,29 @@ void BM_AdaptivePaired(benchmark::State& state) {
   state.counters["primary_share"] = static_cast<double>(a.primary_rays) / static_cast<double>(f.primary_rays);
 }
 BENCHMARK(BM_AdaptivePaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_SmearTierPaired(benchmark::State& state) {
+  Setup setup(0.4, 0.01, state.range(0) == 1 ? 400.0 : 0.0);
+  render::Renderer renderer(setup.scene, setup.body);
+  render::FrameRequest tier = render::EyeFrameRequest(setup.scene.eye, 0), off = tier;
+  tier.aovs = off.aovs = true;  // the samples AOV counts the tier's pixels (both pay for the AOVs)
+  tier.smear_samples_per_pixel = 16;
+  off.smear_samples_per_pixel = 0;
+  render::Frame t, o;
+  double tier_s = 0, off_s = 0;
+  const double cost = PairedRatio(
+      state, [&] { t = renderer.Render(*setup.camera, setup.exposure, tier); },
+      [&] { o = renderer.Render(*setup.camera, setup.exposure, off); }, &tier_s, &off_s);
+  int tier_pixels = 0;
+  for (int y = 0; y < t.samples.height(); ++y) {
+    for (int x = 0; x < t.samples.width(); ++x) tier_pixels += t.samples.at(x, y) == tier.smear_samples_per_pixel;
+  }
+  state.counters["smear_cost"] = cost;
+  state.counters["primary_tier"] = static_cast<double>(t.primary_rays);
+  state.counters["primary_off"] = static_cast<double>(o.primary_rays);
+  state.counters["tier_pixels"] = tier_pixels;
+}
+BENCHMARK(BM_SmearTierPaired)->Arg(0)->Arg(1)->ArgName("saccade")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The uniform-acuity image with the foveal resolution over the same field of view.
 void BM_UniformEquivalent(benchmark::State& state) {

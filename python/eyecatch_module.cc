@@ -251,12 +251,8 @@ py::object Render(const Scene& scene, const Eigen::Matrix4d& X_WE, const std::op
       throw eyecatch::InputError("argument X_WE_open", "", "needs an exposure (exposure_s > 0)");
     }
     eyecatch::render::Renderer renderer(scene, humanoid);
-    eyecatch::render::FrameRequest request;
-    request.view = eyecatch::render::View::kEye;
+    eyecatch::render::FrameRequest request = eyecatch::render::EyeFrameRequest(scene.eye, frame);
     request.samples_per_pixel = samples.value_or(scene.eye.samples_per_pixel);
-    request.adaptive_sampling = scene.eye.adaptive_sampling;
-    request.adaptive_threshold = static_cast<float>(scene.eye.adaptive_threshold);
-    request.frame_index = frame;
     request.aovs = aovs;
     request.sensor_noise = sensor_noise;
     out = renderer.Render(*camera, e, request);

@@ -34,4 +34,15 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& from, const Eigen::Vector3d& to)
   return X;
 }
 
+FrameRequest EyeFrameRequest(const scenes::EyeOptions& eye, std::uint64_t frame_index) {
+  FrameRequest request;
+  request.view = View::kEye;
+  request.samples_per_pixel = eye.samples_per_pixel;
+  request.adaptive_sampling = eye.adaptive_sampling;
+  request.adaptive_threshold = static_cast<float>(eye.adaptive_threshold);
+  request.smear_samples_per_pixel = eye.smear_samples_per_pixel;
+  request.frame_index = frame_index;
+  return request;
+}
+
 }  // namespace eyecatch::render

@@ -8,6 +8,7 @@
 #include <bit>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/check.h"
 #include "render/internal/camera_path.h"
@@ -15,6 +16,7 @@
 #include "render/internal/embree_isa.h"
 #include "render/internal/pixel_sampler.h"
 #include "render/internal/scene_geometry.h"
+#include "render/internal/smear_footprint.h"
 #include "render/internal/tile_renderer.h"
 
 namespace eyecatch::render {
@@ -90,6 +92,7 @@ class Renderer::Impl {
   float sun_, ambient_;
   alignas(64) float sun_x_[kLanes], sun_y_[kLanes], sun_z_[kLanes];  // shadow ray directions
   std::uint64_t seed_;
+  double ball_radius_m_;
   internal::SensorNoise eye_noise_;
   internal::AdaptivePass adaptive_;  // adaptive sampling's buffers, kept between frames
 };
@@ -98,7 +101,7 @@ Renderer::Impl::Impl(const scenes::Scene& scene, const scenes::Humanoid& body)
     : isa_(ToString(internal::ChosenIsa())), device_(isa_), geometry_(device_, scene, body),
       sun_dir_(scene.light.sun_direction.normalized().cast<float>()),
       sun_(static_cast<float>(scene.light.sun_intensity)), ambient_(static_cast<float>(scene.light.ambient)),
-      seed_(scene.seed) {
+      seed_(scene.seed), ball_radius_m_(scene.ball.radius_m) {
   std::fill_n(sun_x_, kLanes, sun_dir_.x());
   std::fill_n(sun_y_, kLanes, sun_dir_.y());
   std::fill_n(sun_z_, kLanes, sun_dir_.z());
@@ -164,7 +167,21 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
     std::iota(traced.begin(), traced.end(), 0);
   }
   // A camera moving in the exposure moves every pixel: adaptive sampling would refine them all.
-  if (request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving()) {
+  const bool adaptive = request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving();
+  // The smear tier where the eye sees the ball move.
+  std::optional<internal::PixelSampler> smear_sampler;
+  std::vector<std::uint8_t> smear_blocks;
+  if (request.smear_samples_per_pixel > request.samples_per_pixel && geometry_.ball_moving() &&
+      (request.view != View::kEye || e.close.ball_visible)) {
+    std::vector<Eigen::Vector3d> ball;
+    for (const SceneState* s : states) ball.push_back(s->p_WBall);
+    smear_blocks = internal::SmearBlocks(camera, path, ball, ball_radius_m_);
+    smear_sampler.emplace(seed_, request.frame_index, request.smear_samples_per_pixel);
+    job.smear_sampler = &*smear_sampler;
+    job.smear_blocks = smear_blocks.data();
+    job.smear_blocks_x = (W + 3) / 4, job.smear_blocks_y = (H + 3) / 4;
+  }
+  if (adaptive) {
     RenderAdaptive(request.adaptive_threshold, traced, tiles, &job);
   } else {
     ForEach(static_cast<int>(traced.size()), [&](int i) { internal::RenderTile(job, traced[static_cast<std::size_t>(i)]); });

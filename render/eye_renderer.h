@@ -19,7 +19,13 @@
 // 4 x 4 packets near an edge of what it saw (another object, a depth jump, a colour difference above
 // the threshold, a moving instance; render/internal/adaptive_sampling.h) get samples 1 .. spp - 1,
 // the others keep their one sample. A refined pixel therefore has full sampling's value to the bit,
-// and a camera moving during the exposure samples every pixel fully.
+// and a camera moving during the exposure samples every pixel fully. The smear tier
+// (smear_samples_per_pixel) gives the packets near the ball's outline at any time of the exposure,
+// when it moves (found from its keyframes and the camera path, render/internal/smear_footprint.h),
+// more samples with as many time strata: a few time samples print a moving ball as speckle (each
+// pixel of a streak sees it in 1 of 4 samples or 2), which breaks a long faint streak into fragments
+// no real exposure makes, and the ball is what the eye measures (the moving body, larger and slower,
+// keeps samples_per_pixel). A tier pixel is to the bit what full sampling at the tier's count gives.
 // A saccade or a fast ball therefore smears the image by itself: blur is sampled, not a filter.
 //
 // Determinism: each renderer runs one Embree ISA, the best the CPU supports or the one
@@ -94,6 +100,7 @@ struct FrameRequest {
   bool sensor_noise = true;       // eye views get the scene's sensor noise (eye.light_level > 0)
   bool adaptive_sampling = false; // one sample where the first pass shows no edge (see above)
   float adaptive_threshold = 16.0f;  // sRGB levels between neighbouring first-pass pixels that make an edge
+  int smear_samples_per_pixel = 0;  // the smear tier's samples (near the moving ball); none unless above samples_per_pixel
   // Only the 16 x 16 tiles that meet this rectangle are traced (adaptive sampling among them: a pixel
   // not traced is no traced pixel's neighbour); elsewhere the frame is black, depth +inf, id 0, and
   // the ray counts are of the traced tiles. Inside, a pixel has a full frame's value except where
@@ -105,9 +112,9 @@ struct Frame {
   ImageRgb8 rgb;              // sRGB, 3 channels
   ImageF depth;               // metres along the centre ray at shutter close; +inf where nothing is hit (with aovs)
   Image<std::uint32_t> ids;   // ObjectId of the centre ray (with aovs)
-  Image<std::uint16_t> samples;  // samples each pixel got: samples_per_pixel, or 1 where adaptive sampling kept one (with aovs)
+  Image<std::uint16_t> samples;  // samples each pixel got: samples_per_pixel, 1 where adaptive sampling kept one, or the smear tier's (with aovs)
   // Rays traced for the colour image (the AOVs' centre rays not counted), and the primary rays full
-  // sampling would have traced (valid pixels x samples per pixel).
+  // sampling would have traced (valid pixels x samples per pixel, the smear tier's in its packets).
   std::int64_t primary_rays = 0, shadow_rays = 0, full_primary_rays = 0;
 };
 

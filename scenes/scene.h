@@ -57,6 +57,7 @@ struct EyeOptions {
   int samples_per_pixel = 4;
   bool adaptive_sampling = true;    // all samples only near edges of the one-sample image
   double adaptive_threshold = 16.0;  // sRGB levels between neighbouring one-sample pixels that make an edge
+  int smear_samples_per_pixel = 0;   // near the ball moving in the exposure; 0: none (render/eye_renderer.h)
   double fov_deg = 90.0;            // horizontal field of view
   double e2_deg = 2.5;              // foveated: eccentricity at which the pixel size doubles
   double mar0_arcmin = 0.0;         // foveated: central pixel size; 0 = derived from size and fov

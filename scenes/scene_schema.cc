@@ -71,6 +71,11 @@ std::vector<KeyEntry> BuildKeys() {
                      "adaptive sampling: sRGB levels (of 255) between neighbouring one-sample pixels that "
                      "count as an edge; 0 = any difference",
                      [](Scene& s) -> double& { return s.eye.adaptive_threshold; }));
+  k.push_back(Integer("eye.smear_samples_per_pixel", 0, 1024,
+                      "samples per pixel (and time strata) in 4 x 4 packets near the ball when it moves "
+                      "during the exposure (its smear): a few time samples print a smear as speckle; "
+                      "0 (or up to samples_per_pixel): no extra samples",
+                      [](Scene& s) -> int& { return s.eye.smear_samples_per_pixel; }));
   k.push_back(Number("eye.fov_deg", {1.0, 170.0, false, false}, "horizontal field of view",
                      [](Scene& s) -> double& { return s.eye.fov_deg; }));
   k.push_back(Number("eye.e2_deg", Closed(0.1, 30.0), "foveated: eccentricity where pixel size doubles",

@@ -16,6 +16,7 @@
 #include "motor/vergence.h"
 #include "perception/gate.h"
 #include "perception/stereo_depth.h"
+#include "render/eye_camera.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -95,12 +96,7 @@ render::Exposure ClosedLoop::Impl::EyeExposure(const BodyAt& now, Eye eye) const
 }
 
 void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {
-  render::FrameRequest request;
-  request.view = render::View::kEye;
-  request.samples_per_pixel = scene_.eye.samples_per_pixel;
-  request.adaptive_sampling = scene_.eye.adaptive_sampling;
-  request.adaptive_threshold = static_cast<float>(scene_.eye.adaptive_threshold);
-  request.frame_index = frame_index_;
+  render::FrameRequest request = render::EyeFrameRequest(scene_.eye, frame_index_);
   request.aovs = eye_aovs_;
   auto render = [&](Eye eye, render::Frame* frame, Eigen::Isometry3d* X_WE, std::optional<Eigen::Isometry3d>* X_WE_open) {
     const render::Exposure exposure = EyeExposure(now, eye);

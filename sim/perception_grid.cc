@@ -198,11 +198,8 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           render::Exposure ex = render::Exposure::Still(d.X_close, {d.p_close, true, pose.X_WL});
           ex.X_WC_open = d.X_open;
           ex.open.p_WBall = d.p_open;
-          render::FrameRequest request;
-          request.samples_per_pixel = base.eye.samples_per_pixel;
-          request.adaptive_sampling = base.eye.adaptive_sampling;
-          request.adaptive_threshold = static_cast<float>(base.eye.adaptive_threshold);
-          request.frame_index = (static_cast<std::uint64_t>(cell_index) << 20) + static_cast<std::uint64_t>(attempt);
+          render::FrameRequest request = render::EyeFrameRequest(
+              base.eye, (static_cast<std::uint64_t>(cell_index) << 20) + static_cast<std::uint64_t>(attempt));
           request.aovs = true;
           const render::Frame f = rig.renderers[pair]->Render(camera, ex, request);
           if (!Visible(camera, f, d, R, o.min_visible_px)) continue;

@@ -18,6 +18,7 @@
 #include "core/units.h"
 #include "motor/body_ik.h"
 #include "perception/ball_detector.h"
+#include "render/eye_camera.h"
 #include "render/eye_renderer.h"
 #include "render/image_io.h"
 #include "scenes/humanoid.h"
@@ -279,11 +280,8 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   render::Renderer renderer(base, body);
   std::uint64_t index = 0;
   for (const ReferenceFrame& f : ReferenceFrames(base, body)) {
-    render::FrameRequest request;
+    render::FrameRequest request = render::EyeFrameRequest(base.eye, index++);
     request.samples_per_pixel = 4;
-    request.adaptive_sampling = base.eye.adaptive_sampling;
-    request.adaptive_threshold = static_cast<float>(base.eye.adaptive_threshold);
-    request.frame_index = index++;
     const render::Frame frame = renderer.Render(*f.camera, f.exposure, request);
     const perception::BallDetector detector(*f.camera, DetectorOptionsFor(base));
     const ordered_json detection = DetectionJson(detector.Detect(frame.rgb.view(), Info(f, request.frame_index), std::nullopt));

@@ -176,6 +176,7 @@ void SceneGeometry::SetMotion(std::span<const SceneState* const> keyframes) {
   const std::size_t n = shapes_.size() * static_cast<std::size_t>(keys_);
   for (auto* v : {&ax_, &ay_, &az_, &bx_, &by_, &bz_}) v->assign(n, 0.0f);
   std::vector<Eigen::Isometry3d> X(K);
+  ball_moving_ = false;
   for (Instance& inst : instances_) {
     const bool moving_part = inst.is_ball || inst.link >= 0;
     for (int k = 0; k < K; ++k) {
@@ -190,6 +191,7 @@ void SceneGeometry::SetMotion(std::span<const SceneState* const> keyframes) {
     bool moving = false;
     for (int k = 1; k < K; ++k) moving = moving || X[k].matrix() != X[0].matrix();
     const int steps = moving ? K : 1;
+    if (inst.is_ball) ball_moving_ = moving;
     if (moving_part) {
       // Only what changed since the last exposure is handed to Embree (the pelvis never moves).
       std::vector<Eigen::Matrix<float, 3, 4>> M(steps);

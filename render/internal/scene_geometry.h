@@ -61,6 +61,8 @@ class SceneGeometry {
   int ShapeIndex(unsigned inst_id, unsigned geom_id) const { return first_shape_[inst_id] + static_cast<int>(geom_id); }
   const Shape& shape(int index) const { return shapes_[index]; }
   int num_triangles() const { return num_triangles_; }
+  // Whether the ball moves during the exposure SetMotion placed.
+  bool ball_moving() const { return ball_moving_; }
 
   // The shapes' tables for shading this exposure (light terms left for the caller to fill).
   ShadeTables tables() const;
@@ -89,6 +91,7 @@ class SceneGeometry {
   std::vector<Shape> shapes_;
   std::vector<int> first_shape_;  // by instID
   int num_triangles_ = 0;
+  bool ball_moving_ = false;
   float texture_frequency_ = 1.0f;  // 1 / world.texture_scale
   // Per shape (structure of arrays): kind, texture, wall, albedo and shadow-ray offset; and for the
   // current exposure its world a and b at each of keys_ keyframes (at least 2: a still shape repeats).

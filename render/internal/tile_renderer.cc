@@ -1,6 +1,7 @@
 #include "render/internal/tile_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 #include "core/float_math.h"
@@ -178,11 +179,11 @@ struct TilePixels {
   job.sampler->PixelKeys(t->pixel, t->key, t->rotation);
 }
 
-// Samples [s_begin, s_end) of the tile's packets in `packets` (a bit each), added to sums; with hits,
-// what sample s_begin hit.
-[[gnu::always_inline]] inline void TraceSamples(const FrameJob& job, const TilePixels& t, std::uint16_t packets,
-                                                int s_begin, int s_end, TileSums* sums, FirstHits* hits,
-                                                RayCount* count, std::vector<PacketRecord>* record) {
+// Samples [s_begin, s_end) of `sampler` (whose keys t holds) of the tile's packets in `packets` (a bit
+// each), added to sums; with hits, what sample s_begin hit.
+[[gnu::always_inline]] inline void TraceSamples(const FrameJob& job, const PixelSampler& sampler, const TilePixels& t,
+                                                std::uint16_t packets, int s_begin, int s_end, TileSums* sums,
+                                                FirstHits* hits, RayCount* count, std::vector<PacketRecord>* record) {
   int list[kPackets], m = 0;
   for (int p = 0; p < kPackets; ++p) {
     if ((packets >> p) & 1u) list[m++] = p;
@@ -203,7 +204,7 @@ struct TilePixels {
     const int group = std::min(kGroup, s_end - s0);
     for (int g = 0; g < group; ++g) {
       const int o = g * n;
-      job.sampler->Generate(s0 + g, {key, un}, {rotation, un}, {jx + o, un}, {jy + o, un}, {tau + o, un});
+      sampler.Generate(s0 + g, {key, un}, {rotation, un}, {jx + o, un}, {jy + o, un}, {tau + o, un});
     }
     CameraRays(job, n, group, px, py, jx, jy, tau, &rays);
     for (int g = 0; g < group; ++g) {
@@ -215,14 +216,16 @@ struct TilePixels {
   }
 }
 
-// The mean (over spp samples in the packets of `refined`, over one elsewhere), the sensor's noise,
-// sRGB codes, then the tile's rows into the image; and the AOVs.
+// The samples each packet of a tile got.
+using PacketSamples = std::array<std::uint16_t, kPackets>;
+
+// The mean over the samples each packet got, the sensor's noise, sRGB codes, then the tile's rows
+// into the image; and the AOVs.
 [[gnu::always_inline]] inline void FinishTile(const FrameJob& job, const TilePixels& t, const TileSums& sums,
-                                              std::uint16_t refined) {
-  const float inv_spp = 1.0f / static_cast<float>(job.sampler->samples_per_pixel());
+                                              const PacketSamples& samples) {
   alignas(64) float mean[3][kTilePixels];
   for (int i = 0; i < kTilePixels; ++i) {
-    const float inv = ((refined >> (i / kLanes)) & 1u) != 0 ? inv_spp : 1.0f;
+    const float inv = 1.0f / static_cast<float>(samples[i / kLanes]);
     mean[0][i] = sums.r[i] * inv, mean[1][i] = sums.g[i] * inv, mean[2][i] = sums.b[i] * inv;
   }
   if (job.noise.enabled()) {
@@ -248,11 +251,10 @@ struct TilePixels {
     }
   }
   if (!job.aovs) return;
-  const auto spp = static_cast<std::uint16_t>(job.sampler->samples_per_pixel());
   for (int i = 0; i < kTilePixels; ++i) {
     const int x = x0 + LaneX(i), y = y0 + LaneY(i);
     if (x >= job.width || y >= job.height || !t.inside[i]) continue;
-    frame.samples.at(x, y) = ((refined >> (i / kLanes)) & 1u) != 0 ? spp : std::uint16_t{1};
+    frame.samples.at(x, y) = samples[i / kLanes];
   }
   // AOVs: one ray through each pixel centre at shutter close.
   alignas(64) float jx[kTilePixels], jy[kTilePixels], tau[kTilePixels];
@@ -283,10 +285,66 @@ struct TilePixels {
   }
 }
 
-int InsidePixels(const TilePixels& t) {
+// The valid pixels of the packets in `packets` (a bit each).
+int InsidePixels(const TilePixels& t, std::uint16_t packets = 0xffffu) {
   int n = 0;
-  for (int i = 0; i < kTilePixels; ++i) n += t.inside[i];
+  for (int i = 0; i < kTilePixels; ++i) n += t.inside[i] && ((packets >> (i / kLanes)) & 1u) != 0;
   return n;
+}
+
+// Samples spp of every packet in `packets`, `others` elsewhere.
+PacketSamples Samples(std::uint16_t packets, int spp, int others) {
+  PacketSamples n;
+  for (int p = 0; p < kPackets; ++p) n[p] = static_cast<std::uint16_t>(((packets >> p) & 1u) != 0 ? spp : others);
+  return n;
+}
+
+// The tile's sums by lane into the frame's store, or back.
+void KeepSums(const TileSums& sums, float* kept) {
+  std::copy_n(sums.r, kTilePixels, kept), std::copy_n(sums.g, kTilePixels, kept + kTilePixels);
+  std::copy_n(sums.b, kTilePixels, kept + 2 * kTilePixels);
+}
+void KeptSums(const float* kept, TileSums* sums) {
+  std::copy_n(kept, kTilePixels, sums->r), std::copy_n(kept + kTilePixels, kTilePixels, sums->g);
+  std::copy_n(kept + 2 * kTilePixels, kTilePixels, sums->b);
+}
+
+// The tile's packets in the smear tier (a bit each).
+std::uint16_t SmearPackets(const FrameJob& job, const TilePixels& t) {
+  if (!job.smear_sampler) return 0;
+  std::uint16_t smear = 0;
+  for (int b = 0; b < kPackets; ++b) {
+    const int bx = t.x0 / 4 + b % 4, by = t.y0 / 4 + b / 4;
+    if (bx < job.smear_blocks_x && by < job.smear_blocks_y &&
+        job.smear_blocks[static_cast<std::size_t>(by) * job.smear_blocks_x + bx] != 0) {
+      smear = static_cast<std::uint16_t>(smear | (1u << b));
+    }
+  }
+  return static_cast<std::uint16_t>(smear & t.any);
+}
+
+// The smear tier's packets traced afresh with its sampler into sums (whatever they held dropped), their
+// sample counts into samples.
+void TraceSmear(const FrameJob& job, TilePixels* t, std::uint16_t smear, TileSums* sums, PacketSamples* samples,
+                RayCount* count, std::vector<PacketRecord>* record) {
+  if (smear == 0) return;
+  const PixelSampler& sampler = *job.smear_sampler;
+  sampler.PixelKeys(t->pixel, t->key, t->rotation);  // the same pixel keys, its own rotation of its time strata
+  for (int i = 0; i < kTilePixels; ++i) {
+    if (((smear >> (i / kLanes)) & 1u) != 0) sums->r[i] = sums->g[i] = sums->b[i] = 0.0f;
+  }
+  TraceSamples(job, sampler, *t, smear, 0, sampler.samples_per_pixel(), sums, nullptr, count, record);
+  for (int p = 0; p < kPackets; ++p) {
+    if (((smear >> p) & 1u) != 0) (*samples)[p] = static_cast<std::uint16_t>(sampler.samples_per_pixel());
+  }
+}
+
+// Full sampling's primary rays for the tile: spp a pixel, the tier's in its packets.
+std::int64_t FullPrimary(const FrameJob& job, const TilePixels& t, std::uint16_t smear) {
+  const int tier = InsidePixels(t, smear);
+  const int mspp = job.smear_sampler ? job.smear_sampler->samples_per_pixel() : 0;
+  return static_cast<std::int64_t>(InsidePixels(t) - tier) * job.sampler->samples_per_pixel() +
+         static_cast<std::int64_t>(tier) * mspp;
 }
 
 }  // namespace
@@ -298,10 +356,14 @@ void RenderTile(const FrameJob& job, int tile) {
   const int spp = job.sampler->samples_per_pixel();
   std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
   RayCount& count = (*job.counts)[tile];
-  count.full_primary += static_cast<std::int64_t>(InsidePixels(t)) * spp;
+  const std::uint16_t smear = SmearPackets(job, t);
+  count.full_primary += FullPrimary(job, t, smear);
   TileSums sums;
-  TraceSamples(job, t, t.any, 0, spp, &sums, nullptr, &count, record);
-  FinishTile(job, t, sums, 0xffffu);
+  const auto others = static_cast<std::uint16_t>(t.any & ~smear);
+  TraceSamples(job, *job.sampler, t, others, 0, spp, &sums, nullptr, &count, record);
+  PacketSamples samples = Samples(0xffffu, spp, spp);
+  TraceSmear(job, &t, smear, &sums, &samples, &count, record);
+  FinishTile(job, t, sums, samples);
 }
 
 EYECATCH_SIMD_CLONES
@@ -311,11 +373,10 @@ void RenderTileFirstPass(const FrameJob& job, int tile) {
   std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
   TileSums sums;
   FirstHits hits;
-  TraceSamples(job, t, t.any, 0, 1, &sums, &hits, &(*job.counts)[tile], record);
+  TraceSamples(job, *job.sampler, t, t.any, 0, 1, &sums, &hits, &(*job.counts)[tile], record);
   AdaptivePass& a = *job.adaptive;
   float* kept = a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels;
-  std::copy_n(sums.r, kTilePixels, kept), std::copy_n(sums.g, kTilePixels, kept + kTilePixels);
-  std::copy_n(sums.b, kTilePixels, kept + 2 * kTilePixels);
+  KeepSums(sums, kept);
   // What the pass saw, in image layout: the shape, its distance, its moving flag and sRGB codes.
   alignas(64) std::uint8_t code[3 * kTilePixels];
   LinearToSrgb8(3 * kTilePixels, kept, code);
@@ -340,15 +401,17 @@ void RenderTileRefine(const FrameJob& job, int tile) {
   const int spp = job.sampler->samples_per_pixel();
   std::vector<PacketRecord>* record = job.record ? &(*job.record)[tile] : nullptr;
   RayCount& count = (*job.counts)[tile];
-  count.full_primary += static_cast<std::int64_t>(InsidePixels(t)) * spp;
+  const std::uint16_t smear = SmearPackets(job, t);
+  count.full_primary += FullPrimary(job, t, smear);
   const AdaptivePass& a = *job.adaptive;
-  const auto refined = static_cast<std::uint16_t>(RefinedPackets(a.edge.data(), job.width, job.height, t.x0, t.y0) & t.any);
+  const auto refined = static_cast<std::uint16_t>(RefinedPackets(a.edge.data(), job.width, job.height, t.x0, t.y0) &
+                                                  t.any & ~smear);
   TileSums sums;
-  const float* kept = a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels;
-  std::copy_n(kept, kTilePixels, sums.r), std::copy_n(kept + kTilePixels, kTilePixels, sums.g);
-  std::copy_n(kept + 2 * kTilePixels, kTilePixels, sums.b);
-  TraceSamples(job, t, refined, 1, spp, &sums, nullptr, &count, record);
-  FinishTile(job, t, sums, refined);
+  KeptSums(a.sums.data() + static_cast<std::size_t>(tile) * 3 * kTilePixels, &sums);
+  TraceSamples(job, *job.sampler, t, refined, 1, spp, &sums, nullptr, &count, record);
+  PacketSamples samples = Samples(refined, spp, 1);
+  TraceSmear(job, &t, smear, &sums, &samples, &count, record);
+  FinishTile(job, t, sums, samples);
 }
 
 EYECATCH_SIMD_CLONES

@@ -12,6 +12,11 @@
 // and the neighbour tests, RenderTileRefine traces samples 1 .. spp - 1 of the refined packets only, adds
 // them to the kept sums (in sample order, so a refined pixel's sum is full sampling's to the bit) and
 // finishes the tile: the mean over the samples each pixel got, the sensor noise, sRGB.
+//
+// The smear tier (FrameRequest::smear_samples_per_pixel): the packets near the ball's sweep
+// (render/internal/smear_footprint.h) are traced with the tier's own sampler (its own time strata,
+// samples 0 .. smear spp - 1) instead of the frame's, because a few time samples print a moving ball
+// as speckle; with adaptive sampling their pass-1 sample only feeds the neighbour tests.
 
 #include <embree3/rtcore.h>
 
@@ -64,6 +69,9 @@ struct FrameJob {
   const CameraModel* camera = nullptr;
   const CameraPath* path = nullptr;
   const PixelSampler* sampler = nullptr;
+  const PixelSampler* smear_sampler = nullptr;  // the smear tier's, or null (no tier)
+  const std::uint8_t* smear_blocks = nullptr;    // its 4 x 4 blocks (SmearBlocks), with smear_sampler
+  int smear_blocks_x = 0, smear_blocks_y = 0;
   ShadeTables tables;
   const float* sun_x = nullptr;  // kLanes copies each: the shadow rays' direction
   const float* sun_y = nullptr;
@@ -85,6 +93,7 @@ void RenderTile(const FrameJob& job, int tile);
 // Adaptive sampling's two passes (with job.adaptive; the neighbour tests made between them).
 void RenderTileFirstPass(const FrameJob& job, int tile);
 void RenderTileRefine(const FrameJob& job, int tile);
+
 
 // Traces one tile's recorded packets with nothing but rtcIntersect16 and rtcOccluded16 (the same
 // flags as the renderer); returns a checksum of the hits.

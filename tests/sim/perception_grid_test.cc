@@ -75,6 +75,35 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
   }
 }
 
+TEST(PerceptionGrid, TheSmearTierHoldsMoreLongStreaksWithinTheirSigmas) {
+  EYECATCH_SKIP_UNDER_ASAN("two grids of long exposures; the release suite runs it");
+  // Bright 10 and 20 ms exposures, pursuit and saccades, the three cameras and both balls, the same
+  // frames rendered with the renderer's 4 time samples near the ball and with the smear tier's 16
+  // (eye.smear_samples_per_pixel): speckle breaks a long streak into fragments the fit measures short.
+  PerceptionGridOptions o;
+  o.light_levels = {0.0};
+  o.exposures = {{0.01, EyeMotion::kPursuit}, {0.02, EyeMotion::kPursuit}, {0.01, EyeMotion::kSaccade},
+                 {0.02, EyeMotion::kSaccade}};
+  o.frames_per_cell = 8;
+  o.seed = 5;
+  scenes::Scene scene = scenes::DefaultScene();
+  scene.eye.smear_samples_per_pixel = 0;
+  const std::vector<GridCell> off = RunPerceptionGrid(scene, o);
+  scene.eye.smear_samples_per_pixel = 16;
+  const std::vector<GridCell> tier = RunPerceptionGrid(scene, o);
+  const int n_off = Sum(off, &GridCell::streaks), in_off = Sum(off, &GridCell::streak_inside);
+  const int n_tier = Sum(tier, &GridCell::streaks), in_tier = Sum(tier, &GridCell::streak_inside);
+  std::printf("streaks inside 3 sigma: %d of %d with 4 time samples, %d of %d with the smear tier\n", in_off, n_off,
+              in_tier, n_tier);
+  ASSERT_GE(n_off, 60);
+  ASSERT_GE(n_tier, 60);
+  // The README's figures (111 of 113 against 121 of 133 here): the tier's streaks inside 3 sigma in 97%
+  // or more, 4 samples' in fewer; and fewer streaks at all, the smooth smears the segmentation misses.
+  EXPECT_GE(in_tier, 0.97 * n_tier);
+  EXPECT_LT(in_off, 0.95 * n_off);
+  EXPECT_LT(n_tier, n_off);
+}
+
 TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
   EYECATCH_SKIP_UNDER_ASAN("a minute of rendering under the sanitizers; the release suite checks it");
   std::ifstream in(std::string(EYECATCH_SOURCE_DIR) + "/README.md");

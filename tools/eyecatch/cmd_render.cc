@@ -196,12 +196,7 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
     }
 
     render::Renderer renderer(scene, humanoid);
-    render::FrameRequest request;
-    request.view = render::View::kEye;
-    request.samples_per_pixel = scene.eye.samples_per_pixel;
-    request.adaptive_sampling = scene.eye.adaptive_sampling;
-    request.adaptive_threshold = static_cast<float>(scene.eye.adaptive_threshold);
-    request.frame_index = args->frame;
+    render::FrameRequest request = render::EyeFrameRequest(scene.eye, args->frame);
     request.aovs = true;
     const render::Frame frame = renderer.Render(*camera, e, request);
     std::optional<render::Frame> third;
