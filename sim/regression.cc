@@ -288,7 +288,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
     out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
     const fs::path ref_png = golden / "frames" / (f.name + ".png");
     ++result.frames;
-    FrameReport fr{f.name, f.description};
+    FrameReport fr{f.name, f.description, CheckStatus::kOk, {}};
     if (o.update) {
       render::WritePng(ref_png.string(), frame.rgb, {{"eyecatch:camera", f.camera->Describe().ToString()}});
     } else {
@@ -336,7 +336,7 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
                             {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
     out_json["trials"][name] = summary;
     ++result.trials;
-    FrameReport tr{name, ""};
+    FrameReport tr{name, "", CheckStatus::kOk, {}};
     const fs::path ref_csv = golden / "trials" / (name + ".csv");
     if (o.update) {
       WriteFileAtomic(ref_csv.string(), subset);

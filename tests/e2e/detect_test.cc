@@ -252,3 +252,52 @@ TEST(DetectInDimLight, TheFramesSensorIsTheObserversOwn) {
 }
 
 }  // namespace
+
+// Two eyes offline: the other eye's frames of the same names give each measurement a range from
+// disparity, fused with size's as in the loop; on the default throw (README, Two eyes) every frame is
+// triangulated, inside 3 sigma, with the range error a tenth of size's.
+TEST(DetectWithTwoEyes, TheOtherEyesFramesGiveTheRangeFromDisparity) {
+  const fs::path trial = fs::temp_directory_path() / ("eyecatch_detect_two_eyes_" + std::to_string(::getpid()));
+  fs::remove_all(trial);
+  RunResult r = eyecatch::testing::RunEyecatch(
+      "catch --quiet --set eye.binocular=true --set output.video=false --set output.plots=false --out " + trial.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string frames = (trial / "eye").string() + "/*.png --labels " + (trial / "timeline.csv").string();
+  const fs::path one = trial / "one.json", two = trial / "two.json";
+  r = eyecatch::testing::RunEyecatch("detect " + frames + " --quiet --out " + one.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = eyecatch::testing::RunEyecatch("detect " + frames + " --other-eye " + (trial / "eye_left").string() +
+                                     " --quiet --out " + two.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = nlohmann::json::parse(Slurp(one)), b = nlohmann::json::parse(Slurp(two));
+  const int n = b["frames"].get<int>();
+  EXPECT_EQ(n, 77);
+  EXPECT_EQ(b["measured"].get<int>(), n);
+  int triangulated = 0;
+  for (const auto& d : b["detections"]) {
+    ASSERT_TRUE(d.contains("stereo")) << d["image"];
+    if (!d["stereo"].contains("range_m")) continue;
+    ++triangulated;
+    // The fused range's sigma is below either cue's.
+    EXPECT_LT(d["sigma_range_m"].get<double>(), d["stereo"]["sigma_m"].get<double>() + 1e-12);
+  }
+  EXPECT_EQ(triangulated, n);
+  EXPECT_EQ(b["score"]["inside_3sigma_range"].get<double>(), 1.0);
+  EXPECT_EQ(b["score"]["inside_3sigma_direction"].get<double>(), 1.0);
+  const double size_only = a["score"]["median_range_error_rel"].get<double>();
+  const double stereo = b["score"]["median_range_error_rel"].get<double>();
+  std::printf("median range error: %.4f from size, %.4f with the other eye\n", size_only, stereo);
+  EXPECT_NEAR(size_only, 0.041, 0.005);  // the README's 4.1% and 0.48%
+  EXPECT_NEAR(stereo, 0.0048, 0.0008);
+  // Bad input: no such directory, or a frame without its partner, names the argument and the file.
+  r = eyecatch::testing::RunEyecatch("detect " + frames + " --other-eye " + (trial / "nowhere").string() + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--other-eye"), std::string::npos) << r.err;
+  fs::remove(trial / "eye_left" / "000010.png");
+  r = eyecatch::testing::RunEyecatch("detect " + frames + " --other-eye " + (trial / "eye_left").string() +
+                                     " --quiet --out " + (trial / "partial.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("000010.png"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(trial / "partial.json"));
+  fs::remove_all(trial);
+}

@@ -281,8 +281,11 @@ TEST(Renderer, ARegionTracesOnlyTheTilesItMeets) {
       }
     }
     EXPECT_EQ(part.full_primary_rays, 4 * traced) << adaptive;
-    if (!adaptive) EXPECT_EQ(part.primary_rays, 4 * traced);
-    if (adaptive) EXPECT_LT(part.primary_rays, 4 * traced);  // sky and wall there: one sample
+    if (adaptive) {
+      EXPECT_LT(part.primary_rays, 4 * traced);  // sky and wall there: one sample
+    } else {
+      EXPECT_EQ(part.primary_rays, 4 * traced);
+    }
     // Nothing of the frame before is left in a region's: after a whole frame with a ball moving over
     // the exposure (edges everywhere it swept), the same region on a fresh renderer gives the same bytes.
     const Eigen::Isometry3d X_WE = still.X_WC_close;

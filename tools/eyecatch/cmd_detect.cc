@@ -1,5 +1,5 @@
 // eyecatch detect IMG... [--scene FILE] [--set k=v]... [--camera DESC] [--pose X_WE] [--labels FILE]
-//                        [--out FILE.json] [--require-inside F] [--format json|coco --annotations FILE]
+//                        [--other-eye DIR] [--out FILE.json] [--require-inside F] [--format json|coco --annotations FILE]
 // Perception on stored eye frames: each image's camera model and eye pose come from its metadata
 // (core/frame_metadata.h) unless given as flags; what the observer knows (the ball's colour and size,
 // perception.*) from the scene. Prints JSON (or writes it atomically with --out). With labels (a
@@ -7,7 +7,8 @@
 // "p_E" per line, matched by file name) each measurement is scored against the truth, and
 // --require-inside F exits 1 when fewer than F of the measured frames are inside 3 sigma. With
 // --format coco --annotations FILE (a dataset's annotations.json) the output is COCO results instead
-// (tools/eyecatch/coco_results.h).
+// (tools/eyecatch/coco_results.h). With --other-eye DIR (a binocular trial's other eye's frames, matched
+// by name) the range of each measurement is fused with the range from disparity, as in the loop.
 // The work is tools/eyecatch/stored_frames.h (shared with `eyecatch regress --images`).
 
 #include <cstdio>
@@ -45,7 +46,7 @@ struct DetectArgs {
   std::vector<std::string> images;
   std::string scene;
   std::vector<std::string> sets;
-  std::string camera, pose, labels, out, annotations;
+  std::string camera, pose, labels, out, annotations, other_eye;
   DetectFormat format = DetectFormat::kJson;
   double require_inside = -1.0;
   bool quiet = false;
@@ -67,6 +68,7 @@ int Run(const DetectArgs& a) {
   if (!a.camera.empty()) o.camera = CameraDescription::Parse(a.camera);
   if (!a.pose.empty()) o.pose = PoseFromString(a.pose, "argument --pose", "--pose");
   o.labels = a.labels;
+  if (!a.other_eye.empty()) o.other_eye_dir = a.other_eye;
   o.quiet = a.quiet;
   const StoredFramesResult r = DetectStoredFrames(scene, o);
   const std::string text =
@@ -100,6 +102,9 @@ void AddDetectCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--pose", args->pose, "eye pose X_WE, as in eyecatch:X_WE (12 numbers: the top 3x4, row-major)");
   cmd->add_option("--labels", args->labels, "truth to score against: a trial's timeline.csv or a labels.jsonl")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--other-eye", args->other_eye,
+                  "two eyes: the other eye's frames (a trial's eye_left/ or eye_right/), matched by name; "
+                  "ranges fused with the range from disparity");
   cmd->add_option("--out", args->out, "write the JSON here (atomically) instead of printing it");
   AddChoice(*cmd, "--format", &args->format, "json (everything) or coco (COCO results: image_id, bbox, score)")
       ->default_str("json");

@@ -14,6 +14,7 @@
 #include "core/rotation.h"
 #include "core/units.h"
 #include "perception/ball_detector.h"
+#include "perception/stereo_depth.h"
 #include "render/image_io.h"
 #include "sim/frame_label.h"
 #include "sim/stage_options.h"
@@ -119,43 +120,35 @@ class Labels {
   std::vector<std::pair<double, Eigen::Vector3d>> by_time_;
 };
 
-}  // namespace
+// One detector per camera model and sensor (its tables are per camera); each image perceived as in the loop.
+class Detectors {
+ public:
+  Detectors(const scenes::Scene& scene, const StoredFramesOptions& a) : options_(sim::DetectorOptionsFor(scene)), a_(a) {}
 
-StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFramesOptions& a) {
-  const std::optional<Labels> labels = a.labels.empty() ? std::nullopt : std::optional<Labels>(Labels(a.labels));
-  if (a.camera) MakeCamera(*a.camera);  // bad parameters are bad input before any work
-
-  // One detector per camera model (its tables are per camera).
-  struct Eye {
-    std::unique_ptr<CameraModel> camera;
-    std::unique_ptr<perception::BallDetector> detector;
+  struct Seen {
+    FrameMetadata md;
+    const CameraModel* camera = nullptr;
+    perception::Detection d;
   };
-  std::map<std::string, Eye> eyes;
-  const perception::DetectorOptions options = sim::DetectorOptionsFor(scene);
 
-  ordered_json frames = ordered_json::array();
-  std::map<std::string, int> reasons;
-  int measured = 0, scored = 0, dir_in = 0, range_in = 0;
-  std::vector<double> dir_err_deg, range_err_rel;
-  Progress progress("detect");
-  for (std::size_t k = 0; k < a.images.size(); ++k) {
-    const std::string& path = a.images[k];
+  // `path`'s detection with its metadata, the flags filling (or overriding) the camera and the pose.
+  Seen Detect(const std::string& path) {
     Attributes attributes;
     const ImageRgb8 rgb = render::ReadRgb8(path, &attributes);
-    // The metadata, with the flags filling (or overriding) the camera and the pose.
-    if (a.camera) attributes.push_back({"eyecatch:camera", a.camera->ToString()});
-    if (a.pose) attributes.push_back({"eyecatch:X_WE", PoseToString(*a.pose)});
-    if (a.camera || a.pose) {  // the last value of a key wins
+    if (a_.camera) attributes.push_back({"eyecatch:camera", a_.camera->ToString()});
+    if (a_.pose) attributes.push_back({"eyecatch:X_WE", PoseToString(*a_.pose)});
+    if (a_.camera || a_.pose) {  // the last value of a key wins
       std::map<std::string, std::string> last;
       for (const auto& [key, value] : attributes) last[key] = value;
       attributes.assign(last.begin(), last.end());
     }
-    const FrameMetadata md = FrameMetadata::FromAttributes(attributes, path);
+    Seen seen{FrameMetadata::FromAttributes(attributes, path), nullptr, {}};
+    const FrameMetadata& md = seen.md;
     // The observer knows its own retina: the frame's sensor noise, unless the scene gives one.
-    perception::DetectorOptions eye_options = options;
+    perception::DetectorOptions eye_options = options_;
     if (!eye_options.sensor.noisy() && md.light_level > 0) eye_options.sensor = {md.light_level, md.read_noise_e};
-    Eye& eye = eyes[md.camera.ToString() + " sensor " + std::to_string(eye_options.sensor.light_level) + " " +
-                    std::to_string(eye_options.sensor.read_noise_e)];
+    Eye& eye = eyes_[md.camera.ToString() + " sensor " + std::to_string(eye_options.sensor.light_level) + " " +
+                     std::to_string(eye_options.sensor.read_noise_e)];
     if (!eye.camera) {
       eye.camera = MakeCamera(md.camera);
       eye.detector = std::make_unique<perception::BallDetector>(*eye.camera, eye_options);
@@ -170,60 +163,157 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
     // smear is then judged from the pixels alone).
     perception::FrameInfo info(md.X_WE, md.t_s, md.frame);
     if (md.exposure_s > 0) info.exposure_s = md.exposure_s, info.X_WE_open = md.X_WE_open;
-    const perception::Detection d = eye.detector->Detect(rgb.view(), info, std::nullopt);
-    ordered_json f = {{"image", path}, {"t_s", md.t_s}, {"frame", md.frame}, {"measured", d.measurement.has_value()},
+    seen.camera = eye.camera.get();
+    seen.d = eye.detector->Detect(rgb.view(), info, std::nullopt);
+    return seen;
+  }
+
+ private:
+  struct Eye {
+    std::unique_ptr<CameraModel> camera;
+    std::unique_ptr<perception::BallDetector> detector;
+  };
+  perception::DetectorOptions options_;
+  const StoredFramesOptions& a_;
+  std::map<std::string, Eye> eyes_;
+};
+
+const char* StereoFailureName(perception::StereoFailure f) {
+  switch (f) {
+    case perception::StereoFailure::kParallel: return "parallel";
+    case perception::StereoFailure::kBehind: return "behind";
+    case perception::StereoFailure::kMismatch: return "mismatch";
+  }
+  return "?";
+}
+
+// Two eyes: the other eye's frame of the same name, its detection, and the range triangulated from
+// both and fused into the dominant eye's measurement, as the loop does (perception/stereo_depth.h).
+ordered_json AddStereo(const std::string& path, const Detectors::Seen& seen, const StoredFramesOptions& a,
+                       const perception::StereoOptions& stereo, Detectors* detectors, BallMeasurement* m) {
+  const std::string other_path = (std::filesystem::path(*a.other_eye_dir) / std::filesystem::path(path).filename()).string();
+  if (!std::filesystem::is_regular_file(other_path)) {
+    throw InputError("argument --other-eye", "", "no frame '" + other_path + "' for " + path);
+  }
+  const Detectors::Seen other = detectors->Detect(other_path);
+  ordered_json j = {{"image", other_path}, {"measured", other.d.image_measurement.has_value()},
+                    {"reason", perception::ReasonName(other.d.reason)}};
+  if (!other.d.image_measurement || !seen.d.image_measurement) return j;
+  const perception::StereoResult r =
+      perception::TriangulateRange(*seen.d.image_measurement, *other.d.image_measurement, stereo, seen.md.frame);
+  if (!r.range) {
+    j["failure"] = StereoFailureName(r.failure);
+    return j;
+  }
+  j["range_m"] = r.range->range_m;
+  j["sigma_m"] = r.range->sigma_m;
+  j["disparity_arcmin"] = RadToDeg(r.range->disparity_rad) * 60.0;
+  j["vertical_sigmas"] = r.range->vertical_sigmas;
+  j["size_range_m"] = m->z[2];
+  *m = perception::FuseRange(*m, *r.range);
+  return j;
+}
+
+// The measurement's fields of a detection's JSON.
+void MeasurementJson(const Detectors::Seen& seen, const BallMeasurement& m, ordered_json* f) {
+  const perception::Detection& d = seen.d;
+  const Eigen::Vector3d p_E = PointFromEyeSpherical<double>(m.z);
+  (*f)["t_measured_s"] = m.t_s;  // the ball's instant: mid-exposure with an exposure, else t_s
+  (*f)["visible_fraction"] = d.visible_fraction;
+  (*f)["inside_fraction"] = d.inside_fraction;
+  // The fitted ball's pixel box, and how well the seen coverage matches it (coco_results.h).
+  (*f)["bbox"] = Vec(sim::ConePixelBox(*seen.camera, d.axis_E, d.rho_rad));
+  const double seen_share = d.visible_fraction > 1 ? 1 / d.visible_fraction : d.visible_fraction;  // > 1: a streak
+  (*f)["score"] = std::clamp(d.inside_fraction * seen_share, 0.0, 1.0);
+  (*f)["smear"] = d.smear;
+  (*f)["z"] = Vec(m.z);  // [azimuth, elevation, range] in E (rad, rad, m)
+  (*f)["R"] = {Vec(m.R.row(0).transpose()), Vec(m.R.row(1).transpose()), Vec(m.R.row(2).transpose())};
+  (*f)["p_E"] = Vec(p_E);
+  (*f)["p_W"] = Vec(m.X_WE * p_E);
+  (*f)["sigma_direction_deg"] = RadToDeg(std::sqrt(0.5 * (m.R(0, 0) * std::pow(std::cos(m.z[1]), 2) + m.R(1, 1))));
+  (*f)["sigma_range_m"] = std::sqrt(m.R(2, 2));
+}
+
+// The scores over the scored frames.
+struct Scores {
+  int scored = 0, dir_in = 0, range_in = 0;
+  std::vector<double> dir_err_deg, range_err_rel;
+
+  // A measurement against the truth, into the measurement's eye frame (mid-exposure with an exposure;
+  // a label's p_E is in the frame's own, at its instant).
+  ordered_json Score(const BallMeasurement& m, const FrameMetadata& md, const Truth& truth) {
+    Eigen::Vector3d t_E = truth.p;
+    if (truth.in_world) {
+      t_E = m.X_WE.inverse() * truth.p;
+    } else if (m.X_WE.matrix() != md.X_WE.matrix()) {
+      t_E = m.X_WE.inverse() * (md.X_WE * truth.p);
+    }
+    const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(t_E);
+    Eigen::Vector3d e = m.z - zt;
+    e[0] = WrapAngle(e[0]);
+    const double md_dir = std::sqrt(e.head<2>().dot(m.R.topLeftCorner<2, 2>().inverse() * e.head<2>()));
+    const double nd_range = std::abs(e[2]) / std::sqrt(m.R(2, 2));
+    ++scored;
+    dir_in += md_dir <= 3.0;
+    range_in += nd_range <= 3.0;
+    dir_err_deg.push_back(RadToDeg(AngleBetween(PointFromEyeSpherical<double>(m.z), t_E)));
+    range_err_rel.push_back(std::abs(e[2]) / zt[2]);
+    return {{"t_s", truth.t_s ? ordered_json(*truth.t_s) : ordered_json(nullptr)},
+            {"p_E", Vec(t_E)},
+            {"direction_error_deg", dir_err_deg.back()},
+            {"range_error_m", e[2]},
+            {"direction_mahalanobis", md_dir},
+            {"range_sigmas", nd_range},
+            {"inside_3sigma", md_dir <= 3.0 && nd_range <= 3.0}};
+  }
+
+  ordered_json Summary() const {
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return ordered_json(nullptr);
+      std::sort(v.begin(), v.end());
+      return ordered_json(v[v.size() / 2]);
+    };
+    auto share = [&](int n) { return scored ? ordered_json(static_cast<double>(n) / scored) : ordered_json(nullptr); };
+    return {{"scored", scored},
+            {"inside_3sigma_direction", share(dir_in)},
+            {"inside_3sigma_range", share(range_in)},
+            {"median_direction_error_deg", median(dir_err_deg)},
+            {"median_range_error_rel", median(range_err_rel)}};
+  }
+};
+
+}  // namespace
+
+StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFramesOptions& a) {
+  const std::optional<Labels> labels = a.labels.empty() ? std::nullopt : std::optional<Labels>(Labels(a.labels));
+  if (a.camera) MakeCamera(*a.camera);  // bad parameters are bad input before any work
+  if (a.other_eye_dir && !std::filesystem::is_directory(*a.other_eye_dir)) {
+    throw InputError("argument --other-eye", "", "'" + *a.other_eye_dir + "' is not a directory");
+  }
+  Detectors detectors(scene, a);
+  const perception::StereoOptions stereo = sim::StereoOptionsFor(scene);
+  ordered_json frames = ordered_json::array();
+  std::map<std::string, int> reasons;
+  int measured = 0;
+  Scores scores;
+  Progress progress("detect");
+  for (std::size_t k = 0; k < a.images.size(); ++k) {
+    const std::string& path = a.images[k];
+    const Detectors::Seen seen = detectors.Detect(path);
+    const perception::Detection& d = seen.d;
+    ordered_json f = {{"image", path}, {"t_s", seen.md.t_s}, {"frame", seen.md.frame}, {"measured", d.measurement.has_value()},
                       {"reason", perception::ReasonName(d.reason)}, {"blobs", d.blobs}, {"area_px", d.area_px},
                       {"centre_px", Vec(d.centre_px)}};
     ++reasons[d.measurement ? (d.reason == perception::Reason::kNone ? "measured" : std::string("measured, ") +
                                                                                        perception::ReasonName(d.reason))
                             : perception::ReasonName(d.reason)];
     if (d.measurement) {
-      const BallMeasurement& m = *d.measurement;
+      BallMeasurement m = *d.measurement;
       ++measured;
-      const Eigen::Vector3d p_E = PointFromEyeSpherical<double>(m.z);
-      f["t_measured_s"] = m.t_s;  // the ball's instant: mid-exposure with an exposure, else t_s
-      f["visible_fraction"] = d.visible_fraction;
-      f["inside_fraction"] = d.inside_fraction;
-      // The fitted ball's pixel box, and how well the seen coverage matches it (coco_results.h).
-      const Eigen::Vector4d box = sim::ConePixelBox(*eye.camera, d.axis_E, d.rho_rad);
-      f["bbox"] = Vec(box);
-      const double seen = d.visible_fraction > 1 ? 1 / d.visible_fraction : d.visible_fraction;  // > 1: a streak
-      f["score"] = std::clamp(d.inside_fraction * seen, 0.0, 1.0);
-      f["smear"] = d.smear;
-      f["z"] = Vec(m.z);  // [azimuth, elevation, range] in E (rad, rad, m)
-      f["R"] = {Vec(m.R.row(0).transpose()), Vec(m.R.row(1).transpose()), Vec(m.R.row(2).transpose())};
-      f["p_E"] = Vec(p_E);
-      f["p_W"] = Vec(m.X_WE * p_E);
-      f["sigma_direction_deg"] = RadToDeg(std::sqrt(0.5 * (m.R(0, 0) * std::pow(std::cos(m.z[1]), 2) + m.R(1, 1))));
-      f["sigma_range_m"] = std::sqrt(m.R(2, 2));
+      if (a.other_eye_dir) f["stereo"] = AddStereo(path, seen, a, stereo, &detectors, &m);
+      MeasurementJson(seen, m, &f);
       if (labels) {
-        if (const auto truth = labels->Find(path, m.t_s)) {
-          // Into the measurement's eye frame (mid-exposure with an exposure); a label's p_E is in the
-          // frame's own (at its instant).
-          Eigen::Vector3d t_E = truth->p;
-          if (truth->in_world) {
-            t_E = m.X_WE.inverse() * truth->p;
-          } else if (m.X_WE.matrix() != md.X_WE.matrix()) {
-            t_E = m.X_WE.inverse() * (md.X_WE * truth->p);
-          }
-          const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(t_E);
-          Eigen::Vector3d e = m.z - zt;
-          e[0] = WrapAngle(e[0]);
-          const double md_dir = std::sqrt(e.head<2>().dot(m.R.topLeftCorner<2, 2>().inverse() * e.head<2>()));
-          const double nd_range = std::abs(e[2]) / std::sqrt(m.R(2, 2));
-          ++scored;
-          dir_in += md_dir <= 3.0;
-          range_in += nd_range <= 3.0;
-          dir_err_deg.push_back(RadToDeg(AngleBetween(p_E, t_E)));
-          range_err_rel.push_back(std::abs(e[2]) / zt[2]);
-          f["truth"] = {{"t_s", truth->t_s ? ordered_json(*truth->t_s) : ordered_json(nullptr)},
-                        {"p_E", Vec(t_E)},
-                        {"direction_error_deg", dir_err_deg.back()},
-                        {"range_error_m", e[2]},
-                        {"direction_mahalanobis", md_dir},
-                        {"range_sigmas", nd_range},
-                        {"inside_3sigma", md_dir <= 3.0 && nd_range <= 3.0}};
-        }
+        if (const auto truth = labels->Find(path, m.t_s)) f["truth"] = scores.Score(m, seen.md, *truth);
       }
     }
     frames.push_back(f);
@@ -231,28 +321,15 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
   }
   if (!a.quiet) progress.Finish();
 
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   ordered_json doc = {{"frames", frames.size()}, {"measured", measured}, {"reasons", reasons}};
-  const double dir_frac = scored ? static_cast<double>(dir_in) / scored : NAN;
-  const double range_frac = scored ? static_cast<double>(range_in) / scored : NAN;
-  if (labels) {
-    doc["score"] = {{"scored", scored},
-                    {"inside_3sigma_direction", scored ? ordered_json(dir_frac) : ordered_json(nullptr)},
-                    {"inside_3sigma_range", scored ? ordered_json(range_frac) : ordered_json(nullptr)},
-                    {"median_direction_error_deg", scored ? ordered_json(median(dir_err_deg)) : ordered_json(nullptr)},
-                    {"median_range_error_rel", scored ? ordered_json(median(range_err_rel)) : ordered_json(nullptr)}};
-  }
+  if (labels) doc["score"] = scores.Summary();
   doc["detections"] = frames;
   StoredFramesResult result;
   result.doc = std::move(doc);
   result.measured = measured;
-  result.scored = scored;
-  result.inside_direction = dir_frac;
-  result.inside_range = range_frac;
+  result.scored = scores.scored;
+  result.inside_direction = scores.scored ? static_cast<double>(scores.dir_in) / scores.scored : NAN;
+  result.inside_range = scores.scored ? static_cast<double>(scores.range_in) / scores.scored : NAN;
   return result;
 }
 

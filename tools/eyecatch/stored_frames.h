@@ -12,6 +12,10 @@
 // over an exposure is of the ball at mid-exposure) or a labels.jsonl with "image" and "p_W" or "p_E"
 // per line, or the dataset's own labels.jsonl (the truth under "ball": "p_W", at the frame's instant
 // "t_s"); a line's image is matched by its path relative to the labels file, else by file name.
+//
+// With the other eye's frames (two eyes), each measured frame's partner is detected too and the range
+// triangulated from both (perception/stereo_depth.h: the scene's stereo acuity, the frame index's
+// noise) fused with the range from size; the detection's "stereo" says what it gave.
 
 #include <optional>
 #include <string>
@@ -30,6 +34,9 @@ struct StoredFramesOptions {
   std::optional<CameraDescription> camera;  // overrides the metadata's
   std::optional<Eigen::Isometry3d> pose;    // overrides the metadata's
   std::string labels;                       // empty: no scoring
+  // Two eyes: the other eye's frames (a binocular trial's eye_left/ or eye_right/), matched by file
+  // name; each measurement's range is then fused with the range from disparity, as in the loop.
+  std::optional<std::string> other_eye_dir;
   bool quiet = false;                       // no progress
 };
 
@@ -37,8 +44,10 @@ struct StoredFramesResult {
   // {"frames", "measured", "reasons", "score" (with labels), "detections": [one object per image,
   //  keys "image", "t_s", "frame", "measured", "reason", "blobs", "area_px", "centre_px", and with a
   //  measurement "t_measured_s", "z", "R", "p_E", "p_W", sigmas, "bbox" (the pixel box [x0, y0, x1, y1]
-  //  of the fitted cone, sim::ConePixelBox), "score" (coco_results.h), and "truth" (its
-  //  "t_s" when known) when scored]}
+  //  of the fitted cone, sim::ConePixelBox), "score" (coco_results.h), "truth" (its "t_s" when
+  //  known) when scored, and with the other eye's frames "stereo": its "image", "measured", "reason",
+  //  and "range_m", "sigma_m", "disparity_arcmin", "vertical_sigmas", "size_range_m" when it gave a
+  //  range, else "failure" (parallel, behind, mismatch) when both eyes measured]}
   nlohmann::ordered_json doc;
   int measured = 0, scored = 0;
   double inside_direction = 0, inside_range = 0;  // fractions of the scored frames inside 3 sigma
