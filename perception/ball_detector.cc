@@ -216,12 +216,12 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
   EYECATCH_CHECK(rgb.width() == W_ && rgb.height() == H_ && rgb.channels() == 3, "image does not match the camera");
   const int k_max = PoolingRadius(gate);
   if (k_max == 0) {
-    // A ball predicted large is measured at its scale first. The full image decides where that fails
-    // or the ball seen is not at that scale (smaller than predicted, or a sliver of it: an arc of a
-    // few bins cannot tell a hidden ball from a small one).
+    // A ball predicted large is measured at its scale first. The full image decides where that fails,
+    // the ball seen is not at that scale (smaller than predicted, or a sliver of it: an arc of a few
+    // bins cannot tell a hidden ball from a small one) or not a clean disc (DetectorOptions).
     if (const int s = gate ? Binning(gate->radius_px) : 1; s > 1) {
       Detection det = DetectBinned(rgb, frame, *gate, s);
-      if (AtBinnedScale(det, s)) return det;
+      if (AtBinnedScale(det, s, frame)) return det;
     }
     return DetectAt(rgb, frame, gate, 0, internal::Search::kWidenToImage);
   }
@@ -242,8 +242,11 @@ int BallDetector::Impl::Binning(double radius_px) const {
   return std::clamp(static_cast<int>(radius_px / o_.binned_radius_px), 1, o_.max_binning);
 }
 
-bool BallDetector::Impl::AtBinnedScale(const Detection& det, int s) const {
-  return det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s;
+bool BallDetector::Impl::AtBinnedScale(const Detection& det, int s, const FrameInfo& frame) const {
+  const bool exposed = frame.exposure_s > 0;
+  const bool clean = det.reason == Reason::kNone || (exposed && det.reason == Reason::kSmeared);
+  return det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s && clean &&
+         (exposed || det.smear <= o_.binned_max_smear);
 }
 
 const BallDetector::Impl::Binned& BallDetector::Impl::BinnedAt(int s) const {

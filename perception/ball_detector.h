@@ -114,8 +114,13 @@ struct DetectorOptions {
   // no measurement, or one of a ball under half that scale, the full image decides. Without a gate
   // (detect, datasets) every ball is measured on pixels: bins cost a near ball's direction about 0.1
   // of a bin (1.8 arcmin against 0.7 on 4 x 4 foveal bins). 0: never binned.
+  // The bins' measurement stands only when clean and round: a ball against another object (the hand
+  // near the catch) mixes with it in the bins, looks elongated there (smear up to 0.6 for a ball a
+  // third hidden) and its cut arc is too coarse to be found, so a binned detection that is occluded,
+  // at the border or, without an exposure, smeared beyond binned_max_smear, goes to the full image.
   double binned_radius_px = 8.0;
   int max_binning = 4;
+  double binned_max_smear = 0.3;
   static constexpr int kMaxBinning = 8;
   CapFitOptions fit;                // prior_sigma: a pixel's coverage noise before looking
   // The covariance's calibration (step 5): correlation length along the edge of the coverage noise

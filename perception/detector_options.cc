@@ -19,6 +19,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(gate_sigmas > 0)) return fail("gate_sigmas must be > 0");
   if (!(binned_radius_px >= 0)) return fail("binned_radius_px must be >= 0");
   if (max_binning < 1 || max_binning > kMaxBinning) return fail("max_binning must be in [1, 8]");
+  if (!(binned_max_smear >= 0)) return fail("binned_max_smear must be >= 0");
   if (!fit.IsValid(why)) return false;
   if (!(covariance_scale > 0)) return fail("covariance_scale must be > 0");
   if (!(depth_weber >= 0)) return fail("depth_weber must be >= 0");

@@ -208,9 +208,9 @@ class BallDetector::Impl {
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
                      int k, internal::Search search) const;
   // The binning a ball of this radius asks for (1: none; DetectorOptions::binned_radius_px), and
-  // whether a binned detection measured a ball at that scale.
+  // whether a binned detection measured a clean ball at that scale (DetectorOptions::binned_max_smear).
   int Binning(double radius_px) const;
-  bool AtBinnedScale(const Detection& det, int s) const;
+  bool AtBinnedScale(const Detection& det, int s, const FrameInfo& frame) const;
   // The search and measurement on the image binned s x s around the gate, in this image's pixels.
   Detection DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const Gate& gate, int s) const;
   // The detector of the image binned s x s (ball_detector.cc), made on first use (thread-safe).

@@ -281,35 +281,42 @@ TEST(BallDetector, ABallPartlyHiddenByTheHandIsToldFromPixels) {
         // a missing arc is a handful of edge pixels (known limit: a half-hidden 5 px ball, 10 degrees
         // out, is taken as whole and its direction is off by up to 3.6 sigma).
         if (cap_px < kPi * 8 * 8) continue;
-        const Detection d = detector.Detect(frame.rgb.view(), {X_WE, 0.0, 0}, std::nullopt);
-        if (seen > 0.97) {  // in the clear: a clean measurement
-          ASSERT_TRUE(d.measurement);
-          EXPECT_EQ(d.reason, Reason::kNone) << behind << " " << off << " " << gaze_deg;
-          continue;
-        }
-        if (seen < 0.3) continue;  // a sliver: below what the claim is about
-        // Mostly in the clear: either answer, but an honest one. Hidden by a tenth or more: told.
-        const bool hidden = seen <= 0.9;
-        hidden_frames += hidden;
-        if (hidden) {
-          EXPECT_EQ(d.reason, Reason::kOccluded) << behind << " " << off << " " << gaze_deg << " seen " << seen;
-        }
-        told += hidden && d.reason == Reason::kOccluded;
-        if (!d.measurement) {
-          EXPECT_LT(seen, 0.6) << behind << " " << off << " " << gaze_deg;  // refused only when half hidden
-          continue;
-        }
-        measured += hidden;
-        const Score sc = ScoreOf(*d.measurement, p_E);
-        EXPECT_LT(sc.direction_md, 3.0) << behind << " " << off << " " << gaze_deg << " seen " << seen;
-        EXPECT_LT(sc.depth_nd, 3.0) << behind << " " << off << " " << gaze_deg << " seen " << seen;
-        if (hidden) {
-          EXPECT_NEAR(d.visible_fraction, seen, 0.2) << behind << " " << off << " " << gaze_deg;
+        // Ungated (detect) and gated as in the loop, where a ball predicted large is measured on bins
+        // first (a ball half a metre away near the hand is the catch's last frames).
+        for (const bool gated : {false, true}) {
+          SCOPED_TRACE(gated ? "gated" : "ungated");
+          const std::optional<Gate> gate =
+              gated ? PredictGate(EstimateAt(ball, 0.01), X_WE, camera, world.scene.ball.radius_m) : std::nullopt;
+          const Detection d = detector.Detect(frame.rgb.view(), {X_WE, 0.0, 0}, gate);
+          if (seen > 0.97) {  // in the clear: a clean measurement
+            ASSERT_TRUE(d.measurement);
+            EXPECT_EQ(d.reason, Reason::kNone) << behind << " " << off << " " << gaze_deg;
+            continue;
+          }
+          if (seen < 0.3) continue;  // a sliver: below what the claim is about
+          // Mostly in the clear: either answer, but an honest one. Hidden by a tenth or more: told.
+          const bool hidden = seen <= 0.9;
+          hidden_frames += hidden;
+          if (hidden) {
+            EXPECT_EQ(d.reason, Reason::kOccluded) << behind << " " << off << " " << gaze_deg << " seen " << seen;
+          }
+          told += hidden && d.reason == Reason::kOccluded;
+          if (!d.measurement) {
+            EXPECT_LT(seen, 0.6) << behind << " " << off << " " << gaze_deg;  // refused only when half hidden
+            continue;
+          }
+          measured += hidden;
+          const Score sc = ScoreOf(*d.measurement, p_E);
+          EXPECT_LT(sc.direction_md, 3.0) << behind << " " << off << " " << gaze_deg << " seen " << seen;
+          EXPECT_LT(sc.depth_nd, 3.0) << behind << " " << off << " " << gaze_deg << " seen " << seen;
+          if (hidden) {
+            EXPECT_NEAR(d.visible_fraction, seen, 0.2) << behind << " " << off << " " << gaze_deg;
+          }
         }
       }
     }
   }
-  EXPECT_GE(hidden_frames, 6);
+  EXPECT_GE(hidden_frames, 12);
   EXPECT_EQ(told, hidden_frames);
   EXPECT_GE(measured, hidden_frames / 2);  // from half seen on, a measurement (inflated)
 }

@@ -1,5 +1,6 @@
 // A ball predicted large is measured on the image binned to its scale (DetectorOptions::
-// binned_radius_px): as honest as on the full image, nearly as accurate, and hidden parts still told.
+// binned_radius_px): as honest as on the full image and nearly as accurate; a ball the bins show hidden
+// or misshapen (beside the hand) is measured on the full image instead, and told.
 // Near balls (0.3-1.2 m, where the catch is decided) on the foveated retina and a pinhole eye, gated by
 // a prediction a few centimetres off, each frame measured with binning and without.
 
@@ -110,10 +111,12 @@ TEST(BinnedDetection, ANearBallIsMeasuredAtItsScaleAsHonestlyAsOnPixels) {
   EXPECT_LT(Errors::Median(binned.range_rel), 2.0 * Errors::Median(full.range_rel) + 0.005);
 }
 
-TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldOnBins) {
+TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldAndAWholeOneMeasuredOnBins) {
   // The ball just behind the right hand as the eye sees it near the catch, shifted sideways from all
-  // to a fraction of it shown, gated (a prediction 2 cm off): from the binned pixels alone it is told
-  // occluded and measured honestly, or refused when half hidden.
+  // to a fraction of it shown, gated (a prediction 2 cm off): told occluded and measured honestly, or
+  // refused when half hidden. On bins an occluded verdict is not trusted (their arcs are too coarse:
+  // a third hidden ball was 4 sigma off on 4 x 4 bins), so a hidden ball is measured on pixels, and
+  // a whole one beside the hand still on bins.
   TestWorld world;
   const double R = world.scene.ball.radius_m;
   const auto camera = FoveatedCamera::FromFieldOfView(256, 256, DegToRad(90), DegToRad(2.5));
@@ -122,7 +125,7 @@ TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldOnBins) {
   const Eigen::Vector3d palm = world.body.PalmPosition_W(world.pose, scenes::Side::kRight);
   const Eigen::Vector3d ray = (palm - eye).normalized();
   const Eigen::Vector3d side = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
-  int hidden = 0, told = 0, on_bins = 0;
+  int hidden = 0, told = 0, whole = 0, whole_on_bins = 0;
   const std::vector<double> behinds = {0.15, 0.3};
   for (double behind : behinds) {
     for (double off : {0.02, 0.035, 0.045, 0.05, 0.055, 0.065, 0.09}) {
@@ -134,8 +137,9 @@ TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldOnBins) {
       const auto gate = GateNear(ball, Eigen::Vector3d(0.02, -0.01, 0.01), X_WE, camera, R);
       ASSERT_TRUE(gate);
       const Detection d = detector.Detect(frame.rgb.view(), {X_WE, 0.0, 0}, gate);
-      on_bins += d.binning > 1;
       if (seen > 0.97) {
+        ++whole;
+        whole_on_bins += d.binning > 1;
         ASSERT_TRUE(d.measurement) << behind << " " << off;
         EXPECT_EQ(d.reason, Reason::kNone) << behind << " " << off;
       } else if (seen <= 0.9 && seen >= 0.3) {
@@ -157,7 +161,8 @@ TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldOnBins) {
   const int n = static_cast<int>(behinds.size());
   EXPECT_GE(hidden, 2 * n);
   EXPECT_EQ(told, hidden);
-  EXPECT_GE(on_bins, 3 * n);  // a ball this near, seen whole or mostly, is measured on bins
+  EXPECT_GE(whole, n);
+  EXPECT_EQ(whole_on_bins, whole);
 }
 
 }  // namespace
