@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <array>
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -73,7 +74,9 @@ TEST(SmearTier, TierPixelsAreAFullRenderAtItsCountAndTheOthersAreUntouched) {
             ball_in_tier += ball && n == kTier;
             const Frame& same = n == kTier ? dense : off;
             tier_pixels += n == kTier;
-            if (n != kTier) ASSERT_EQ(n, off.samples.at(x, y)) << name;
+            if (n != kTier) {
+              ASSERT_EQ(n, off.samples.at(x, y)) << name;
+            }
             for (int c = 0; c < 3; ++c) ASSERT_EQ(tier.rgb.at(x, y, c), same.rgb.at(x, y, c)) << name << " " << x << " " << y;
           }
         }
@@ -106,6 +109,33 @@ TEST(SmearTier, AStillBallOrAnOffTierChangesNothing) {
     const Frame none = renderer.Render(cameras.foveated, Sweep(fx, false), Request(adaptive, 4, 0));
     EXPECT_TRUE(low.rgb == none.rgb && low.samples == none.samples);
   }
+}
+
+// A ball across the image's border, its centre outside all exposure long (it flies along the line of
+// sight): the tier still covers the part the eye sees (render/internal/smear_footprint.h).
+TEST(SmearTier, ABallAcrossTheBorderGetsTheTierWhereItIsSeen) {
+  RenderFixture fx;
+  Renderer renderer(fx.scene, fx.body);
+  const PinholeCamera camera = PinholeCamera::FromFieldOfView(100, 60, DegToRad(50));
+  const Eigen::Vector3d ball(3.0, 0.1, 1.8);
+  const Eigen::Vector3d away = (ball - fx.EyePosition()).normalized();
+  Exposure e = Exposure::Still(fx.EyeLookingAt(ball), {ball, true, fx.pose.X_WL});
+  // Turned so that the centre is 0.4 of the ball's angular radius beyond the right edge (25 deg).
+  const double alpha = std::asin(fx.scene.ball.radius_m / (ball - fx.EyePosition()).norm());
+  const Eigen::Matrix3d turn(Eigen::AngleAxisd(DegToRad(25.0) + 0.4 * alpha, Eigen::Vector3d::UnitZ()));
+  e.X_WC_open.linear() = e.X_WC_close.linear() = e.X_WC_close.linear() * turn;
+  e.open.p_WBall = ball + 0.3 * away;
+  const Frame tier = renderer.Render(camera, e, Request(true, 4, kTier));
+  int ball_pixels = 0, in_tier = 0;
+  for (int y = 0; y < camera.height(); ++y) {
+    for (int x = 0; x < camera.width(); ++x) {
+      const bool seen = tier.ids.at(x, y) == static_cast<std::uint32_t>(ObjectId::kBall);
+      ball_pixels += seen;
+      in_tier += seen && tier.samples.at(x, y) == kTier;
+    }
+  }
+  EXPECT_GT(ball_pixels, 0);
+  EXPECT_EQ(in_tier, ball_pixels);
 }
 
 TEST(SmearTier, SameBytesWithOneOrTwoThreads) {
