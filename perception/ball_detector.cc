@@ -72,18 +72,7 @@ std::uint8_t SrgbByte(double x) {
 
 }  // namespace
 
-// The detector of the image binned s x s: its own pixel geometry, through the binned camera model.
-struct BallDetector::Impl::Binned {
-  Binned(const CameraModel& base, int s, DetectorOptions o) : camera(base, s), impl(camera, Unbinned(o)) {}
-  static DetectorOptions Unbinned(DetectorOptions o) {
-    o.binned_radius_px = 0.0;
-    return o;
-  }
-  internal::BinnedCamera camera;
-  BallDetector::Impl impl;
-};
-
-BallDetector::Impl::~Impl() = default;
+BallDetector::Impl::~Impl() = default;  // binned_'s Binned is complete here (detector_impl.h)
 
 BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& options)
     : camera_(camera), o_(options),
@@ -177,18 +166,25 @@ Window BallDetector::Impl::GateWindow(const Gate& gate) const {
 
 Components BallDetector::Impl::Label(const ImageView<const std::uint8_t>& rgb, const Window& w,
                                      const internal::ChromaClassifier& chroma) const {
+  if (w.area() == 0) return Components{w, {}, {}, {}};
+  // The mask in storage kept per thread across detections (allocating it cost more than labelling a
+  // few hundred pixels).
+  thread_local std::vector<std::uint8_t> mask_store;
+  mask_store.resize(static_cast<std::size_t>(w.area()));
+  const Window set = chroma.Classify(rgb, w, mask_store.data());
+  return Label(internal::ClassifiedWindow{w, mask_store.data(), set});
+}
+
+Components BallDetector::Impl::Label(const internal::ClassifiedWindow& classified) const {
+  const Window& w = classified.window;
+  const Window& set = classified.set;
   Components c;
   c.window = w;
-  if (w.area() == 0) return c;
-  // The mask, labels and statistics in storage kept per thread across detections (allocating them
-  // cost more than labelling a few hundred pixels): the labels stay valid until the next Label.
-  thread_local std::vector<std::uint8_t> mask_store;
+  if (set.area() == 0) return c;
+  // The labels and statistics kept per thread as the mask is: the labels stay valid until the next Label.
   thread_local std::vector<std::int32_t> label_store;
   thread_local cv::Mat stats, centroids;
-  mask_store.resize(static_cast<std::size_t>(w.area()));
-  cv::Mat mask(w.height, w.width, CV_8U, mask_store.data());
-  const Window set = chroma.Classify(rgb, w, mask_store.data());
-  if (set.area() == 0) return c;
+  const cv::Mat mask(w.height, w.width, CV_8U, const_cast<std::uint8_t*>(classified.mask));
   // Label only the box that holds ball-coloured pixels (usually a few percent of the window).
   c.labelled = {w.x + set.x, w.y + set.y, set.width, set.height};
   label_store.resize(static_cast<std::size_t>(set.area()));
@@ -237,100 +233,17 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
   return *failed;
 }
 
-int BallDetector::Impl::Binning(double radius_px) const {
-  if (!(o_.binned_radius_px > 0)) return 1;
-  return std::clamp(static_cast<int>(radius_px / o_.binned_radius_px), 1, o_.max_binning);
-}
-
-bool BallDetector::Impl::AtBinnedScale(const Detection& det, int s, const FrameInfo& frame) const {
-  const bool exposed = frame.exposure_s > 0;
-  const bool clean = det.reason == Reason::kNone || (exposed && det.reason == Reason::kSmeared);
-  return det.measurement && det.radius_px >= 0.5 * o_.binned_radius_px * s && clean &&
-         (exposed || det.smear <= o_.binned_max_smear);
-}
-
-const BallDetector::Impl::Binned& BallDetector::Impl::BinnedAt(int s) const {
-  std::call_once(binned_once_[static_cast<std::size_t>(s)],
-                 [&] { binned_[static_cast<std::size_t>(s)] = std::make_unique<Binned>(camera_, s, o_); });
-  return *binned_[static_cast<std::size_t>(s)];
-}
-
-bool BallDetector::Impl::BinWindow(const ImageView<const std::uint8_t>& rgb, const Binned& level, const Window& w,
-                                   std::vector<std::uint8_t>* binned) const {
-  // Each bin holds its middle pixel, and the bins where ball-coloured and other samples meet (the
-  // outline, an occluder's edge) the mean of their pixels' linear colours, which the coverage unmixes:
-  // the work grows with the ball's outline in bins, not its area in pixels.
-  const int s = level.camera.factor(), Wb = level.camera.width();
-  binned->resize(static_cast<std::size_t>(Wb) * level.camera.height() * 3);
-  for (int y = w.y; y < w.y + w.height; ++y) {
-    const std::uint8_t* in = rgb.row(s * y + s / 2) + 3 * (s * w.x + s / 2);
-    std::uint8_t* out = binned->data() + (static_cast<std::size_t>(y) * Wb + w.x) * 3;
-    for (int x = 0; x < w.width; ++x, in += 3 * s, out += 3) out[0] = in[0], out[1] = in[1], out[2] = in[2];
-  }
-  const ImageView<const std::uint8_t> view(binned->data(), Wb, level.camera.height(), 3, static_cast<std::ptrdiff_t>(Wb) * 3);
-  thread_local std::vector<std::uint8_t> mask;
-  mask.resize(static_cast<std::size_t>(w.area()));
-  const Window set = level.impl.chroma_.Classify(view, w, mask.data());
-  if (set.area() == 0) return false;
-  auto mixed = [&](int x, int y) {  // window coordinates
-    const std::uint8_t m = mask[static_cast<std::size_t>(y) * w.width + x];
-    for (int v = std::max(0, y - 1); v <= std::min(w.height - 1, y + 1); ++v) {
-      for (int u = std::max(0, x - 1); u <= std::min(w.width - 1, x + 1); ++u) {
-        if (mask[static_cast<std::size_t>(v) * w.width + u] != m) return true;
-      }
-    }
-    return false;
-  };
-  const auto& lin = chroma_.linear_table();
-  const float scale = 4096.0f / static_cast<float>(s * s);
-  for (int y = std::max(0, set.y - 1); y < std::min(w.height, set.y + set.height + 1); ++y) {
-    for (int x = std::max(0, set.x - 1); x < std::min(w.width, set.x + set.width + 1); ++x) {
-      if (!mixed(x, y)) continue;
-      float sum[3] = {0.0f, 0.0f, 0.0f};
-      for (int dy = 0; dy < s; ++dy) {
-        const std::uint8_t* in = rgb.row(s * (w.y + y) + dy) + 3 * s * (w.x + x);
-        for (int i = 0; i < 3 * s; i += 3) sum[0] += lin[in[i]], sum[1] += lin[in[i + 1]], sum[2] += lin[in[i + 2]];
-      }
-      std::uint8_t* out = binned->data() + (static_cast<std::size_t>(w.y + y) * Wb + w.x + x) * 3;
-      for (int c = 0; c < 3; ++c) {
-        out[c] = linear_to_srgb_[static_cast<std::size_t>(std::min(4096.0f, sum[c] * scale) + 0.5f)];
-      }
-    }
-  }
-  return true;
-}
-
-Detection BallDetector::Impl::DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
-                                           const Gate& gate, int s) const {
-  const Binned& level = BinnedAt(s);
-  const internal::BinnedCamera& camera = level.camera;
-  Gate g = gate;
-  g.uv = camera.FromBase(gate.uv);
-  g.cov_px = gate.cov_px / (s * s);
-  g.radius_px = gate.radius_px / s;
-  // The gate's window of the binned image (only the window is written or read: the search stays in it).
-  const Window w = level.impl.GateWindow(g);
-  thread_local std::vector<std::uint8_t> binned;
-  if (!BinWindow(rgb, level, w, &binned)) return Detection{};  // nothing ball-coloured: the full image tells why
-  const ImageView<const std::uint8_t> view(binned.data(), camera.width(), camera.height(), 3,
-                                           static_cast<std::ptrdiff_t>(camera.width()) * 3);
-  Detection det = level.impl.DetectAt(view, frame, g, 0, internal::Search::kWindowOnly);
-  // The pixel fields in this image's pixels.
-  det.centre_px = camera.ToBase(det.centre_px);
-  det.area_px *= s * s;
-  det.radius_px *= s;
-  if (det.measurement) det.pixel_rad = camera_.PixelAngularSize(det.centre_px);
-  det.binning = s;
-  return det;
-}
-
 Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
-                                       const std::optional<Gate>& gate, int k, internal::Search search) const {
+                                       const std::optional<Gate>& gate, int k, internal::Search search,
+                                       const internal::ClassifiedWindow* classified) const {
   const Window full{0, 0, W_, H_};
   Detection det;
   // With a noisy sensor the segmentation runs on the image pooled over (2k + 1)^2 pixels (the
   // measurement then on the raw one).
-  auto label = [&](const Window& w) { return k > 0 ? LabelPooled(rgb, w, k) : Label(rgb, w, chroma_); };
+  auto label = [&](const Window& w) {
+    if (classified && SameWindow(w, classified->window)) return Label(*classified);
+    return k > 0 ? LabelPooled(rgb, w, k) : Label(rgb, w, chroma_);
+  };
   Components comps = label(gate ? GateWindow(*gate) : full);
   // Nothing ball-coloured where the gate looks: search the whole image, so that the reason says
   // whether there is no ball at all or one where it was not expected. Pooled, chance specks of the

@@ -19,6 +19,7 @@
 #include "perception/ball_detector.h"
 #include "perception/cap_fit.h"
 #include "perception/internal/arc_search.h"
+#include "perception/internal/binned_camera.h"
 #include "perception/internal/chroma_classifier.h"
 #include "perception/internal/edge_coverage.h"
 
@@ -40,6 +41,14 @@ struct Blob {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // image coordinates, [x0, x1) x [y0, y1)
   int pixels = 0;
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+
+// A window already classified ball-coloured (255) or not (0), and the box of its ball-coloured pixels
+// (window coordinates; empty: none).
+struct ClassifiedWindow {
+  Window window;
+  const std::uint8_t* mask = nullptr;  // window-sized, row by row
+  Window set;
 };
 
 struct Components {
@@ -205,24 +214,27 @@ class BallDetector::Impl {
   using Window = internal::Window;
 
   // One search and measurement, pooled over (2k + 1)^2 pixels (k = 0: per pixel).
+  // `classified`: the gate's window, classified already (a binned one: BinWindow).
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
-                     int k, internal::Search search) const;
+                     int k, internal::Search search, const internal::ClassifiedWindow* classified = nullptr) const;
   // The binning a ball of this radius asks for (1: none; DetectorOptions::binned_radius_px), and
   // whether a binned detection measured a clean ball at that scale (DetectorOptions::binned_max_smear).
   int Binning(double radius_px) const;
   bool AtBinnedScale(const Detection& det, int s, const FrameInfo& frame) const;
   // The search and measurement on the image binned s x s around the gate, in this image's pixels.
   Detection DetectBinned(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const Gate& gate, int s) const;
-  // The detector of the image binned s x s (ball_detector.cc), made on first use (thread-safe).
+  // The detector of the image binned s x s (below), made on first use (thread-safe).
   struct Binned;
   const Binned& BinnedAt(int s) const;
   // The window w of the image binned by `level` into *binned (its image's size; only w written):
   // false when the window holds nothing ball-coloured.
+  // *classified: the window's classification by the binned level's colours.
   bool BinWindow(const ImageView<const std::uint8_t>& rgb, const Binned& level, const Window& w,
-                 std::vector<std::uint8_t>* binned) const;
-  // The ball-coloured components of the window by `chroma`.
+                 std::vector<std::uint8_t>* binned, internal::ClassifiedWindow* classified) const;
+  // The ball-coloured components of the window by `chroma`, or of a window classified already.
   Components Label(const ImageView<const std::uint8_t>& rgb, const Window& window,
                    const internal::ChromaClassifier& chroma) const;
+  Components Label(const internal::ClassifiedWindow& classified) const;
   // With a noisy sensor: the same on the image box-filtered over (2k + 1)^2 pixels, with the
   // tolerance widened by what is left of the noise there.
   Components LabelPooled(const ImageView<const std::uint8_t>& rgb, const Window& window, int k) const;
@@ -317,6 +329,17 @@ class BallDetector::Impl {
   mutable std::array<std::once_flag, DetectorOptions::kMaxBinning + 1> binned_once_;
   double tolerance_ = 0.0;         // chromaticity tolerance, widened by the colour's range (vary.*)
   double radius_rel_sigma_ = 0.0;  // the observer's uncertainty of the ball's size (vary.*), relative
+};
+
+// The detector of the image binned s x s: its own pixel geometry, through the binned camera model.
+struct BallDetector::Impl::Binned {
+  Binned(const CameraModel& base, int s, DetectorOptions o) : camera(base, s), impl(camera, Unbinned(o)) {}
+  static DetectorOptions Unbinned(DetectorOptions o) {
+    o.binned_radius_px = 0.0;
+    return o;
+  }
+  internal::BinnedCamera camera;
+  BallDetector::Impl impl;
 };
 
 }  // namespace eyecatch::perception
