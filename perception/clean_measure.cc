@@ -369,6 +369,8 @@ void BallDetector::Impl::CleanVerdict(const internal::CleanMoments& moments, con
     inflate = o_.degraded_inflation;
   }
   cov *= inflate * inflate;
+  // The streak comes from the same cut, hidden or smeared pixels: its sigmas grow as the centre's.
+  if (det->streak) det->streak->cov *= inflate * inflate;
   SetMeasurement(axis, rho, cov, frame, det);
 }
 

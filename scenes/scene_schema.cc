@@ -144,6 +144,11 @@ std::vector<KeyEntry> BuildKeys() {
                      "neural, binocular: the disparity noise a person adds (stereo acuity: tens of arcseconds, "
                      "about 20-40 in good observers: Howard & Rogers 2002, Seeing in Depth)",
                      [](Scene& s) -> double& { return s.perception.stereo_acuity_arcsec; }));
+  k.push_back(Bool("perception.retinal_motion",
+                   "with an exposure, the ball's streak over it (its retinal motion) measured as well and given "
+                   "to the ukf and ekf as the velocity half of the report's Eq. 1; the swept-cap fit then runs "
+                   "on every streaked frame (about 13 times a bare inRange)",
+                   [](Scene& s) -> bool& { return s.perception.retinal_motion; }));
   k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
                      "visual delay: a measurement of time t reaches the estimator at t + latency_s (people: "
                      "about 100 ms from image to on-line correction, Brenner & Smeets 1997)",

@@ -166,6 +166,7 @@ void ClosedLoop::Impl::Estimate(const perception::Detection& det, TickRecord* re
     if (report.used()) {
       rec->meas = true;
       ++measurements_;
+      if (m.motion) ++motion_measurements_;
     }
     // A measurement used but degraded by perception (cut, hidden, smeared: covariance inflated) says why.
     rec->meas_reason = rec->meas ? internal::FromPerception(degraded) : internal::FromOutcome(report.outcome);
@@ -284,6 +285,7 @@ void ClosedLoop::Impl::Log(const BodyAt& now, const perception::Detection& det, 
     rec.est_W = est->p_W();
     rec.est_sigma_m = est->PositionSigma();
     rec.est_error_m = (est->p_W() - rec.ball_W).norm();
+    rec.est_velocity_error_mps = (est->v_W() - flight_.VelocityAt(t)).norm();
     if (!caught_ || t < catch_t_) {
       Vector6d e;
       e << rec.ball_W - est->p_W(), flight_.VelocityAt(t) - est->v_W();

@@ -56,18 +56,20 @@ TrialResult ClosedLoop::Impl::Result() const {
     r.hand_submovements.push_back(i);
   }
   // Estimator statistics over the flight (until the catch); the reference is scored on the same ticks.
-  double sq = 0, nees = 0, sq_ref = 0;
+  double sq = 0, sq_v = 0, nees = 0, sq_ref = 0;
   int n = 0, n_nees = 0;
   const bool have_reference = reference_ && reference_->ok;
   for (const auto& rec : timeline_) {
     if (!rec.has_estimate || (caught_ && rec.t_s >= catch_t_)) continue;
     sq += rec.est_error_m * rec.est_error_m;
+    sq_v += rec.est_velocity_error_mps * rec.est_velocity_error_mps;
     ++n;
     if (std::isfinite(rec.nees)) nees += rec.nees, ++n_nees;
     if (have_reference) sq_ref += (reference_->StateAt(rec.t_s).head<3>() - rec.ball_W).squaredNorm();
   }
   r.filter = scene_.estimator.filter;
   r.position_rmse_m = n > 0 ? std::sqrt(sq / n) : kNaN;
+  r.velocity_rmse_mps = n > 0 ? std::sqrt(sq_v / n) : kNaN;
   r.nees_mean = n_nees > 0 ? nees / n_nees : kNaN;
   r.nis_mean = flight_nis_n_ > 0 ? flight_nis_sum_ / flight_nis_n_ : kNaN;
   r.rejected_measurements = flight_rejected_;
@@ -75,6 +77,7 @@ TrialResult ClosedLoop::Impl::Result() const {
   r.reference_position_rmse_m = have_reference && n > 0 ? std::sqrt(sq_ref / n) : kNaN;
   r.reference_measurements = have_reference ? reference_->measurements : 0;
   r.measurements = measurements_;
+  r.motion_measurements = motion_measurements_;
   r.range_rmse_m = range_n_ > 0 ? std::sqrt(range_sq_ / range_n_) : kNaN;
   r.size_range_rmse_m = range_n_ > 0 ? std::sqrt(size_range_sq_ / range_n_) : kNaN;
   r.range_error_sigmas_rms = range_n_ > 0 ? std::sqrt(range_z_sq_ / range_n_) : kNaN;

@@ -51,6 +51,7 @@ struct TickRecord {
   Eigen::Vector3d est_W = Eigen::Vector3d::Constant(kNaN);
   double est_sigma_m = kNaN;
   double est_error_m = kNaN;  // |estimate - truth|, for scoring only
+  double est_velocity_error_mps = kNaN;  // |estimated velocity - truth|, for scoring only
   double nees = kNaN;
   bool meas = false;
   MeasReason meas_reason = MeasReason::kNone;  // why not, or why degraded
@@ -146,9 +147,11 @@ struct TrialResult {
   // Estimator, over the flight (until the catch).
   FilterKind filter = FilterKind::kUkf;
   double position_rmse_m = kNaN;
+  double velocity_rmse_mps = kNaN;
   double nees_mean = kNaN;
   double nis_mean = kNaN;                    // over the measurements applied
   int measurements = 0;                      // used by the estimator, whole trial
+  int motion_measurements = 0;               // ... of them with the ball's retinal motion (perception.retinal_motion)
   int rejected_measurements = 0;             // by the estimator's NIS gate
   int covariance_repairs = 0;
   double reference_position_rmse_m = kNaN;   // the offline ballistic fit, on the same ticks

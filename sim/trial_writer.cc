@@ -74,9 +74,11 @@ std::string TrialJson(const TrialResult& r, bool timing) {
   j["hand_submovements"] = Intervals(r.hand_submovements, false, true);
   j["estimator"] = {{"filter", ToString(r.filter)},
                     {"position_rmse_m", Num(r.position_rmse_m)},
+                    {"velocity_rmse_mps", Num(r.velocity_rmse_mps)},
                     {"nees_mean", Num(r.nees_mean)},
                     {"nis_mean", Num(r.nis_mean)},
                     {"measurements", r.measurements},
+                    {"motion_measurements", r.motion_measurements},
                     {"rejected_measurements", r.rejected_measurements},
                     {"covariance_repairs", r.covariance_repairs},
                     {"reference_position_rmse_m", Num(r.reference_position_rmse_m)},

@@ -135,7 +135,7 @@ class ClosedLoop::Impl {
   std::vector<TickRecord> timeline_;
   StageTiming timing_;
   RayCounts rays_;  // the eye frames', summed
-  int measurements_ = 0;
+  int measurements_ = 0, motion_measurements_ = 0;
   // Estimator: the visual delay line, every measurement perception made (for the reference) and
   // the offline reference fitted to them.
   // Measurements on their way to the estimator, with why perception degraded them (if it did).

@@ -353,6 +353,26 @@ TEST(ClosedLoop, ObserverStatisticsCountWhatTheEstimatorUsed) {
   EXPECT_LE(exposed.observer.saccade_frames_used, exposed.observer.saccade_frames);
 }
 
+// perception.retinal_motion with a 10 ms exposure: most measurements carry the ball's streak into the
+// filter and the ball is caught. The streaks are inside their sigmas (PerceptionGrid.TheStreakIs...),
+// yet the estimate does not gain from them: here the velocity RMSE over the flight is 1.11 times the
+// positions-only one's (paired over 20 varied throws with the person's defaults about 1.02 times;
+// README, Perception), not from the streak's sign (given the true one it stays). Held: no worse than
+// 1.2 times, and the mean NEES within 1.2 times, until the cause is found.
+TEST(ClosedLoop, RetinalMotionEntersTheFilterWithoutLosingTheBall) {
+  EYECATCH_SKIP_UNDER_ASAN("two trials with an exposure (the swept-cap streak fit)");
+  const TrialResult& positions = Trial({"eye.exposure_s=0.01"});
+  const TrialResult& motion = Trial({"eye.exposure_s=0.01", "perception.retinal_motion=true"});
+  std::printf("velocity RMSE %.3f against %.3f m/s, NEES %.2f against %.2f, %d of %d measurements with motion\n",
+              motion.velocity_rmse_mps, positions.velocity_rmse_mps, motion.nees_mean, positions.nees_mean,
+              motion.motion_measurements, motion.measurements);
+  EXPECT_TRUE(motion.caught) << OutcomeReasonText(motion);
+  EXPECT_EQ(positions.motion_measurements, 0);
+  EXPECT_GT(motion.motion_measurements, motion.measurements / 2);
+  EXPECT_LT(motion.velocity_rmse_mps, 1.2 * positions.velocity_rmse_mps);
+  EXPECT_LT(motion.nees_mean, 1.2 * positions.nees_mean);
+}
+
 // perception.acuity_arcmin acts on the image-limited observer too: a coarser eye estimates worse.
 TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
   EYECATCH_SKIP_UNDER_ASAN("another trial of the loop the default trial runs there");
@@ -382,7 +402,8 @@ INSTANTIATE_TEST_SUITE_P(
                                                "ball.launch.target=[0.3,0.18,1.15]"},
                       std::vector<std::string>{"eye.camera=pinhole"}, std::vector<std::string>{"eye.camera=fisheye"},
                       std::vector<std::string>{"estimator.filter=kf"}, std::vector<std::string>{"estimator.filter=ekf"},
-                      std::vector<std::string>{"ball.drag_coefficient=0.5"}, std::vector<std::string>{"eye.exposure_s=0.01"}));
+                      std::vector<std::string>{"ball.drag_coefficient=0.5"}, std::vector<std::string>{"eye.exposure_s=0.01"},
+                      std::vector<std::string>{"eye.exposure_s=0.01", "perception.retinal_motion=true", "estimator.filter=ekf"}));
 
 }  // namespace
 }  // namespace eyecatch::sim
