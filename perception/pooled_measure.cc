@@ -21,20 +21,8 @@
 // (ScanRadius: the pooled blob is wider than the ball), and the pixels and the ring follow the fit
 // until it settles (a fragment of a large ball's pooled blob grows to it).
 //
-// The verdict (PooledVerdict): the matched filter's signal to noise of the fitted cap,
-//   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
-// below min_snr: low_snr; the cap's colour (its least-squares amplitude B = G + sum alpha_hat (p' - G)
-// / sum alpha_hat^2) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
-// and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
-// the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
-// pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
-// stretch of the edge), with floors in local pixels and in a share of rho, all grown by
-// 1 + (low_snr_inflation / SNR)^2 (the linearised fit's shortfall near the threshold), and a sweep's
-// (the eye's, or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
-// CoverageStreak, both in pooled_streak.cc) inflation as the clean path's. Before the verdict, the
-// occlusion check (PooledOcclusion, pooled_occlusion.cc) reads the outline wedge by wedge and refits
-// the cap to the visible ones when a stretch is hidden: occluded, the sigmas inflated by
-// degraded_inflation / sqrt(seen share) as on a clean image, none below min_visible_fraction.
+// The verdict (PooledVerdict: pooled_verdict.cc): the matched filter's SNR, the ball's colour and the
+// covariance.
 
 #include <algorithm>
 #include <array>
@@ -331,113 +319,6 @@ void BallDetector::Impl::MeasurePooled(const ImageView<const std::uint8_t>& rgb,
   det->visible_fraction = cap.visible;
   if (cap.occluded) det->reason = Reason::kOccluded;
   PooledVerdict(pass, cap.fit, pred_var, SectorJackknife(pass, cap.fit, fit_options), frame, k, seen, det);
-}
-
-void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
-                                       const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
-                                       const internal::PooledStreak& streak, Detection* det) const {
-  // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
-  // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
-  double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
-  Eigen::Vector3d num = Eigen::Vector3d::Zero(), num_var = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < pass.samples.size(); ++i) {
-    const double ah = CapCoverage(pass.samples[i], fit.axis, fit.rho);
-    signal += ah;
-    noise2 += ah * ah * pass.var_alpha[i];
-    area += pass.samples[i].alpha;
-    s2 += ah * ah;
-    num += ah * (pass.colour[i] - (1.0 - ah) * pass.bg[i]);
-    num_var += ah * ah * pass.var[i];
-  }
-  const double pixel = camera_.PixelAngularSize(det->centre_px);
-  det->area_px = area;
-  det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
-  det->axis_E = fit.axis;
-  det->rho_rad = fit.rho;
-  det->coverage_sigma = fit.sigma;
-  det->fit_unit_cov = fit.unit_cov;
-  if (const auto uv = camera_.RayToPixel(fit.axis)) det->centre_px = *uv;
-  det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
-  const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
-  det->snr = snr;
-  if (!(s2 > 0) || snr < o_.min_snr) {
-    det->reason = Reason::kLowSnr;
-    return;
-  }
-  // The ball's colour must show: a patch merely darker or brighter than its surround also unmixes to
-  // some coverage (a dark one as a ball of no brightness). Its chromaticity must differ from the
-  // background's by more than 3 sigma of its own noise, else its colour cannot be told (low_snr), and
-  // lie within the tolerance and those 3 sigma of the nominal, else it is something else (a brick, the
-  // skin: no_blob).
-  const Eigen::Vector3d B = num / s2, B_var = num_var / (s2 * s2);
-  if (!(B.sum() > 0)) {
-    det->reason = Reason::kLowSnr;
-    return;
-  }
-  const Eigen::Vector3d q = B / B.sum(), q_ball = o_.ball_color / o_.ball_color.sum();
-  double v = 0.0;
-  for (int c = 0; c < 3; ++c) v += B_var[c] * (1.0 - 2.0 * q[c] + q.squaredNorm());
-  const double chroma_3sigma = 3.0 * std::sqrt(v) / B.sum();
-  if ((q - pass.G / pass.G.sum()).norm() <= chroma_3sigma) {
-    det->reason = Reason::kLowSnr;
-    return;
-  }
-  if ((q - q_ball).norm() > tolerance_ + chroma_3sigma) {
-    det->reason = Reason::kNoBlob;
-    return;
-  }
-  const double cap = 2.0 * kPi * (1.0 - std::cos(fit.rho));
-  det->inside_fraction = CapInsideImage(fit.axis, fit.rho, pixel) ? 1.0 : std::min(1.0, PredictedInImage(fit.axis, fit.rho) / cap);
-  // The ring and the pooling reach k + 5 pixels past the edge: they must find the image there too
-  // (else the cap counts as cut, reported as 0.99 inside).
-  const bool ring_cut =
-      det->inside_fraction >= o_.border_inside_fraction && !CapInsideImage(fit.axis, fit.rho + (k + 4) * pixel, pixel);
-  if (ring_cut) det->inside_fraction = 0.99;
-
-  // The covariance: the residual noise, once where the sensor explains it, correlated beyond.
-  const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
-  const double noise = f2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
-  Eigen::Matrix3d cov = noise * fit.unit_cov;
-  cov += jackknife;
-  // Floors in local pixels, the clean image's and the pooled model's own (a constant background
-  // around the ball, the clamping undone from pooled values at its edge, the shading of a large
-  // ball's unlit side: errors no residual shows), and a share of the ball's radius (they grow with it).
-  const double floor_rel = o_.pooled_floor_rel * fit.rho;
-  const double floor_dir = std::hypot(std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
-  const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
-  cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
-  const double scale2 = o_.covariance_scale * o_.covariance_scale * (1.0 + std::pow(o_.low_snr_inflation / snr, 2));
-  cov *= scale2;
-  // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
-  // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
-  // and grows with it: as the clean path's, streak_rho_share of it on rho, streak_across_share across,
-  // and streak_along_share along it (every way when the streak's direction is unknown).
-  const double sweep = std::max(EyeSweep(frame, fit.axis), streak.length);
-  det->smear = sweep / (2.0 * fit.rho);
-  cov(2, 2) += std::pow(o_.streak_rho_share * sweep, 2);
-  cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(o_.streak_across_share * sweep, 2);
-  cov.topLeftCorner<2, 2>() += std::pow(o_.streak_along_share * sweep, 2) * streak.major * streak.major.transpose();
-  if (streak.length == 0.0) {
-    cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * std::pow(o_.streak_along_share * sweep, 2);
-  }
-  double inflate = 1.0;
-  if (det->inside_fraction < o_.border_inside_fraction || ring_cut) {
-    // The pooling and the ring reach past the border, where the model of neither holds.
-    det->reason = Reason::kAtBorder;
-    return;
-  } else if (det->reason == Reason::kOccluded) {
-    if (det->visible_fraction < o_.min_visible_fraction) return;
-    inflate = o_.degraded_inflation / std::sqrt(det->visible_fraction);  // as on a clean image
-  } else if (det->smear > o_.smear_above) {
-    det->reason = Reason::kSmeared;
-    if (det->smear > o_.max_smear) return;
-    inflate = o_.degraded_inflation;
-  }
-  cov *= inflate * inflate;
-  // The streak is fitted to the same noisy coverages near the same threshold: its sigmas grow as the
-  // centre's.
-  if (det->streak) det->streak->cov *= scale2 * inflate * inflate;
-  SetMeasurement(fit.axis, fit.rho, cov, frame, det);
 }
 
 }  // namespace eyecatch::perception
