@@ -46,7 +46,7 @@ struct BatchOptions {
   // For each trial (sim/trial_runner.h): the writer thread's queue (0: no writer thread) and the
   // images' compression.
   int writer_queue = 8;
-  render::Compression compression = render::Compression::kSmall;
+  render::Compression compression = render::Compression::kFast;
   // Called as trials finish (or are found finished) with (done, total) of this shard.
   std::function<void(int, int)> progress;
   // Writes more index files at the top of DIR (a dataset's labels), after the trials and before the

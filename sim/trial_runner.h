@@ -32,7 +32,7 @@ struct RunOptions {
   // frames; 0: on the loop's thread after each tick (the previous path, for benches and tests). The
   // files are the same bytes either way.
   int writer_queue = 8;
-  render::Compression compression = render::Compression::kSmall;  // of the PNGs and EXRs
+  render::Compression compression = render::Compression::kFast;  // of the PNGs and EXRs (lossless either way)
   // Called once after the loop, on the caller's thread, with the result (all but its timing) and the
   // number of outputs still queued, before waiting for them: work that needs only the result (catch's
   // hand decomposition) overlaps the writer thread's last frames.
