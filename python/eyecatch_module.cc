@@ -93,6 +93,7 @@ const std::vector<Column>& TimelineColumns() {
       Num("est_z", [](const TickRecord& t) { return t.est_W.z(); }),
       Num("est_sigma_m", [](const TickRecord& t) { return t.est_sigma_m; }),
       Num("est_err_m", [](const TickRecord& t) { return t.est_error_m; }),
+      Num("est_vel_err_mps", [](const TickRecord& t) { return t.est_velocity_error_mps; }),
       Num("nees", [](const TickRecord& t) { return t.nees; }),
       Flag("meas", [](const TickRecord& t) { return t.meas; }),
       Text("meas_reason", [](const TickRecord& t) { return eyecatch::ToString(t.meas_reason); }),

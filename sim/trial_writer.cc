@@ -109,7 +109,7 @@ std::string TrialJson(const TrialResult& r, bool timing) {
 
 std::string TimelineCsv(const TrialResult& r) {
   std::string out =
-      "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,nees,meas,meas_reason,nis,meas_t_s,"
+      "t_s,phase,hand_phase,ball_x,ball_y,ball_z,est_x,est_y,est_z,est_sigma_m,est_err_m,est_vel_err_mps,nees,meas,meas_reason,nis,meas_t_s,"
       "ball_visible,ball_ecc_deg,ball_az_deg,ball_el_deg,blob_area_px,blob_u,blob_v,gaze_az_deg,gaze_el_deg,head_qz_deg,head_qy_deg,"
       "hand_x,hand_y,hand_z,hand_target_x,hand_target_y,hand_target_z,hand_speed,palm_ball_m,decision_sigma_m,grasp,palm_nx,palm_ny,palm_nz\n";
   char buf[64];
@@ -129,6 +129,7 @@ std::string TimelineCsv(const TrialResult& r) {
     for (int k = 0; k < 3; ++k) num(t.est_W[k]);
     num(t.est_sigma_m);
     num(t.est_error_m);
+    num(t.est_velocity_error_mps);
     num(t.nees);
     out += t.meas ? ",1," : ",0,";
     out += ToString(t.meas_reason);
