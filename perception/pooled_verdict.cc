@@ -95,8 +95,8 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const double floor_dir = std::hypot(std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
   cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
-  const double scale2 = o_.covariance_scale * o_.covariance_scale * (1.0 + std::pow(o_.low_snr_inflation / snr, 2));
-  cov *= scale2;
+  const double snr_inflation = 1.0 + std::pow(o_.low_snr_inflation / snr, 2);
+  cov *= o_.covariance_scale * o_.covariance_scale * snr_inflation;
   // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
   // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
   // and grows with it: as the clean path's, streak_rho_share of it on rho, streak_across_share across,
@@ -125,7 +125,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   cov *= inflate * inflate;
   // The streak is fitted to the same noisy coverages near the same threshold: its sigmas grow as the
   // centre's.
-  if (det->streak) det->streak->cov *= scale2 * inflate * inflate;
+  if (det->streak) det->streak->cov *= snr_inflation * inflate * inflate;
   SetMeasurement(fit.axis, fit.rho, cov, frame, det);
 }
 
