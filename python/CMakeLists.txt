@@ -6,7 +6,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 
 set(_py_dir ${CMAKE_BINARY_DIR}/python/eyecatch)
 # NO_EXTRAS: no LTO or strip step (the libraries are not LTO objects; a 2-core machine builds it).
-pybind11_add_module(eyecatch_python MODULE NO_EXTRAS eyecatch_module.cc)
+pybind11_add_module(eyecatch_python MODULE NO_EXTRAS eyecatch_module.cc timeline_arrays.cc)
 target_link_libraries(eyecatch_python PRIVATE eyecatch::sim eyecatch::flags)
 # Glue around the optimised libraries: compiled at -O1 (cmake/EyecatchFlags.cmake).
 eyecatch_fast_compile(eyecatch_python)
