@@ -64,12 +64,12 @@ eyecatch_test(core_test SOURCES
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
   DEPS eyecatch::scenes)
-eyecatch_test(render_test TRIALS SOURCES render/eye_renderer_test.cc render/smear_tier_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
+eyecatch_test(render_test TRIALS SOURCES render/eye_renderer_test.cc render/adaptive_sampling_test.cc render/smear_tier_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   render/eye_camera_test.cc render/video_writer_test.cc
   DEPS eyecatch::render TBB::tbb opencv_videoio OpenImageIO::OpenImageIO)
 eyecatch_test(perception_test NUMERIC SOURCES
-  perception/ball_detector_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
+  perception/ball_detector_test.cc perception/motion_blur_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
   perception/pooled_measure_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
