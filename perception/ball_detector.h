@@ -52,11 +52,12 @@
 //     the exposure), its covariance the fit's plus streak_length_share of L and streak_radius_share
 //     of rho every way. A streak whose anisotropy is within streak_sigmas of its noise is [0, 0] with
 //     a covariance that holds every streak that short; one the fit cannot hold (it runs off the
-//     region, or is longer than streak_max_diameters, its faint middle lost) is none. With
-//     retinal_motion the measurement carries it over the exposure as a rate (core/measurement.h). Not
-//     yet a scene key: on the perception grid (seeds 1 and 2, bright and 40 e-, 5-20 ms) a measured
-//     frame's streak holds the truth within 3 sigma in 93% of frames (resolved ones 89-91%), short of
-//     the 97% the filter needs; the grid scores it (GridFrame::streak_*).
+//     region, or is longer than streak_max_diameters, its faint middle lost) is none. Its pixels are the
+//     centre's, so where the verdict inflates the centre's sigmas (cut, hidden, smeared; pooled near
+//     the threshold) the streak's grow by the same factor. With retinal_motion (the scene's
+//     perception.retinal_motion) the measurement carries it over the exposure as a rate
+//     (core/measurement.h); the perception grid scores it (GridFrame::streak_*: inside 3 sigma in
+//     97-98% of measured frames over 5-20 ms exposures).
 //  8. Noise model: "image" (the above) or "neural" (perception/neural_noise.h on top, seeded by frame).
 
 #include <cstdint>
