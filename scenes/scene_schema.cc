@@ -147,7 +147,8 @@ std::vector<KeyEntry> BuildKeys() {
   k.push_back(Bool("perception.retinal_motion",
                    "with an exposure, the ball's streak over it (its retinal motion) measured as well and given "
                    "to the ukf and ekf as the velocity half of the report's Eq. 1; the swept-cap fit then runs "
-                   "on every streaked frame (about 13 times a bare inRange)",
+                   "on every streaked frame (about 13 times a bare inRange); off, as the loop does not gain from it yet "
+                   "(README, Perception)",
                    [](Scene& s) -> bool& { return s.perception.retinal_motion; }));
   k.push_back(Number("perception.latency_s", Closed(0.0, 1.0),
                      "visual delay: a measurement of time t reaches the estimator at t + latency_s (people: "
