@@ -14,6 +14,7 @@
 // the cap to the visible ones when a stretch is hidden: occluded, the sigmas inflated by
 // degraded_inflation / sqrt(seen share) as on a clean image, none below min_visible_fraction.
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/units.h"
