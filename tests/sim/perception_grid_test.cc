@@ -57,12 +57,12 @@ TEST(PerceptionGrid, BrightFramesAreMeasuredHonestlyOnEveryCameraAndBall) {
   EXPECT_GE(Sum(cells, &GridCell::direction_inside), 0.97 * measured);
   EXPECT_GE(Sum(cells, &GridCell::range_inside), 0.97 * measured);
   // The 5 ms frames' streaks (the swept cap's, perception/swept_cap_fit.h) against the true retinal
-  // path: most such frames have one, and it holds the truth within 3 sigma in 90% or more (52 of 55
-  // on this seed; the bar, 97%, is not met yet, so retinal_motion is no scene key).
+  // path: most such frames have one, and it holds the truth within 3 sigma in 95% or more (53 of 55
+  // on this seed; the measured frames' 97% over every exposure: TheStreakIsAVelocityMeasurement...).
   const int streaks = Sum(cells, &GridCell::streaks), inside = Sum(cells, &GridCell::streak_inside);
   std::printf("streaks %d, inside 3 sigma %d\n", streaks, inside);
   EXPECT_GE(streaks, 0.8 * 60);
-  EXPECT_GE(inside, 0.9 * streaks);
+  EXPECT_GE(inside, 0.95 * streaks);
   for (const GridCell& c : cells) {
     // Sub-pixel: the median direction error of a still frame below a local pixel.
     if (c.exposure.exposure_s == 0.0 && c.measured > 0) {
