@@ -16,6 +16,7 @@
 #include "render/eye_renderer.h"
 #include "scenes/humanoid.h"
 #include "sim/stage_options.h"
+#include "sim/visible_snr.h"
 
 namespace eyecatch::sim {
 namespace {
@@ -76,6 +77,22 @@ bool Visible(const CameraModel& camera, const render::Frame& f, const Draw& d, d
     }
   }
   return true;
+}
+
+// The ball's visible SNR in the frame (sim/visible_snr.h): the noiseless frame (the one measured
+// when the sensor is clean) against the same exposure rendered without the ball.
+double FrameVisibleSnr(render::Renderer& renderer, const CameraModel& camera, render::Exposure ex,
+                       render::FrameRequest request, const render::Frame& f, const Draw& d, double R,
+                       const scenes::EyeOptions& eye) {
+  const perception::SensorModel sensor{eye.light_level, eye.read_noise_e};
+  request.aovs = false;
+  request.sensor_noise = false;
+  const render::Frame clean = sensor.noisy() ? renderer.Render(camera, ex, request) : render::Frame{};
+  ex.open.ball_visible = ex.close.ball_visible = false;
+  const render::Frame none = renderer.Render(camera, ex, request);
+  const Eigen::Vector3d p_open = d.X_open.inverse() * d.p_open, p_close = d.X_close.inverse() * d.p_close;
+  const BallPath path{p_open.normalized(), p_close.normalized(), std::asin(std::min(1.0, R / p_close.norm()))};
+  return VisibleSnr(camera, sensor.noisy() ? clean.rgb : f.rgb, none.rgb, path, sensor);
 }
 
 bool InRoom(const Eigen::Vector3d& p, double R) {
@@ -189,6 +206,7 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
         cell.color = o.colors[k];
         const CameraModel& camera = *rig.cameras[ci];
         std::vector<double> dir_err, dir_err_px, range_err;
+        double fr_snr = 0.0;
         for (int attempt = 0; cell.frames < o.frames_per_cell && attempt < 50 * o.frames_per_cell; ++attempt) {
           RandomStream rng(o.seed, StreamPurpose::kTest, {static_cast<std::uint64_t>(cell_index), static_cast<std::uint64_t>(attempt)});
           const std::size_t pair = li * n_colors + k;
@@ -206,12 +224,16 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           ++cell.frames;
           cell.primary_rays += f.primary_rays;
           cell.full_primary_rays += f.full_primary_rays;
+          fr_snr = FrameVisibleSnr(*rig.renderers[pair], camera, ex, request, f, d, R, rig.scenes[pair].eye);
           const perception::FrameInfo info =
               e.exposure_s > 0 ? perception::FrameInfo(d.X_close, 1.0, request.frame_index, e.exposure_s, d.X_open)
                                : perception::FrameInfo(d.X_close, 1.0, request.frame_index);
           const perception::Detection det = rig.detectors[pair * n_cameras + ci]->Detect(f.rgb.view(), info, std::nullopt);
           ++cell.reasons[perception::ReasonName(det.reason)];
           GridFrame& fr = cell.frame_results.emplace_back();
+          fr.visible_snr = fr_snr;
+          const bool clear = fr_snr >= o.visible_snr;
+          cell.visible += clear;
           fr.distance_m = (0.5 * (d.p_open + d.p_close) - d.X_close.translation()).norm();
           fr.ecc_deg = RadToDeg(AngleBetween(Eigen::Vector3d::UnitX(), d.X_close.inverse() * d.p_close));
           fr.reason = det.reason;
@@ -221,6 +243,7 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           if (!det.measurement) continue;
           fr.measured = true;
           ++cell.measured;
+          cell.visible_measured += clear;
           const BallMeasurement& m = *det.measurement;
           // The truth: the ball at mid-exposure, in the measurement's own eye frame.
           const Eigen::Vector3d p_E = m.X_WE.inverse() * (0.5 * (d.p_open + d.p_close));
@@ -289,13 +312,14 @@ double Share(int n, int of) { return of > 0 ? static_cast<double>(n) / of : std:
 std::string GridCsv(const std::vector<GridCell>& cells) {
   std::string out =
       "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,frames,measured,measured_share,direction_inside_3sigma,"
-      "range_inside_3sigma,median_direction_arcmin,median_direction_px,median_range_percent,streaks,streak_inside_3sigma,reasons\n";
-  char b[256];
+      "range_inside_3sigma,median_direction_arcmin,median_direction_px,median_range_percent,streaks,streak_inside_3sigma,visible,visible_measured,reasons\n";
+  char b[288];
   for (const GridCell& c : cells) {
-    std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,", c.light_level, c.exposure.exposure_s,
+    std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,%d,%d,", c.light_level, c.exposure.exposure_s,
                   EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(), c.color.z(), c.frames, c.measured, Share(c.measured, c.frames),
                   Share(c.direction_inside, c.measured), Share(c.range_inside, c.measured), c.median_direction_arcmin,
-                  c.median_direction_px, c.median_range_percent, c.streaks, Share(c.streak_inside, c.streaks));
+                  c.median_direction_px, c.median_range_percent, c.streaks, Share(c.streak_inside, c.streaks), c.visible,
+                  c.visible_measured);
     out += b + Reasons(c) + "\n";
   }
   return out;
@@ -303,15 +327,15 @@ std::string GridCsv(const std::vector<GridCell>& cells) {
 
 std::string GridFramesCsv(const std::vector<GridCell>& cells) {
   std::string out =
-      "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,distance_m,ecc_deg,measured,reason,radius_px,snr,"
+      "light_level,exposure_s,eye_motion,camera,ball_r,ball_g,ball_b,distance_m,ecc_deg,measured,reason,radius_px,snr,visible_snr,"
       "direction_md,range_z,direction_arcmin,range_percent,direction_sigma_arcmin,range_sigma_percent,rho_arcmin,streak,"
       "streak_resolved,streak_md,streak_along_z,streak_true_arcmin,streak_arcmin\n";
   char b[400];
   for (const GridCell& c : cells) {
     for (const GridFrame& f : c.frame_results) {
-      std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
+      std::snprintf(b, sizeof b, "%g,%g,%s,%s,%g,%g,%g,%.3f,%.2f,%d,%s,%.2f,%.2f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%.3f,%.3f,%.3f,%.3f\n", c.light_level,
                     c.exposure.exposure_s, EyeMotionName(c.exposure.motion), ToString(c.camera).c_str(), c.color.x(), c.color.y(),
-                    c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, perception::ReasonName(f.reason), f.radius_px, f.snr,
+                    c.color.z(), f.distance_m, f.ecc_deg, f.measured ? 1 : 0, perception::ReasonName(f.reason), f.radius_px, f.snr, f.visible_snr,
                     f.direction_md, f.range_z, f.direction_arcmin, f.range_percent, f.direction_sigma_arcmin,
                     f.range_sigma_percent, f.rho_arcmin, f.streak ? 1 : 0, f.streak_resolved ? 1 : 0, f.streak_md,
                     f.streak_along_z, f.streak_true_arcmin, f.streak_arcmin);
@@ -339,14 +363,14 @@ std::string GridMarkdown(const std::vector<GridCell>& cells) {
 
 std::string GridSummary(const std::vector<GridCell>& cells) {
   std::string out =
-      "| light | exposure | measured | inside 3 sigma (direction, range) | median error (direction, range) |\n"
-      "|---|---|---|---|---|\n";
+      "| light | exposure | measured | inside 3 sigma (direction, range) | median error (direction, range) | "
+      "clearly visible: measured |\n|---|---|---|---|---|---|\n";
   std::vector<bool> done(cells.size(), false);
   char b[256];
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (done[i]) continue;
     GridCell sum = cells[i];
-    sum.frames = sum.measured = sum.direction_inside = sum.range_inside = 0;
+    sum.frames = sum.measured = sum.direction_inside = sum.range_inside = sum.visible = sum.visible_measured = 0;
     sum.direction_errors_arcmin.clear(), sum.range_errors_percent.clear();
     for (std::size_t j = i; j < cells.size(); ++j) {
       const GridCell& c = cells[j];
@@ -357,16 +381,18 @@ std::string GridSummary(const std::vector<GridCell>& cells) {
       done[j] = true;
       sum.frames += c.frames, sum.measured += c.measured;
       sum.direction_inside += c.direction_inside, sum.range_inside += c.range_inside;
+      sum.visible += c.visible, sum.visible_measured += c.visible_measured;
       sum.direction_errors_arcmin.insert(sum.direction_errors_arcmin.end(), c.direction_errors_arcmin.begin(),
                                          c.direction_errors_arcmin.end());
       sum.range_errors_percent.insert(sum.range_errors_percent.end(), c.range_errors_percent.begin(),
                                       c.range_errors_percent.end());
     }
-    std::snprintf(b, sizeof b, "| %s | %s | %d of %d (%.0f%%) | %.1f%%, %.1f%% | %.2f arcmin, %.2f%% |\n",
+    std::snprintf(b, sizeof b, "| %s | %s | %d of %d (%.0f%%) | %.1f%%, %.1f%% | %.2f arcmin, %.2f%% | %d of %d (%.0f%%) |\n",
                   LightName(sum.light_level).c_str(), ExposureName(sum.exposure).c_str(), sum.measured, sum.frames,
                   100 * Share(sum.measured, sum.frames), 100 * Share(sum.direction_inside, sum.measured),
                   100 * Share(sum.range_inside, sum.measured), Median(sum.direction_errors_arcmin),
-                  Median(sum.range_errors_percent));
+                  Median(sum.range_errors_percent), sum.visible_measured, sum.visible,
+                  100 * Share(sum.visible_measured, sum.visible));
     out += b;
   }
   return out;

@@ -44,6 +44,9 @@ struct PerceptionGridOptions {
   std::vector<Eigen::Vector3d> colors{{1.0, 0.45, 0.05}, {0.55, 0.75, 0.08}};
   int frames_per_cell = 16;
   int min_visible_px = 3;
+  // A frame whose ball's visible SNR (sim/visible_snr.h) is at least this counts as clearly visible:
+  // GridCell::visible, visible_measured.
+  double visible_snr = 30.0;
   int image_size = 128;
   double min_depth_m = 0.5, max_depth_m = 8.0;
   double max_ecc_deg = 40.0;                   // and 0.9 of the camera's half field of view
@@ -62,6 +65,7 @@ struct GridFrame {
   bool measured = false;
   double radius_px = 0.0;      // the ball's seen radius (pixels)
   double snr = 0.0;            // pooled: the matched filter's (0: a clean image)
+  double visible_snr = 0.0;    // the ideal observer's (sim/visible_snr.h), whatever the detector
   double direction_md = 0.0;   // Mahalanobis distance in direction (2 dof; 3 sigma at 3)
   double range_z = 0.0;        // range error / its sigma
   double direction_arcmin = 0.0, range_percent = 0.0;
@@ -83,6 +87,7 @@ struct GridCell {
   Eigen::Vector3d color = Eigen::Vector3d::Zero();
   int frames = 0;              // ball wholly visible and inside the image
   int measured = 0;
+  int visible = 0, visible_measured = 0;  // frames clearly visible (PerceptionGridOptions::visible_snr), and of them measured
   int direction_inside = 0;    // of the measured: inside 3 sigma in direction (Mahalanobis, 2 dof)
   int range_inside = 0;        // ... and in range
   int streaks = 0, streak_inside = 0;  // frames with a streak measured, and inside 3 sigma (2 dof)

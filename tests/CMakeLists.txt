@@ -109,7 +109,7 @@ foreach(t e2e_test batch_cli_test bad_input_test disk_full_test regress_test rep
   add_dependencies(${t} eyecatch)
   target_compile_definitions(${t} PRIVATE EYECATCH_EXE="$<TARGET_FILE:eyecatch>")
 endforeach()
-eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
+eyecatch_test(batch_test SOURCES sim/sha256_test.cc sim/visible_snr_test.cc sim/batch_report_test.cc sim/trial_variation_test.cc
   sim/frame_label_test.cc sim/bvh_writer_test.cc sim/stage_options_test.cc
   sim/output_queue_test.cc
   DEPS eyecatch::sim nlohmann_json::nlohmann_json)

@@ -163,6 +163,19 @@ TEST(PerceptionGrid, TheReadmesTableIsTheCommandsOutput) {
     EXPECT_GE(measured, 100) << light << " e-";
     EXPECT_GE(Sum(level, &GridCell::direction_inside), share * measured) << light << " e-";
     EXPECT_GE(Sum(level, &GridCell::range_inside), share * measured) << light << " e-";
+    // And of the ball's visibility (sim/visible_snr.h): a clearly visible ball is measured more often
+    // than one near the noise, and the detector's measurements come mostly from clearly visible balls
+    // or ones above what the ideal observer needs (an SNR of 8: the detector's own threshold).
+    const int visible = Sum(level, &GridCell::visible), visible_measured = Sum(level, &GridCell::visible_measured);
+    int frames = 0, below_ideal = 0;
+    for (const GridCell& c : level) {
+      frames += c.frames;
+      for (const GridFrame& f : c.frame_results) below_ideal += f.measured && f.visible_snr < 8.0;
+    }
+    ASSERT_GT(visible, 0);
+    EXPECT_GT(static_cast<double>(visible_measured) / visible,
+              static_cast<double>(measured - visible_measured) / (frames - visible)) << light << " e-";
+    EXPECT_LE(below_ideal, 0.05 * measured) << light << " e-";
   }
 }
 
