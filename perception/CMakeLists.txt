@@ -3,7 +3,7 @@ eyecatch_module(perception
           pooled_measure.cc pooled_verdict.cc pooled_occlusion.cc pooled_streak.cc retinal_motion.cc
           sensor_model.cc stereo_depth.cc swept_cap_fit.cc
           internal/arc_search.cc internal/band_kernels.cc internal/binned_camera.cc internal/chroma_classifier.cc
-          internal/cap_models.cc internal/edge_coverage.cc internal/footprint_model.cc
+          internal/cap_models.cc internal/chessboard_distance.cc internal/edge_coverage.cc internal/footprint_model.cc
   PUBLIC_DEPS eyecatch::core
   PRIVATE_DEPS ${OpenCV_LIBS})
 # The batch kernels (internal/footprint_model.h, internal/band_kernels.h) call sqrt: without errno they

@@ -17,22 +17,10 @@
 #include <Eigen/Core>
 
 #include "core/image.h"
+#include "perception/internal/chessboard_distance.h"
 #include "perception/internal/chroma_classifier.h"
 
 namespace eyecatch::perception::internal {
-
-// Chessboard (8-neighbour) distance of every pixel of a w x h mask to the nearest set pixel (0 on
-// them), exact up to kChessboardFar - 1 and kChessboardFar beyond (the detector looks no further than
-// 4 pixels from an edge); beyond the region counts as unset, or with outside_set as set. Dilating by r
-// keeps d <= r; eroding by r keeps the set pixels whose distance to the unset ones (the transform of
-// the complement, with beyond the region counting as set, so a blob cut by the region is not shrunk
-// there) exceeds r. complement: the transform of the mask's complement (the distance to unset pixels).
-inline constexpr std::uint8_t kChessboardFar = 5;
-std::vector<std::uint8_t> ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set,
-                                             bool complement = false);
-// The same into *distance (its storage reused).
-void ChessboardDistance(const std::vector<std::uint8_t>& mask, int w, int h, bool outside_set, bool complement,
-                        std::vector<std::uint8_t>* distance);
 
 struct EdgeCoverage {
   std::vector<float> alpha;                // w x h, not clamped to [0, 1] (noise is two-sided)

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/random.h"
-#include "perception/internal/edge_coverage.h"
+#include "perception/internal/chessboard_distance.h"
 
 namespace eyecatch::perception::internal {
 namespace {
