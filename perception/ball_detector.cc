@@ -230,18 +230,26 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
     if (det.measurement) return det;
     if (!failed || (failed->reason == Reason::kNoBlob && det.reason != Reason::kNoBlob)) failed = std::move(det);
   }
+  // Ungated, a ball smaller than the box is lost in it: its evidence at its own scale (matched_search.cc),
+  // from the smallest scale up. Searched over the whole image at several scales, chance and the
+  // background's edges find some patch that passes min_snr: the measurement must reach matched_min_snr.
+  for (int r = 1; !gate && o_.matched_z > 0 && r <= o_.max_pool_radius; r += (r + 1) / 2) {
+    Detection det = DetectAt(rgb, frame, gate, r, internal::Search::kWindowOnly, nullptr, r);
+    if (det.measurement && det.snr >= o_.matched_min_snr) return det;
+  }
   return *failed;
 }
 
 Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                                        const std::optional<Gate>& gate, int k, internal::Search search,
-                                       const internal::ClassifiedWindow* classified) const {
+                                       const internal::ClassifiedWindow* classified, int matched_r) const {
   const Window full{0, 0, W_, H_};
   Detection det;
   // With a noisy sensor the segmentation runs on the image pooled over (2k + 1)^2 pixels (the
   // measurement then on the raw one).
   auto label = [&](const Window& w) {
     if (classified && SameWindow(w, classified->window)) return Label(*classified);
+    if (matched_r > 0) return LabelMatched(rgb, w, matched_r);
     return k > 0 ? LabelPooled(rgb, w, k) : Label(rgb, w, chroma_);
   };
   Components comps = label(gate ? GateWindow(*gate) : full);

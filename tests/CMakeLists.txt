@@ -72,7 +72,7 @@ eyecatch_test(perception_test NUMERIC SOURCES
   perception/ball_detector_test.cc perception/motion_blur_test.cc perception/cap_fit_test.cc perception/chessboard_distance_test.cc
   perception/band_kernels_test.cc perception/chroma_classifier_test.cc perception/footprint_model_test.cc
   perception/gate_test.cc perception/neural_noise_test.cc perception/observer_prior_test.cc
-  perception/pooled_measure_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
+  perception/pooled_measure_test.cc perception/matched_search_test.cc perception/pooled_occlusion_test.cc perception/hard_cases_test.cc
   perception/detector_options_test.cc perception/binned_detection_test.cc perception/stereo_depth_test.cc perception/swept_cap_fit_test.cc
   DEPS eyecatch::perception eyecatch::render)
 eyecatch_test(perception_trial_test TRIALS WHOLE COST 15 SOURCES perception/distractor_trial_test.cc perception/dim_light_trial_test.cc

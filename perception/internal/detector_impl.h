@@ -216,7 +216,8 @@ class BallDetector::Impl {
   // One search and measurement, pooled over (2k + 1)^2 pixels (k = 0: per pixel).
   // `classified`: the gate's window, classified already (a binned one: BinWindow).
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
-                     int k, internal::Search search, const internal::ClassifiedWindow* classified = nullptr) const;
+                     int k, internal::Search search, const internal::ClassifiedWindow* classified = nullptr,
+                     int matched_r = 0) const;
   // The binning a ball of this radius asks for (1: none; DetectorOptions::binned_radius_px), and
   // whether a binned detection measured a clean ball at that scale (DetectorOptions::binned_max_smear).
   int Binning(double radius_px) const;
@@ -238,6 +239,9 @@ class BallDetector::Impl {
   // With a noisy sensor: the same on the image box-filtered over (2k + 1)^2 pixels, with the
   // tolerance widened by what is left of the noise there.
   Components LabelPooled(const ImageView<const std::uint8_t>& rgb, const Window& window, int k) const;
+  // matched_search.cc: the pixels where the ball's evidence summed over (2r + 1)^2 pixels against
+  // the local background stands above DetectorOptions::matched_z, labelled.
+  Components LabelMatched(const ImageView<const std::uint8_t>& rgb, const Window& window, int r) const;
   // The window's linear colours (0 where the camera sees nothing) and their mean over the valid
   // pixels of each (2k + 1)^2 box.
   void PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw, cv::Mat* pooled) const;
