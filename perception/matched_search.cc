@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -22,38 +23,55 @@
 #include "perception/internal/detector_impl.h"
 
 namespace eyecatch::perception {
+namespace {
+
+// Each pixel's ball radiance a = w . p against the background beside it (`side`: its offset) and
+// Var[a] under the sensor's noise, summed over the (2r + 1)^2 box around every pixel.
+void SideEvidence(const cv::Mat& raw, const cv::Mat& background, const std::vector<std::uint8_t>& valid,
+                  const Eigen::Vector3f& c, const SensorModel& sensor, const int side[2], int r, cv::Mat* sum_a,
+                  cv::Mat* sum_var) {
+  thread_local cv::Mat a, var;
+  const int width = raw.cols, height = raw.rows;
+  a.create(height, width, CV_32F), var.create(height, width, CV_32F);
+  for (int y = 0; y < height; ++y) {
+    const float* p = raw.ptr<float>(y);
+    const float* g = background.ptr<float>(std::clamp(y + side[1], 0, height - 1));
+    float* ay = a.ptr<float>(y);
+    float* vy = var.ptr<float>(y);
+    for (int x = 0; x < width; ++x) {
+      const int gi = std::clamp(x + side[0], 0, width - 1);
+      const Eigen::Vector3f gx(g[3 * gi], g[3 * gi + 1], g[3 * gi + 2]);
+      const float gn = gx.norm(), cg = gn > 0.0f ? c.dot(gx) / gn : 1.0f, det = 1.0f - cg * cg;
+      ay[x] = vy[x] = 0.0f;
+      if (!(det > 1e-4f) || !valid[static_cast<std::size_t>(y) * width + x]) continue;
+      const Eigen::Vector3f wv = (c - cg * gx / gn) / det;
+      ay[x] = wv.dot(Eigen::Vector3f(p[3 * x], p[3 * x + 1], p[3 * x + 2]));
+      for (int ch = 0; ch < 3; ++ch) vy[x] += wv[ch] * wv[ch] * static_cast<float>(sensor.Variance(gx[ch]));
+    }
+  }
+  const cv::Size box(2 * r + 1, 2 * r + 1);
+  cv::boxFilter(a, *sum_a, -1, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::boxFilter(var, *sum_var, -1, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+}
+
+}  // namespace
 
 internal::Components BallDetector::Impl::LabelMatched(const ImageView<const std::uint8_t>& rgb, const Window& w,
                                                       int r) const {
-  thread_local cv::Mat raw, background, a, var, sum_a, sum_var;
-  thread_local std::vector<std::uint8_t> mask;
-  thread_local std::vector<float> z2_min;  // the least, over the four sides, of sum a / sqrt(sum Var[a]) squared (0: not positive)
+  thread_local cv::Mat raw, background, sum_a, sum_var;
+  thread_local std::vector<std::uint8_t> valid, mask;
+  thread_local std::vector<float> z2_min;  // the least over the four sides of (sum a)^2 / sum Var[a] (0: sum a not positive)
   PoolWindow(rgb, w, r + 1, &raw, &background);
-  a.create(w.height, w.width, CV_32F), var.create(w.height, w.width, CV_32F);
-  z2_min.assign(static_cast<std::size_t>(w.area()), INFINITY);
+  valid.resize(static_cast<std::size_t>(w.area()));
+  for (int y = 0; y < w.height; ++y) {
+    for (int x = 0; x < w.width; ++x) valid[static_cast<std::size_t>(y) * w.width + x] = At(w.x + x, w.y + y).solid_angle > 0.0f;
+  }
+  z2_min.assign(valid.size(), INFINITY);
   const Eigen::Vector3f c = o_.ball_color.normalized().cast<float>();
   const int d = 2 * r + 2;  // the background boxes' centres: beyond the disc, their near edge r + 1 away
   const int sides[4][2] = {{-d, 0}, {d, 0}, {0, -d}, {0, d}};
-  const cv::Size box(2 * r + 1, 2 * r + 1);
   for (const auto& side : sides) {
-    for (int y = 0; y < w.height; ++y) {
-      const float* p = raw.ptr<float>(y);
-      const float* g = background.ptr<float>(std::clamp(y + side[1], 0, w.height - 1));
-      float* ay = a.ptr<float>(y);
-      float* vy = var.ptr<float>(y);
-      for (int x = 0; x < w.width; ++x) {
-        const int gx_i = std::clamp(x + side[0], 0, w.width - 1);
-        const Eigen::Vector3f gx(g[3 * gx_i], g[3 * gx_i + 1], g[3 * gx_i + 2]);
-        const float gn = gx.norm(), cg = gn > 0.0f ? c.dot(gx) / gn : 1.0f, det = 1.0f - cg * cg;
-        ay[x] = vy[x] = 0.0f;
-        if (!(det > 1e-4f) || At(w.x + x, w.y + y).solid_angle <= 0.0f) continue;
-        const Eigen::Vector3f wv = (c - cg * gx / gn) / det;
-        ay[x] = wv.dot(Eigen::Vector3f(p[3 * x], p[3 * x + 1], p[3 * x + 2]));
-        for (int ch = 0; ch < 3; ++ch) vy[x] += wv[ch] * wv[ch] * static_cast<float>(o_.sensor.Variance(gx[ch]));
-      }
-    }
-    cv::boxFilter(a, sum_a, -1, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-    cv::boxFilter(var, sum_var, -1, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+    SideEvidence(raw, background, valid, c, o_.sensor, side, r, &sum_a, &sum_var);
     for (int y = 0; y < w.height; ++y) {
       const float* s = sum_a.ptr<float>(y);
       const float* v = sum_var.ptr<float>(y);
@@ -61,13 +79,14 @@ internal::Components BallDetector::Impl::LabelMatched(const ImageView<const std:
       for (int x = 0; x < w.width; ++x) z2[x] = std::min(z2[x], s[x] > 0.0f && v[x] > 0.0f ? s[x] * s[x] / v[x] : 0.0f);
     }
   }
-  mask.assign(static_cast<std::size_t>(w.area()), 0);
+  mask.assign(valid.size(), 0);
   int x0 = w.width, y0 = w.height, x1 = 0, y1 = 0;
   const float threshold = static_cast<float>(o_.matched_z * o_.matched_z);
   for (int y = 0; y < w.height; ++y) {
     for (int x = 0; x < w.width; ++x) {
-      if (!(z2_min[static_cast<std::size_t>(y) * w.width + x] > threshold)) continue;
-      mask[static_cast<std::size_t>(y) * w.width + x] = 255;
+      const std::size_t i = static_cast<std::size_t>(y) * w.width + x;
+      if (!(z2_min[i] > threshold)) continue;
+      mask[i] = 255;
       x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
     }
   }
