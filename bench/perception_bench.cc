@@ -3,7 +3,10 @@
 // renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
 // (r ~ 45 px, just before the catch; gated, it is measured on 4 x 4 bins: beside it the same on every
 // pixel, as before binning), 20 degrees out (r ~ 1.5 px, before the first saccade) and at 4 m again
-// over a 10 ms exposure, crossing at 8 m/s (the swept-cap streak fit, beside the still one).
+// over a 10 ms exposure, crossing at 8 m/s (the swept-cap streak fit, beside the still one). In dim
+// light (40 e- at white, 3 e- read noise) on a 128 px fisheye, a ball 1 m away 25 degrees above the
+// gaze (r ~ 2.5 px), searched without a gate: the pooled boxes miss it and the matched search at its
+// scale measures it (beside it the pooled search alone, which fails: the fallback's cost).
 //
 //   build/release/bin/perception_bench --benchmark_repetitions=8 --benchmark_enable_random_interleaving=true
 // (on a shared machine, compare the least time of each against BM_InRange's).
@@ -14,6 +17,7 @@
 #include <map>
 #include <memory>
 
+#include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
 #include "core/rotation.h"
 #include "core/units.h"
@@ -92,6 +96,54 @@ Setup& Get() {
   static Setup s;
   return s;
 }
+
+// The dim small ball (see the top): its own world, camera and detectors.
+struct DimSetup {
+  scenes::Scene scene = [] {
+    scenes::Scene s = scenes::DefaultScene();
+    s.eye.light_level = 40.0, s.eye.read_noise_e = 3.0;
+    return s;
+  }();
+  scenes::Humanoid body{scene.character};
+  FisheyeCamera camera = FisheyeCamera::FromFieldOfView(128, 128, DegToRad(90));
+  perception::BallDetector matched{camera, Options(5.0)}, pooled{camera, Options(0.0)};
+  render::Frame frame;
+  Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
+
+  perception::DetectorOptions Options(double matched_z) const {
+    perception::DetectorOptions o;
+    o.ball_color = scene.ball.color;
+    o.ball_radius_m = scene.ball.radius_m;
+    o.sensor = {scene.eye.light_level, scene.eye.read_noise_e};
+    o.matched_z = matched_z;
+    return o;
+  }
+  DimSetup() {
+    render::Renderer renderer(scene, body);
+    const scenes::HumanoidPose pose = body.ForwardKinematics(body.rest());
+    X_WE.translation() = pose.X_WL[scenes::kHead] * body.X_HE0().translation();
+    X_WE.linear() = RotationFromAzEl(DegToRad(-10), DegToRad(-5));
+    const Eigen::Vector3d p_W = X_WE * Eigen::Vector3d(std::cos(DegToRad(25)), 0.0, std::sin(DegToRad(25)));
+    frame = renderer.Render(camera, render::Exposure::Still(X_WE, {p_W, true, pose.X_WL}), render::FrameRequest{});
+  }
+};
+
+void DetectDim(benchmark::State& state, bool matched) {
+  static DimSetup s;
+  const perception::BallDetector& detector = matched ? s.matched : s.pooled;
+  perception::Detection d;
+  for (auto _ : state) {
+    d = detector.Detect(s.frame.rgb.view(), {s.X_WE, 0.0, 0}, std::nullopt);
+    benchmark::DoNotOptimize(d);
+  }
+  if (matched && !d.measurement) state.SkipWithError(perception::ReasonName(d.reason));
+  if (!matched && d.measurement) state.SkipWithError("the pooled search measured it: not the fallback's case");
+  state.counters["radius_px"] = d.radius_px;
+}
+void BM_DetectFull_Dim40_Fisheye128_SmallBall(benchmark::State& s) { DetectDim(s, true); }
+void BM_DetectFull_Dim40_Fisheye128_SmallBall_PooledOnly(benchmark::State& s) { DetectDim(s, false); }
+BENCHMARK(BM_DetectFull_Dim40_Fisheye128_SmallBall);
+BENCHMARK(BM_DetectFull_Dim40_Fisheye128_SmallBall_PooledOnly);
 
 // The baseline: one OpenCV pass over the frame (a box test on its three channels).
 void BM_InRange(benchmark::State& state) {

@@ -32,6 +32,9 @@ void SideEvidence(const cv::Mat& raw, const cv::Mat& background, const std::vect
                   cv::Mat* sum_var) {
   thread_local cv::Mat a, var;
   const int width = raw.cols, height = raw.rows;
+  // SensorModel::Variance with its constants taken out of the loop.
+  const float inv_light = static_cast<float>(1.0 / sensor.light_level);
+  const float read_var = static_cast<float>(sensor.Variance(0.0));
   a.create(height, width, CV_32F), var.create(height, width, CV_32F);
   for (int y = 0; y < height; ++y) {
     const float* p = raw.ptr<float>(y);
@@ -46,7 +49,7 @@ void SideEvidence(const cv::Mat& raw, const cv::Mat& background, const std::vect
       if (!(det > 1e-4f) || !valid[static_cast<std::size_t>(y) * width + x]) continue;
       const Eigen::Vector3f wv = (c - cg * gx / gn) / det;
       ay[x] = wv.dot(Eigen::Vector3f(p[3 * x], p[3 * x + 1], p[3 * x + 2]));
-      for (int ch = 0; ch < 3; ++ch) vy[x] += wv[ch] * wv[ch] * static_cast<float>(sensor.Variance(gx[ch]));
+      for (int ch = 0; ch < 3; ++ch) vy[x] += wv[ch] * wv[ch] * (std::max(0.0f, gx[ch]) * inv_light + read_var);
     }
   }
   const cv::Size box(2 * r + 1, 2 * r + 1);
