@@ -206,7 +206,6 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
         cell.color = o.colors[k];
         const CameraModel& camera = *rig.cameras[ci];
         std::vector<double> dir_err, dir_err_px, range_err;
-        double fr_snr = 0.0;
         for (int attempt = 0; cell.frames < o.frames_per_cell && attempt < 50 * o.frames_per_cell; ++attempt) {
           RandomStream rng(o.seed, StreamPurpose::kTest, {static_cast<std::uint64_t>(cell_index), static_cast<std::uint64_t>(attempt)});
           const std::size_t pair = li * n_colors + k;
@@ -224,15 +223,15 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           ++cell.frames;
           cell.primary_rays += f.primary_rays;
           cell.full_primary_rays += f.full_primary_rays;
-          fr_snr = FrameVisibleSnr(*rig.renderers[pair], camera, ex, request, f, d, R, rig.scenes[pair].eye);
+          const double visible_snr = FrameVisibleSnr(*rig.renderers[pair], camera, ex, request, f, d, R, rig.scenes[pair].eye);
           const perception::FrameInfo info =
               e.exposure_s > 0 ? perception::FrameInfo(d.X_close, 1.0, request.frame_index, e.exposure_s, d.X_open)
                                : perception::FrameInfo(d.X_close, 1.0, request.frame_index);
           const perception::Detection det = rig.detectors[pair * n_cameras + ci]->Detect(f.rgb.view(), info, std::nullopt);
           ++cell.reasons[perception::ReasonName(det.reason)];
           GridFrame& fr = cell.frame_results.emplace_back();
-          fr.visible_snr = fr_snr;
-          const bool clear = fr_snr >= o.visible_snr;
+          fr.visible_snr = visible_snr;
+          const bool clear = visible_snr >= o.visible_snr;
           cell.visible += clear;
           fr.distance_m = (0.5 * (d.p_open + d.p_close) - d.X_close.translation()).norm();
           fr.ecc_deg = RadToDeg(AngleBetween(Eigen::Vector3d::UnitX(), d.X_close.inverse() * d.p_close));
