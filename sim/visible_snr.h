@@ -9,11 +9,11 @@
 // ball's radius plus 2 pixels of its path over the exposure count: its shadow, elsewhere, is a change
 // the ball makes but not the ball. No detector tells the ball from noise below an SNR of a few.
 
+#include <Eigen/Core>
+
 #include "core/camera_model.h"
 #include "core/image.h"
 #include "perception/sensor_model.h"
-
-#include <Eigen/Core>
 
 namespace eyecatch::sim {
 
