@@ -273,7 +273,8 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
       }
       // Pooled, noise leaves small specks of chance colour anywhere: the most evidence wins.
       if (k > 0) {
-        if (!best || b.pixels > best->pixels) best = &b;
+        const auto evidence = [](const Blob& x) { return x.evidence > 0.0 ? x.evidence : x.pixels; };
+        if (!best || evidence(b) > evidence(*best)) best = &b;
         continue;
       }
       const Eigen::Vector2d uv = b.centroid.array().round().matrix();

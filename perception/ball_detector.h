@@ -98,11 +98,14 @@ struct DetectorOptions {
   double pool_sigmas = 3.0;
   int max_pool_radius = 6;
   double min_snr = 8.0;
-  // Ungated, when the pooled search measures nothing: the ball's evidence summed at scales of 1 to
-  // max_pool_radius pixels against the local background (matched_search.cc), its pixels above this many
-  // sigmas labelled and measured as a pooled blob (0: not searched), kept when its SNR reaches
-  // matched_min_snr (the whole image at several scales: far more places for chance than a gate's).
+  // Ungated, when the pooled search measures nothing: the ball's evidence (its colour and the light it
+  // hides) summed at scales of 1 to max_pool_radius pixels against the local background
+  // (matched_search.cc), its pixels above this many sigmas (a chi-square of 2 dof above its square)
+  // where the colour alone is matched_colour_z sigmas above zero, labelled and measured as a pooled blob
+  // (0: not searched), kept when its SNR reaches matched_min_snr (the whole image at several scales:
+  // far more places for chance than a gate's).
   double matched_z = 5.0;
+  double matched_colour_z = 4.0;
   double matched_min_snr = 16.0;
   double pooled_floor_px = 0.2;     // pooled: floor of the direction's and rho's sigma, local pixels
   double pooled_floor_rel = 0.03;   // ... and as a share of rho

@@ -37,6 +37,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (max_pool_radius < 1 || max_pool_radius > 16) return fail("max_pool_radius must be in [1, 16]");
   if (!(min_snr > 0)) return fail("min_snr must be > 0");
   if (!(matched_z >= 0)) return fail("matched_z must be >= 0");
+  if (!(matched_colour_z >= 0)) return fail("matched_colour_z must be >= 0");
   if (!(matched_min_snr >= min_snr)) return fail("matched_min_snr must be >= min_snr");
   if (!(pooled_floor_px >= 0 && pooled_floor_rel >= 0)) return fail("pooled floors must be >= 0");
   if (!(low_snr_inflation >= 0)) return fail("low_snr_inflation must be >= 0");

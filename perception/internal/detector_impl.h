@@ -41,6 +41,7 @@ struct Blob {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // image coordinates, [x0, x1) x [y0, y1)
   int pixels = 0;
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  double evidence = 0.0;  // the matched search's (matched_search.cc): its strongest disc's chi-square; else 0
 };
 
 // A window already classified ball-coloured (255) or not (0), and the box of its ball-coloured pixels

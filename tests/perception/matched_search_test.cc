@@ -21,15 +21,16 @@ using testing::OptionsFor;
 using testing::ScoreOf;
 using testing::TestWorld;
 
-scenes::Scene DimScene() {
+scenes::Scene DimScene(double light_level) {
   scenes::Scene s = scenes::DefaultScene();
-  s.eye.light_level = 40.0;
+  s.eye.light_level = light_level;
   s.eye.read_noise_e = 3.0;
   return s;
 }
 
 struct DimRig {
-  TestWorld world{DimScene()};
+  explicit DimRig(double light_level = 40.0) : world(DimScene(light_level)) {}
+  TestWorld world;
   FisheyeCamera camera = FisheyeCamera::FromFieldOfView(128, 128, DegToRad(90));
   DetectorOptions Options(bool matched) const {
     DetectorOptions o = OptionsFor(world.scene);
@@ -65,6 +66,34 @@ TEST(MatchedSearch, FindsASmallBallInDimLightThatThePooledBoxesMiss) {
   std::printf("pooled %d measured %d inside %d\n", pooled, measured, inside);
   EXPECT_LE(pooled, kFrames / 4);
   EXPECT_GE(measured, kFrames * 9 / 10);
+  EXPECT_EQ(inside, measured);
+}
+
+// At 20 e- the same ball's orange barely shows in a disc (a few sigmas), while its darkness against
+// the sky is plain: the disc's evidence is the two together (a chi-square of 2 dof), with the colour
+// still required at matched_colour_z. Required alone at matched_z (5 sigma, the evidence before), it
+// finds the ball in about half the frames (10 of 20, against 19 of 20).
+TEST(MatchedSearch, FindsAFaintBallByItsColourAndItsDarknessTogether) {
+  DimRig rig(20.0);
+  DetectorOptions colour_only = rig.Options(true);
+  colour_only.matched_colour_z = colour_only.matched_z;
+  const BallDetector by_colour(rig.camera, colour_only);
+  int measured = 0, inside = 0, colour = 0;
+  constexpr int kFrames = 20;
+  for (int i = 0; i < kFrames; ++i) {
+    const Eigen::Isometry3d X = rig.Eye(i);
+    const render::Frame f = rig.world.Render(rig.camera, X, rig.Ball(i), static_cast<std::uint64_t>(i));
+    const FrameInfo info(X, 0.0, static_cast<std::uint64_t>(i));
+    colour += by_colour.Detect(f.rgb.view(), info, std::nullopt).measurement.has_value();
+    const Detection d = rig.with.Detect(f.rgb.view(), info, std::nullopt);
+    if (!d.measurement) continue;
+    ++measured;
+    const testing::Score s = ScoreOf(*d.measurement, X.inverse() * rig.Ball(i));
+    inside += s.direction_md <= 3.0 && s.depth_nd <= 3.0;
+  }
+  std::printf("colour alone %d, measured %d, inside %d\n", colour, measured, inside);
+  EXPECT_GE(measured, kFrames * 9 / 10);
+  EXPECT_LE(colour, measured - kFrames / 4);
   EXPECT_EQ(inside, measured);
 }
 
