@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "sim/batch.h"
 #include "sim/dataset.h"
@@ -25,6 +26,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using eyecatch::Median;
 using eyecatch::render::Compression;
 
 double TimeBatch(const eyecatch::scenes::Scene& scene, int trials, int jobs) {
@@ -87,11 +89,6 @@ void BM_DatasetFrames(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DatasetFrames)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 void BM_DatasetPaired(benchmark::State& state) {
   const auto scene = eyecatch::scenes::DefaultScene();

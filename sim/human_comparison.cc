@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "sim/batch.h"
 #include "sim/read_file.h"
@@ -51,14 +52,6 @@ double Number(const json& j, const char* a, const char* b = nullptr) {
 double CatchRate(const Trials& t) {
   const auto n = std::count_if(t.begin(), t.end(), [](const json& j) { return j.value("caught", false); });
   return t.empty() ? NAN : static_cast<double>(n) / t.size();
-}
-
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::vector<double> Observer(const Trials& t, const char* key) {

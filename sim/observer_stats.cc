@@ -4,18 +4,12 @@
 #include <cmath>
 #include <set>
 
+#include "core/median.h"
 #include "core/rotation.h"
 #include "core/units.h"
 
 namespace eyecatch::sim {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 Eigen::Vector3d Direction(double az_deg, double el_deg) { return DirectionFromAzEl(DegToRad(az_deg), DegToRad(el_deg)); }
 Eigen::Vector3d Gaze(const TickRecord& r) { return Direction(r.gaze_az_deg, r.gaze_el_deg); }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "core/median.h"
 #include "core/check.h"
 #include "core/eye_coordinates.h"
 #include "core/foveated_camera.h"
@@ -122,13 +123,6 @@ Draw DrawFrame(RandomStream& rng, const Eigen::Vector3d& p_eye, const CameraMode
     d.X_open.linear() = Eigen::AngleAxisd(-w * e.exposure_s, axis).toRotationMatrix() * d.X_close.linear();
   }
   return d;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // The renderers and detectors of every (light, colour) pair and camera, built once.

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/median.h"
 #include "core/error.h"
 #include "sim/atomic_file.h"
 #include "sim/batch.h"
@@ -73,13 +74,6 @@ SettingStats Collect(const fs::path& batch_dir) {
     s.decision_minus_apex.push_back(has ? trial["decision_time_s"].get<double>() - trial["apex_time_s"].get<double>() : NAN);
   }
   return s;
-}
-
-double Median(std::vector<double> v) {
-  std::erase_if(v, [](double x) { return !std::isfinite(x); });
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 std::string Fmt(double x, const char* f = "%.6g") {

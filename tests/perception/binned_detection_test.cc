@@ -13,6 +13,7 @@
 
 #include "core/eye_coordinates.h"
 #include "core/foveated_camera.h"
+#include "core/median.h"
 #include "core/pinhole_camera.h"
 #include "core/random.h"
 #include "core/rotation.h"
@@ -56,10 +57,6 @@ struct Errors {
     angle.push_back(AngleBetween(PointFromEyeSpherical<double>(m.z), p_E));
     range_rel.push_back(std::abs(e[2]) / p_E.norm());
   }
-  static double Median(std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  }
 };
 
 TEST(BinnedDetection, ANearBallIsMeasuredAtItsScaleAsHonestlyAsOnPixels) {
@@ -95,10 +92,10 @@ TEST(BinnedDetection, ANearBallIsMeasuredAtItsScaleAsHonestlyAsOnPixels) {
   ASSERT_GT(binned.measured, 0);
   std::printf("binned: %d of %d measured (%d on bins), inside 3 sigma %d and %d, median error %.2f arcmin, %.2f%%\n",
               binned.measured, frames, binned.binned, binned.direction_in, binned.range_in,
-              Errors::Median(binned.angle) / kArcminToRad, 100 * Errors::Median(binned.range_rel));
+              Median(binned.angle) / kArcminToRad, 100 * Median(binned.range_rel));
   std::printf("full:   %d of %d measured, inside 3 sigma %d and %d, median error %.2f arcmin, %.2f%%\n", full.measured,
-              frames, full.direction_in, full.range_in, Errors::Median(full.angle) / kArcminToRad,
-              100 * Errors::Median(full.range_rel));
+              frames, full.direction_in, full.range_in, Median(full.angle) / kArcminToRad,
+              100 * Median(full.range_rel));
   // Every wholly visible near ball is measured, on bins (the full image only where bins fail).
   EXPECT_EQ(binned.measured, frames);
   EXPECT_GE(binned.binned, frames - 2);
@@ -107,8 +104,8 @@ TEST(BinnedDetection, ANearBallIsMeasuredAtItsScaleAsHonestlyAsOnPixels) {
   EXPECT_GE(binned.range_in, std::ceil(0.97 * binned.measured));
   // Nearly as accurate: at its scale the ball still spans 8 or more bins in radius, and its outline's
   // bins are means of its pixels, so the cap fit keeps a fraction of a bin.
-  EXPECT_LT(Errors::Median(binned.angle), 2.0 * Errors::Median(full.angle) + 1.0 * kArcminToRad);
-  EXPECT_LT(Errors::Median(binned.range_rel), 2.0 * Errors::Median(full.range_rel) + 0.005);
+  EXPECT_LT(Median(binned.angle), 2.0 * Median(full.angle) + 1.0 * kArcminToRad);
+  EXPECT_LT(Median(binned.range_rel), 2.0 * Median(full.range_rel) + 0.005);
 }
 
 TEST(BinnedDetection, ANearBallPartlyBehindTheHandIsToldAndAWholeOneMeasuredOnBins) {

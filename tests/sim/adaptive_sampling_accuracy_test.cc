@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "sim/perception_grid.h"
 #include "tests/sanitizer.h"
@@ -25,11 +26,6 @@ struct Pooled {
   double primary_rays = 0, full_primary_rays = 0;  // of the still eye's frames
   std::vector<double> direction_arcmin, range_percent;
 };
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? std::nan("") : v[v.size() / 2];
-}
 
 Pooled Pool(const std::vector<GridCell>& cells, double light_level, bool all_lights) {
   Pooled p;

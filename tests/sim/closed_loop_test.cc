@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/median.h"
 #include "motor/submovement_decomposition.h"
 #include "scenes/scene_loader.h"
 #include "sim/closed_loop.h"
@@ -39,11 +40,6 @@ const TrialResult& Trial(const std::vector<std::string>& sets) {
 }
 
 const TrialResult& Default() { return Trial({}); }
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 // The first tick at or after t.
 const TickRecord& AtOrAfter(const TrialResult& r, double t) {

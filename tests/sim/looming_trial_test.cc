@@ -8,16 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "scenes/trial_variation.h"
 #include "sim/trial_runner.h"
-#include "tests/sim/trial_median.h"
 #include "tests/sanitizer.h"
 
 namespace eyecatch::sim {
 namespace {
 
-using test::Median;
 
 TEST(Looming, TheFastThrowsAreCaughtMoreOftenWithTheBallsExpansion) {
   EYECATCH_SKIP_UNDER_ASAN("60 trials; the release suite runs them");
