@@ -31,8 +31,14 @@ void Write(const std::string& path, int width, int height, int channels, OIIO::T
   if (exr) {
     spec.attribute("compression", fast ? "zip:1" : "zip");
     spec.attribute("DateTime", "1970:01:01 00:00:00");  // a fixed stamp keeps files byte-identical
-  } else if (fast) {
-    spec.attribute("png:compressionLevel", 1);
+  } else {
+    // Every row unfiltered (PNG_FILTER_NONE). OpenImageIO's default, 0, lets libpng try all five
+    // filters on every row of an 8-bit RGB image: on the eye frames twice the time for larger files
+    // (level 6: 7.9 ms and 40 KB against 3.7 ms and 33 KB; level 1: 3.2 ms and 48 KB against 1.8
+    // ms and 42 KB), their noise and texture leaving a filter little to predict.
+    constexpr int kPngFilterNone = 0x08;
+    spec.attribute("png:filter", kPngFilterNone);
+    if (fast) spec.attribute("png:compressionLevel", 1);
   }
   const std::string tmp = TempPath(path);
   auto out = OIIO::ImageOutput::create(path);
