@@ -36,6 +36,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,6 +76,30 @@ struct Exposure {
     Exposure e;
     e.X_WC_open = e.X_WC_close = X_WC;
     e.open = e.close = state;
+    return e;
+  }
+
+  // The camera and the scene at one instant of the exposure.
+  struct Keyframe {
+    Eigen::Isometry3d X_WC;
+    SceneState state;
+  };
+  // An exposure of `steps` keyframes at equal steps, at(0) at shutter open to at(steps - 1) at close
+  // (the loop's, `render`'s and every exposure built from a motion); steps <= 1: a still frame of at(0).
+  static Exposure Sampled(int steps, const std::function<Keyframe(int k)>& at) {
+    if (steps <= 1) {
+      const Keyframe still = at(0);
+      return Still(still.X_WC, still.state);
+    }
+    Exposure e;
+    Keyframe close = at(steps - 1), open = at(0);
+    e.X_WC_close = close.X_WC, e.close = std::move(close.state);
+    e.X_WC_open = open.X_WC, e.open = std::move(open.state);
+    for (int k = 1; k + 1 < steps; ++k) {
+      Keyframe inner = at(k);
+      e.X_WC_inner.push_back(inner.X_WC);
+      e.inner.push_back(std::move(inner.state));
+    }
     return e;
   }
 };

@@ -74,26 +74,16 @@ double ClosedLoop::Impl::VergenceDepthAt(double t) const {
 // the other eye's frame too.
 render::Exposure ClosedLoop::Impl::EyeExposure(const BodyAt& now, Eye eye) const {
   auto pose = [&](const BodyAt& b) { return eye == Eye::kDominant ? b.X_WE : b.X_WE_other; };
-  const double t = t_;
-  const double t_open = t - scene_.eye.exposure_s;
-  render::Exposure exposure;
-  exposure.X_WC_close = pose(now);
-  exposure.close = SceneStateAt(t);
-  if (scene_.eye.exposure_s > 0) {
-    exposure.X_WC_open = pose(BodyAtTime(t_open));
-    exposure.open = SceneStateAt(t_open);
-    // Poses between open and close: a saccade's speed changes within one exposure.
-    const int steps = scene_.eye.exposure_steps;
-    for (int k = 1; k + 1 < steps; ++k) {
-      const double tk = t_open + scene_.eye.exposure_s * k / (steps - 1);
-      exposure.X_WC_inner.push_back(pose(BodyAtTime(tk)));
-      exposure.inner.push_back(SceneStateAt(tk));
-    }
-  } else {
-    exposure.X_WC_open = exposure.X_WC_close;
-    exposure.open = exposure.close;
-  }
-  return exposure;
+  const double t = t_, exposure_s = scene_.eye.exposure_s;
+  const double t_open = t - exposure_s;
+  // Poses between open and close: a saccade's speed changes within one exposure.
+  const int steps = exposure_s > 0 ? scene_.eye.exposure_steps : 1;
+  return render::Exposure::Sampled(steps, [&](int k) -> render::Exposure::Keyframe {
+    if (k == steps - 1) return {pose(now), SceneStateAt(t)};
+    if (k == 0) return {pose(BodyAtTime(t_open)), SceneStateAt(t_open)};
+    const double tk = t_open + exposure_s * k / (steps - 1);
+    return {pose(BodyAtTime(tk)), SceneStateAt(tk)};
+  });
 }
 
 void ClosedLoop::Impl::RenderFrame(const BodyAt& now) {

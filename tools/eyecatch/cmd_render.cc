@@ -109,16 +109,169 @@ std::string WithSuffix(const std::string& path, const std::string& suffix) {
   return (p.parent_path() / (p.stem().string() + suffix)).string();
 }
 
+struct RenderArgs {
+  SceneArgs scene;
+  double time_s = 0.0;
+  std::string gaze, saccade_from, out, third_person;
+  std::uint64_t frame = 0;
+};
+
+// The arguments checked against the scene: the paths' kinds, the time within the flight's horizon and
+// the gazes parsed (the saccade's start as AZ,EL only).
+struct RenderRequest {
+  double t = 0.0, horizon = 0.0;
+  Gaze gaze;
+  std::optional<Gaze> from;
+};
+RenderRequest CheckArgs(const RenderArgs& a, const scenes::Scene& scene) {
+  if (fs::path(a.out).extension() != ".png") throw InputError("argument --out", "", "expected a .png path");
+  if (!a.third_person.empty() && fs::path(a.third_person).extension() != ".png") {
+    throw InputError("argument --third-person", "", "expected a .png path");
+  }
+  RenderRequest r;
+  r.t = a.time_s;
+  r.horizon = scene.duration_s + 1.0;
+  if (!(r.t >= 0.0 && r.t <= r.horizon)) {
+    throw InputError("argument --time", "", "must be in [0, duration_s + 1] = [0, " + std::to_string(r.horizon) + "]");
+  }
+  if (!a.gaze.empty()) r.gaze = ParseGaze(a.gaze, "--gaze");
+  if (!a.saccade_from.empty()) {
+    r.from = ParseGaze(a.saccade_from, "--saccade-from");
+    if (!r.from->az_el) throw InputError("argument --saccade-from", "", "expected AZ,EL in degrees");
+  }
+  return r;
+}
+
+// The body posed toward the gaze and the eye aimed from where it ended up (its centre of rotation does
+// not move with the eye).
+Body AimedBody(const RenderRequest& r, const scenes::Scene& scene, const scenes::Humanoid& humanoid,
+               const Eigen::Vector3d& ball_W) {
+  Body body = PoseLookingAlong(scene, humanoid, GazeDirection(r.gaze, scene, humanoid, ball_W));
+  if (!r.gaze.az_el) {
+    const Eigen::Vector2d d = AzElFromDirection(r.gaze.point.value_or(ball_W) - body.X_WE.translation());
+    body.X_WE.linear() = RotationFromAzEl(d.x(), d.y());
+  }
+  return body;
+}
+
+// The exposure over [t - eye.exposure_s, t]: the ball along its flight, the eye still or, with a
+// saccade's start, turning at constant speed from it to the gaze.
+render::Exposure RenderExposure(const RenderRequest& r, const scenes::Scene& scene, const scenes::BallFlight& flight,
+                                const Body& body, bool visible) {
+  const double t = r.t, exposure_s = scene.eye.exposure_s;
+  const Eigen::Quaterniond q_close(body.X_WE.linear());
+  const Eigen::Quaterniond q_open =
+      r.from ? Eigen::Quaterniond(RotationFromAzEl(r.from->az_el->x(), r.from->az_el->y())) : q_close;
+  const int steps = exposure_s > 0.0 ? scene.eye.exposure_steps : 1;
+  return render::Exposure::Sampled(steps, [&](int k) -> render::Exposure::Keyframe {
+    const double f = k == steps - 1 ? 1.0 : static_cast<double>(k) / (steps - 1);  // of the exposure, 1 at close
+    render::SceneState s;
+    s.p_WBall = flight.PositionAt(std::max(0.0, k == steps - 1 ? t : t - exposure_s * (1.0 - f)));
+    s.ball_visible = visible;
+    s.X_WL = body.pose.X_WL;
+    Eigen::Isometry3d X = body.X_WE;
+    // Without a saccade the eye stays put, exactly: a quaternion round trip would move it by 1e-17,
+    // and the renderer would take the camera as moving (every pixel fully sampled).
+    if (r.from && k < steps - 1) X.linear() = q_open.slerp(f, q_close).toRotationMatrix();
+    return {X, s};
+  });
+}
+
+render::Frame RenderThirdPerson(render::Renderer& renderer, const scenes::Scene& scene, render::Exposure e,
+                                std::uint64_t frame) {
+  e.X_WC_open = e.X_WC_close = render::ThirdPersonPose(scene.third_person);
+  e.X_WC_inner.assign(e.inner.size(), e.X_WC_close);
+  render::FrameRequest request;
+  request.view = render::View::kThirdPerson;
+  request.samples_per_pixel = scene.third_person.samples_per_pixel;
+  request.frame_index = (1ull << 40) + frame;
+  return renderer.Render(render::ThirdPersonCamera(scene.third_person), e, request);
+}
+
+void CreateParentDirectory(const std::string& path) {
+  if (const fs::path dir = fs::path(path).parent_path(); !path.empty() && !dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(path, "", "cannot create the directory: " + ec.message());
+  }
+}
+
+// The eye frame and its AOVs, and the third-person view when asked, each with its metadata.
+void WriteFrames(const RenderArgs& a, const scenes::Scene& scene, const FrameMetadata& md, const render::Frame& frame,
+                 const std::optional<render::Frame>& third) {
+  Attributes attributes = md.ToAttributes();  // the sensor's noise follows (always written here)
+  attributes.emplace_back("eyecatch:view", "eye");
+  attributes.emplace_back("eyecatch:samples_per_pixel", std::to_string(scene.eye.samples_per_pixel));
+  attributes.emplace_back("eyecatch:light_level", std::to_string(scene.eye.light_level));
+  attributes.emplace_back("eyecatch:read_noise_e", std::to_string(scene.eye.read_noise_e));
+  CreateParentDirectory(a.out);
+  CreateParentDirectory(a.third_person);
+  render::WritePng(a.out, frame.rgb, attributes);
+  render::WriteDepthExr(WithSuffix(a.out, ".depth.exr"), frame.depth, attributes);
+  render::WriteIdExr(WithSuffix(a.out, ".ids.exr"), frame.ids, attributes);
+  if (!third) return;
+  FrameMetadata tmd = md;
+  tmd.camera = render::ThirdPersonCamera(scene.third_person).Describe();
+  tmd.X_WE = render::ThirdPersonPose(scene.third_person);
+  if (tmd.X_WE_open) tmd.X_WE_open = tmd.X_WE;  // the third-person camera stands still
+  Attributes ta = tmd.ToAttributes();
+  ta.emplace_back("eyecatch:view", "third_person");
+  render::WritePng(a.third_person, third->rgb, ta);
+}
+
+void PrintSummary(const scenes::Scene& scene, const CameraModel& camera, const FrameMetadata& md,
+                  const Eigen::Vector3d& ball_W, bool visible, const std::string& out) {
+  const Eigen::Vector3d p_E = md.X_WE.inverse() * ball_W;
+  std::printf("t %.3f s | ball ", md.t_s);
+  if (const auto uv = camera.RayToPixel(p_E); uv && visible) {
+    std::printf("at (%.2f, %.2f) px", uv->x(), uv->y());
+  } else {
+    std::printf(visible ? "outside the image" : "occluded");
+  }
+  std::printf(", %.1f deg off the visual axis, %.2f m | %s %dx%d over %.1f deg", RadToDeg(AngleBetween(p_E, Eigen::Vector3d::UnitX())),
+              p_E.norm(), ToString(md.camera.model).c_str(), camera.width(), camera.height(),
+              RadToDeg(2 * camera.HalfFieldOfView()));
+  if (md.camera.model == CameraKind::kFoveated) std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
+  std::printf(", %d spp, exposure %.4f s | isa %s -> %s\n", scene.eye.samples_per_pixel, md.exposure_s,
+              md.embree_isa.c_str(), out.c_str());
+}
+
+void RunRender(const RenderArgs& a) {
+  const scenes::Scene scene = a.scene.Load();
+  const RenderRequest r = CheckArgs(a, scene);
+  const scenes::Humanoid humanoid(scene.character);
+  const scenes::BallFlight flight(scene.ball, r.horizon);
+  const std::unique_ptr<CameraModel> camera = render::MakeEyeCamera(scene.eye);
+  const Eigen::Vector3d ball_W = flight.PositionAt(r.t);
+  const Body body = AimedBody(r, scene, humanoid, ball_W);
+  bool visible = true;
+  for (const auto& iv : scene.perception.occlusions) visible = visible && !iv.Contains(r.t);
+  const render::Exposure e = RenderExposure(r, scene, flight, body, visible);
+
+  render::Renderer renderer(scene, humanoid);
+  render::FrameRequest request = render::EyeFrameRequest(scene.eye, a.frame);
+  request.aovs = true;
+  const render::Frame frame = renderer.Render(*camera, e, request);
+  std::optional<render::Frame> third;
+  if (!a.third_person.empty()) third = RenderThirdPerson(renderer, scene, e, a.frame);
+
+  FrameMetadata md;
+  md.camera = camera->Describe();
+  md.X_WE = body.X_WE;
+  md.t_s = r.t;
+  md.exposure_s = scene.eye.exposure_s;
+  if (md.exposure_s > 0.0) md.X_WE_open = e.X_WC_open;
+  md.seed = scene.seed;
+  md.frame = a.frame;
+  md.embree_isa = renderer.isa();
+  WriteFrames(a, scene, md, frame, third);
+  PrintSummary(scene, *camera, md, ball_W, visible, a.out);
+}
+
 }  // namespace
 
 void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
-  struct Args {
-    SceneArgs scene;
-    double time_s = 0.0;
-    std::string gaze, saccade_from, out, third_person;
-    std::uint64_t frame = 0;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "render one eye frame (PNG) and its depth and id AOVs (EXR) at a time");
   args->scene.Register(*cmd, true);
   cmd->add_option("--time", args->time_s, "time T in seconds after release")->required();
@@ -129,135 +282,7 @@ void AddRenderCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--third-person", args->third_person, "also render the third-person view (third_person.*) here");
   cmd->add_option("--frame", args->frame, "frame index keying the random streams")->capture_default_str();
   cmd->callback([args, &exit_code] {
-    const scenes::Scene scene = args->scene.Load();
-    if (fs::path(args->out).extension() != ".png") throw InputError("argument --out", "", "expected a .png path");
-    if (!args->third_person.empty() && fs::path(args->third_person).extension() != ".png") {
-      throw InputError("argument --third-person", "", "expected a .png path");
-    }
-    const double horizon = scene.duration_s + 1.0;
-    if (!(args->time_s >= 0.0 && args->time_s <= horizon)) {
-      throw InputError("argument --time", "", "must be in [0, duration_s + 1] = [0, " + std::to_string(horizon) + "]");
-    }
-    const Gaze gaze = args->gaze.empty() ? Gaze{} : ParseGaze(args->gaze, "--gaze");
-    std::optional<Gaze> from;
-    if (!args->saccade_from.empty()) {
-      from = ParseGaze(args->saccade_from, "--saccade-from");
-      if (!from->az_el) throw InputError("argument --saccade-from", "", "expected AZ,EL in degrees");
-    }
-
-    const scenes::Humanoid humanoid(scene.character);
-    const scenes::BallFlight flight(scene.ball, horizon);
-    const std::unique_ptr<CameraModel> camera = render::MakeEyeCamera(scene.eye);
-    const double t = args->time_s, exposure_s = scene.eye.exposure_s;
-    const Eigen::Vector3d ball_W = flight.PositionAt(t);
-    const Eigen::Vector3d dir_W = GazeDirection(gaze, scene, humanoid, ball_W);
-    Body body = PoseLookingAlong(scene, humanoid, dir_W);
-    if (!gaze.az_el) {
-      // Aim from where the eye ended up (its centre of rotation does not move with the eye).
-      const Eigen::Vector2d d = AzElFromDirection(gaze.point.value_or(ball_W) - body.X_WE.translation());
-      body.X_WE.linear() = RotationFromAzEl(d.x(), d.y());
-    }
-    bool visible = true;
-    for (const auto& iv : scene.perception.occlusions) visible = visible && !iv.Contains(t);
-
-    // The exposure: keyframes at equal steps over [t - exposure, t].
-    render::Exposure e;
-    auto state_at = [&](double ti) {
-      render::SceneState s;
-      s.p_WBall = flight.PositionAt(std::max(0.0, ti));
-      s.ball_visible = visible;
-      s.X_WL = body.pose.X_WL;
-      return s;
-    };
-    const Eigen::Quaterniond q_close(body.X_WE.linear());
-    const Eigen::Quaterniond q_open =
-        from ? Eigen::Quaterniond(RotationFromAzEl(from->az_el->x(), from->az_el->y())) : q_close;
-    auto eye_at = [&](double f) {  // f: fraction of the exposure, 1 at close
-      Eigen::Isometry3d X = body.X_WE;
-      // Without a saccade the eye stays put, exactly: a quaternion round trip would move it by 1e-17,
-      // and the renderer would take the camera as moving (every pixel fully sampled).
-      if (from) X.linear() = q_open.slerp(f, q_close).toRotationMatrix();
-      return X;
-    };
-    e.X_WC_close = body.X_WE;
-    e.close = state_at(t);
-    if (exposure_s > 0.0) {
-      const int steps = scene.eye.exposure_steps;
-      e.X_WC_open = eye_at(0.0);
-      e.open = state_at(t - exposure_s);
-      for (int k = 1; k + 1 < steps; ++k) {
-        const double f = static_cast<double>(k) / (steps - 1);
-        e.X_WC_inner.push_back(eye_at(f));
-        e.inner.push_back(state_at(t - exposure_s * (1.0 - f)));
-      }
-    } else {
-      e.X_WC_open = e.X_WC_close;
-      e.open = e.close;
-    }
-
-    render::Renderer renderer(scene, humanoid);
-    render::FrameRequest request = render::EyeFrameRequest(scene.eye, args->frame);
-    request.aovs = true;
-    const render::Frame frame = renderer.Render(*camera, e, request);
-    std::optional<render::Frame> third;
-    if (!args->third_person.empty()) {
-      render::Exposure te = e;
-      te.X_WC_open = te.X_WC_close = render::ThirdPersonPose(scene.third_person);
-      te.X_WC_inner.assign(te.inner.size(), te.X_WC_close);
-      render::FrameRequest tr;
-      tr.view = render::View::kThirdPerson;
-      tr.samples_per_pixel = scene.third_person.samples_per_pixel;
-      tr.frame_index = (1ull << 40) + args->frame;
-      third = renderer.Render(render::ThirdPersonCamera(scene.third_person), te, tr);
-    }
-
-    FrameMetadata md;
-    md.camera = camera->Describe();
-    md.X_WE = body.X_WE;
-    md.t_s = t;
-    md.exposure_s = exposure_s;
-    if (exposure_s > 0.0) md.X_WE_open = e.X_WC_open;
-    md.seed = scene.seed;
-    md.frame = args->frame;
-    md.embree_isa = renderer.isa();
-    Attributes attributes = md.ToAttributes();  // the sensor's noise follows (always written here)
-    attributes.emplace_back("eyecatch:view", "eye");
-    attributes.emplace_back("eyecatch:samples_per_pixel", std::to_string(scene.eye.samples_per_pixel));
-    attributes.emplace_back("eyecatch:light_level", std::to_string(scene.eye.light_level));
-    attributes.emplace_back("eyecatch:read_noise_e", std::to_string(scene.eye.read_noise_e));
-    for (const std::string& path : {args->out, args->third_person}) {
-      if (const fs::path dir = fs::path(path).parent_path(); !path.empty() && !dir.empty()) {
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (ec) throw InputError(path, "", "cannot create the directory: " + ec.message());
-      }
-    }
-    render::WritePng(args->out, frame.rgb, attributes);
-    render::WriteDepthExr(WithSuffix(args->out, ".depth.exr"), frame.depth, attributes);
-    render::WriteIdExr(WithSuffix(args->out, ".ids.exr"), frame.ids, attributes);
-    if (third) {
-      FrameMetadata tmd = md;
-      tmd.camera = render::ThirdPersonCamera(scene.third_person).Describe();
-      tmd.X_WE = render::ThirdPersonPose(scene.third_person);
-      if (tmd.X_WE_open) tmd.X_WE_open = tmd.X_WE;  // the third-person camera stands still
-      Attributes ta = tmd.ToAttributes();
-      ta.emplace_back("eyecatch:view", "third_person");
-      render::WritePng(args->third_person, third->rgb, ta);
-    }
-
-    const Eigen::Vector3d p_E = body.X_WE.inverse() * ball_W;
-    std::printf("t %.3f s | ball ", t);
-    if (const auto uv = camera->RayToPixel(p_E); uv && visible) {
-      std::printf("at (%.2f, %.2f) px", uv->x(), uv->y());
-    } else {
-      std::printf(visible ? "outside the image" : "occluded");
-    }
-    std::printf(", %.1f deg off the visual axis, %.2f m | %s %dx%d over %.1f deg", RadToDeg(AngleBetween(p_E, Eigen::Vector3d::UnitX())),
-                p_E.norm(), ToString(md.camera.model).c_str(), camera->width(), camera->height(),
-                RadToDeg(2 * camera->HalfFieldOfView()));
-    if (md.camera.model == CameraKind::kFoveated) std::printf(" (centre pixel %.2f arcmin)", scene.eye.mar0_arcmin);
-    std::printf(", %d spp, exposure %.4f s | isa %s -> %s\n", scene.eye.samples_per_pixel, exposure_s,
-                renderer.isa().c_str(), args->out.c_str());
+    RunRender(*args);
     exit_code = 0;
   });
 }
