@@ -247,35 +247,82 @@ std::string CompareDetections(const ordered_json& now, const ordered_json& ref, 
   return "";
 }
 
-RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) {
-  const fs::path golden(o.golden_dir), report(o.report_dir);
+namespace {
+
+// One run's state: where the references and the report are, the references' JSON, what this run
+// measured, and what it found.
+struct RegressRun {
+  explicit RegressRun(const RegressOptions& options)
+      : o(options), golden(options.golden_dir), report(options.report_dir) {}
+  const RegressOptions& o;
+  fs::path golden, report;
+  ordered_json ref_json, out_json;
   RegressResult result;
-  if (o.update) EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
-  ordered_json ref_json;
-  if (!o.update) {
-    // No reference directory at all is the wrong place, not a missing reference: --update would only
-    // make a new set that passes by construction.
-    if (!fs::is_directory(golden)) {
-      throw InputError(golden.string(), "",
-                       "no reference directory: run in the source checkout, pass --golden DIR, or run the "
-                       "installed program (it reads its installed references)");
-    }
-    ref_json = ReadJsonFile(golden / "regress.json", kNoReference);
-  }
-  ordered_json out_json;
-  out_json["tolerances"] = {{"image_fail", o.image.fail},     {"image_fail_percent", o.image.fail_percent},
-                            {"image_hard_fail", o.image.hard_fail}, {"detection_px", o.detection_px},
-                            {"detection_rel", o.detection_rel}, {"trial_m", o.trial_m},
-                            {"trial_deg", o.trial_deg},         {"trial_s", o.trial_s}};
   std::vector<FrameReport> frame_reports, trial_reports;
   bool report_ready = false;
-  auto ensure_report = [&] {
+
+  void EnsureReport() {
     if (report_ready || o.report_dir.empty()) return;
     for (const char* d : {"new", "reference", "diff"}) EnsureDirectory((report / d).string());
     report_ready = true;
-  };
+  }
+};
 
-  // Frames.
+ordered_json ReadReferences(const RegressOptions& o, const fs::path& golden) {
+  if (o.update) {
+    EnsureDirectory((golden / "frames").string()), EnsureDirectory((golden / "trials").string());
+    return {};
+  }
+  // No reference directory at all is the wrong place, not a missing reference: --update would only
+  // make a new set that passes by construction.
+  if (!fs::is_directory(golden)) {
+    throw InputError(golden.string(), "",
+                     "no reference directory: run in the source checkout, pass --golden DIR, or run the "
+                     "installed program (it reads its installed references)");
+  }
+  return ReadJsonFile(golden / "regress.json", kNoReference);
+}
+
+// A frame against its reference image and detection; the report's three images when it fails (or
+// always, write_report_always).
+void CheckFrame(RegressRun& run, const ReferenceFrame& f, const ImageRgb8& rgb, const ordered_json& detection) {
+  const RegressOptions& o = run.o;
+  const fs::path ref_png = run.golden / "frames" / (f.name + ".png");
+  FrameReport fr{f.name, f.description, CheckStatus::kOk, {}};
+  if (o.update) {
+    render::WritePng(ref_png.string(), rgb, {{"eyecatch:camera", f.camera->Describe().ToString()}});
+    run.frame_reports.push_back(fr);
+    return;
+  }
+  if (!fs::exists(ref_png)) throw InputError(ref_png.string(), "", "no reference image (run with --update)");
+  const ImageRgb8 ref = render::ReadRgb8(ref_png.string(), nullptr);
+  const render::CompareResult c = render::CompareImages(rgb, ref, o.image);
+  char metrics[160];
+  std::snprintf(metrics, sizeof metrics, "max %.3f, rms %.4f, %.2f%% pixels over %.3f", c.max_error, c.rms_error,
+                c.failing_percent, o.image.fail);
+  fr.detail = metrics;
+  std::string why = c.ok ? "" : "image: " + c.why;
+  if (why.empty() && run.ref_json["frames"].contains(f.name)) {
+    const std::string d = CompareDetections(detection, run.ref_json["frames"][f.name]["detection"], o);
+    if (!d.empty()) why = "detection: " + d;
+  }
+  if (!why.empty()) {
+    fr.status = CheckStatus::kFailed;
+    fr.detail = why + "<br>" + fr.detail;
+    run.result.failures.push_back("frame " + f.name + ": " + why);
+  }
+  if (!why.empty() || o.write_report_always) {
+    run.EnsureReport();
+    if (run.report_ready && ref.width() == rgb.width() && ref.height() == rgb.height()) {
+      render::WritePng((run.report / "new" / (f.name + ".png")).string(), rgb, {});
+      render::WritePng((run.report / "reference" / (f.name + ".png")).string(), ref, {});
+      render::WritePng((run.report / "diff" / (f.name + ".png")).string(), render::DifferenceImage(rgb, ref, 10.0), {});
+    }
+  }
+  run.frame_reports.push_back(fr);
+}
+
+void CheckFrames(RegressRun& run, const scenes::Scene& base) {
   const scenes::Humanoid body(base.character);
   render::Renderer renderer(base, body);
   std::uint64_t index = 0;
@@ -285,43 +332,63 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
     const render::Frame frame = renderer.Render(*f.camera, f.exposure, request);
     const perception::BallDetector detector(*f.camera, DetectorOptionsFor(base));
     const ordered_json detection = DetectionJson(detector.Detect(frame.rgb.view(), Info(f, request.frame_index), std::nullopt));
-    out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
-    const fs::path ref_png = golden / "frames" / (f.name + ".png");
-    ++result.frames;
-    FrameReport fr{f.name, f.description, CheckStatus::kOk, {}};
-    if (o.update) {
-      render::WritePng(ref_png.string(), frame.rgb, {{"eyecatch:camera", f.camera->Describe().ToString()}});
-    } else {
-      if (!fs::exists(ref_png)) throw InputError(ref_png.string(), "", "no reference image (run with --update)");
-      const ImageRgb8 ref = render::ReadRgb8(ref_png.string(), nullptr);
-      const render::CompareResult c = render::CompareImages(frame.rgb, ref, o.image);
-      char metrics[160];
-      std::snprintf(metrics, sizeof metrics, "max %.3f, rms %.4f, %.2f%% pixels over %.3f", c.max_error, c.rms_error,
-                    c.failing_percent, o.image.fail);
-      fr.detail = metrics;
-      std::string why = c.ok ? "" : "image: " + c.why;
-      if (why.empty() && ref_json["frames"].contains(f.name)) {
-        const std::string d = CompareDetections(detection, ref_json["frames"][f.name]["detection"], o);
-        if (!d.empty()) why = "detection: " + d;
-      }
-      if (!why.empty()) {
-        fr.status = CheckStatus::kFailed;
-        fr.detail = why + "<br>" + fr.detail;
-        result.failures.push_back("frame " + f.name + ": " + why);
-      }
-      if (!why.empty() || o.write_report_always) {
-        ensure_report();
-        if (report_ready && ref.width() == frame.rgb.width() && ref.height() == frame.rgb.height()) {
-          render::WritePng((report / "new" / (f.name + ".png")).string(), frame.rgb, {});
-          render::WritePng((report / "reference" / (f.name + ".png")).string(), ref, {});
-          render::WritePng((report / "diff" / (f.name + ".png")).string(), render::DifferenceImage(frame.rgb, ref, 10.0), {});
-        }
-      }
-    }
-    frame_reports.push_back(fr);
+    run.out_json["frames"][f.name] = {{"description", f.description}, {"detection", detection}};
+    ++run.result.frames;
+    CheckFrame(run, f, frame.rgb, detection);
   }
+}
 
-  // Trials.
+// Why a trial's summary differs from its reference's beyond the tolerances ("" when it does not).
+std::string CompareSummaries(const ordered_json& summary, const ordered_json& ref, const RegressOptions& o) {
+  if (ref["outcome"] != summary["outcome"] || ref["saccades"] != summary["saccades"]) {
+    return "outcome " + summary["outcome"].get<std::string>() + " with " + std::to_string(summary["saccades"].get<int>()) +
+           " saccades, was " + ref["outcome"].get<std::string>() + " with " + std::to_string(ref["saccades"].get<int>());
+  }
+  for (const char* k : {"catch_time_s", "decision_time_s"}) {
+    if (ref[k].is_null() != summary[k].is_null() ||
+        (!ref[k].is_null() && std::abs(ref[k].get<double>() - summary[k].get<double>()) > o.trial_s)) {
+      return std::string(k) + " " + summary[k].dump() + ", was " + ref[k].dump();
+    }
+  }
+  return "";
+}
+
+void CheckTrial(RegressRun& run, const std::string& name, const scenes::Scene& s) {
+  const TrialResult r = RunTrial(s, RunOptions{});
+  const std::string subset = TimelineSubset(TimelineCsv(r));
+  const ordered_json summary = {{"outcome", ToString(r.outcome)}, {"saccades", r.saccades.size()},
+                                {"catch_time_s", std::isfinite(r.catch_time_s) ? ordered_json(r.catch_time_s) : ordered_json()},
+                                {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
+  run.out_json["trials"][name] = summary;
+  ++run.result.trials;
+  FrameReport tr{name, "", CheckStatus::kOk, {}};
+  const fs::path ref_csv = run.golden / "trials" / (name + ".csv");
+  if (run.o.update) {
+    WriteFileAtomic(ref_csv.string(), subset);
+  } else {
+    std::string why = CompareSummaries(summary, run.ref_json["trials"][name], run.o);
+    if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), run.o);
+    if (!why.empty()) {
+      tr.status = CheckStatus::kFailed;
+      tr.detail = why;
+      run.result.failures.push_back("trial " + name + ": " + why);
+      run.EnsureReport();
+      if (run.report_ready) WriteFileAtomic((run.report / ("trial_" + name + ".csv")).string(), subset);
+    }
+  }
+  run.trial_reports.push_back(tr);
+}
+
+}  // namespace
+
+RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) {
+  RegressRun run(o);
+  run.ref_json = ReadReferences(o, run.golden);
+  run.out_json["tolerances"] = {{"image_fail", o.image.fail},     {"image_fail_percent", o.image.fail_percent},
+                                {"image_hard_fail", o.image.hard_fail}, {"detection_px", o.detection_px},
+                                {"detection_rel", o.detection_rel}, {"trial_m", o.trial_m},
+                                {"trial_deg", o.trial_deg},         {"trial_s", o.trial_s}};
+  CheckFrames(run, base);
   const std::vector<std::pair<std::string, std::function<void(scenes::Scene&)>>> trials = {
       {"default", [](scenes::Scene&) {}},
       {"occluded", [](scenes::Scene& s) { s.perception.occlusions = {{0.3, 0.6}}; }},
@@ -329,48 +396,14 @@ RegressResult RunRegression(const scenes::Scene& base, const RegressOptions& o) 
   for (const auto& [name, variant] : trials) {
     scenes::Scene s = base;
     variant(s);
-    const TrialResult r = RunTrial(s, RunOptions{});
-    const std::string subset = TimelineSubset(TimelineCsv(r));
-    ordered_json summary = {{"outcome", ToString(r.outcome)}, {"saccades", r.saccades.size()},
-                            {"catch_time_s", std::isfinite(r.catch_time_s) ? ordered_json(r.catch_time_s) : ordered_json()},
-                            {"decision_time_s", std::isfinite(r.decision_time_s) ? ordered_json(r.decision_time_s) : ordered_json()}};
-    out_json["trials"][name] = summary;
-    ++result.trials;
-    FrameReport tr{name, "", CheckStatus::kOk, {}};
-    const fs::path ref_csv = golden / "trials" / (name + ".csv");
-    if (o.update) {
-      WriteFileAtomic(ref_csv.string(), subset);
-    } else {
-      std::string why;
-      const auto& ref = ref_json["trials"][name];
-      if (ref["outcome"] != summary["outcome"] || ref["saccades"] != summary["saccades"]) {
-        why = "outcome " + ToString(r.outcome) + " with " + std::to_string(r.saccades.size()) + " saccades, was " +
-              ref["outcome"].get<std::string>() + " with " + std::to_string(ref["saccades"].get<int>());
-      }
-      for (const char* k : {"catch_time_s", "decision_time_s"}) {
-        if (!why.empty()) break;
-        if (ref[k].is_null() != summary[k].is_null() ||
-            (!ref[k].is_null() && std::abs(ref[k].get<double>() - summary[k].get<double>()) > o.trial_s)) {
-          why = std::string(k) + " " + summary[k].dump() + ", was " + ref[k].dump();
-        }
-      }
-      if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), o);
-      if (!why.empty()) {
-        tr.status = CheckStatus::kFailed;
-        tr.detail = why;
-        result.failures.push_back("trial " + name + ": " + why);
-        ensure_report();
-        if (report_ready) WriteFileAtomic((report / ("trial_" + name + ".csv")).string(), subset);
-      }
-    }
-    trial_reports.push_back(tr);
+    CheckTrial(run, name, s);
   }
-  if (o.update) WriteFileAtomic((golden / "regress.json").string(), out_json.dump(2) + "\n");
-  if (!o.update && (!result.ok() || o.write_report_always)) {
-    ensure_report();
-    if (report_ready) WriteHtml(report, frame_reports, trial_reports);
+  if (o.update) WriteFileAtomic((run.golden / "regress.json").string(), run.out_json.dump(2) + "\n");
+  if (!o.update && (!run.result.ok() || o.write_report_always)) {
+    run.EnsureReport();
+    if (run.report_ready) WriteHtml(run.report, run.frame_reports, run.trial_reports);
   }
-  return result;
+  return run.result;
 }
 
 }  // namespace eyecatch::sim
