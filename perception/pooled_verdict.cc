@@ -2,7 +2,8 @@
 // filter's signal to noise of the fitted cap,
 //   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
 // below min_snr: low_snr; the cap's colour (its least-squares amplitude B = G + sum alpha_hat (p' - G)
-// / sum alpha_hat^2) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
+// / sum alpha_hat^2, alpha_hat of the cap swept along the ball's streak when the pooled blob or the
+// coverages show one: swept_cap_fit.h) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
 // and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
 // the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
 // pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
@@ -19,6 +20,7 @@
 
 #include "core/units.h"
 #include "perception/cap_fit.h"
+#include "perception/swept_cap_fit.h"
 #include "perception/internal/detector_impl.h"
 
 namespace eyecatch::perception {
@@ -28,18 +30,25 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
                                        const internal::PooledStreak& streak, Detection* det) const {
   // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
   // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
+  // The colour's model is the ball's coverage over the exposure: a streak spreads it thinner over more
+  // pixels than the still cap covers, whose amplitude would mix the background into the colour.
+  const double pixel = camera_.PixelAngularSize(det->centre_px);
+  const int positions = streak.length > 0.0 ? std::clamp(static_cast<int>(std::ceil(streak.length / (o_.streak_spacing_px * pixel))) + 1,
+                                                         2, o_.streak_max_positions)
+                                            : 0;
+  const Eigen::Vector2d sweep_azel = streak.length * streak.major;
   double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
   Eigen::Vector3d num = Eigen::Vector3d::Zero(), num_var = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < pass.samples.size(); ++i) {
     const double ah = CapCoverage(pass.samples[i], fit.axis, fit.rho);
+    const double ac = positions > 0 ? SweptCapCoverage(pass.samples[i], fit.axis, fit.rho, sweep_azel, positions) : ah;
     signal += ah;
     noise2 += ah * ah * pass.var_alpha[i];
     area += pass.samples[i].alpha;
-    s2 += ah * ah;
-    num += ah * (pass.colour[i] - (1.0 - ah) * pass.bg[i]);
-    num_var += ah * ah * pass.var[i];
+    s2 += ac * ac;
+    num += ac * (pass.colour[i] - (1.0 - ac) * pass.bg[i]);
+    num_var += ac * ac * pass.var[i];
   }
-  const double pixel = camera_.PixelAngularSize(det->centre_px);
   det->area_px = area;
   det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
   det->axis_E = fit.axis;
