@@ -109,9 +109,9 @@ internal::Components BallDetector::Impl::LabelMatched(const ImageView<const std:
     SideEvidence(raw, background, valid, c, o_.sensor, side, r, &sums);
     for (int y = 0; y < w.height; ++y) {
       const float *a = sums.a.ptr<float>(y), *al = sums.alpha.ptr<float>(y), *va = sums.var_a.ptr<float>(y);
-      const float *cv = sums.cov_a_alpha.ptr<float>(y), *vl = sums.var_alpha.ptr<float>(y);
+      const float *co = sums.cov_a_alpha.ptr<float>(y), *vl = sums.var_alpha.ptr<float>(y);
       float* z2 = z2_min.data() + static_cast<std::size_t>(y) * w.width;
-      for (int x = 0; x < w.width; ++x) z2[x] = std::min(z2[x], DiscChi2(a[x], al[x], va[x], cv[x], vl[x], colour_z2));
+      for (int x = 0; x < w.width; ++x) z2[x] = std::min(z2[x], DiscChi2(a[x], al[x], va[x], co[x], vl[x], colour_z2));
     }
   }
   mask.assign(valid.size(), 0);

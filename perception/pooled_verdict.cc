@@ -3,8 +3,9 @@
 //   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
 // below min_snr: low_snr; the cap's colour (its least-squares amplitude B = G + sum alpha_hat (p' - G)
 // / sum alpha_hat^2, alpha_hat of the cap swept along the ball's streak when the pooled blob or the
-// coverages show one: swept_cap_fit.h) must differ from the background's chromaticity by 3 of its sigmas (else low_snr)
-// and lie within the tolerance and those sigmas of the nominal ball's (else no_blob). The covariance is
+// coverages show one: swept_cap_fit.h) must differ from the background's chromaticity by 3 of its
+// sigmas (else low_snr) and lie within the tolerance and those sigmas of the nominal ball's (else
+// no_blob). The covariance is
 // the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
 // pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
 // stretch of the edge), with floors in local pixels and in a share of rho, all grown by
@@ -29,9 +30,9 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
                                        const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
                                        const internal::PooledStreak& streak, Detection* det) const {
   // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
-  // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise.
-  // The colour's model is the ball's coverage over the exposure: a streak spreads it thinner over more
-  // pixels than the still cap covers, whose amplitude would mix the background into the colour.
+  // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise. The colour's model is
+  // the ball's coverage over the exposure: a streak spreads it thinner over more pixels than the still
+  // cap covers, whose amplitude would mix the background into the colour.
   const double pixel = camera_.PixelAngularSize(det->centre_px);
   const int positions = streak.length > 0.0 ? std::clamp(static_cast<int>(std::ceil(streak.length / (o_.streak_spacing_px * pixel))) + 1,
                                                          2, o_.streak_max_positions)
