@@ -49,6 +49,33 @@ void ScoreStreak(const perception::Streak& s, const Draw& d, GridFrame* fr, Grid
   cell->streak_inside += fr->streak_md <= 3.0;
 }
 
+// A measurement against the ball at mid-exposure in the measurement's own eye frame: the cell's
+// counts and error lists, the frame's errors in its own sigmas.
+void ScoreMeasurement(const perception::Detection& det, const Draw& d, const CameraModel& camera, GridFrame* fr,
+                      GridCell* cell, std::vector<double>* direction_px) {
+  const BallMeasurement& m = *det.measurement;
+  fr->measured = true;
+  ++cell->measured;
+  const Eigen::Vector3d p_E = m.X_WE.inverse() * (0.5 * (d.p_open + d.p_close));
+  const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(p_E);
+  Eigen::Vector3d err = m.z - zt;
+  err[0] = WrapAngle(err[0]);
+  const double md2 = err.head<2>().dot(m.R.topLeftCorner<2, 2>().inverse() * err.head<2>());
+  cell->direction_inside += md2 <= 9.0;
+  cell->range_inside += std::abs(err[2]) <= 3.0 * std::sqrt(m.R(2, 2));
+  const double angle = AngleBetween(PointFromEyeSpherical<double>(m.z), p_E);
+  cell->direction_errors_arcmin.push_back(RadToDeg(angle) * 60.0);
+  direction_px->push_back(angle / camera.PixelAngularSize(det.centre_px));
+  cell->range_errors_percent.push_back(100.0 * std::abs(err[2]) / zt[2]);
+  fr->direction_md = std::sqrt(md2);
+  fr->range_z = err[2] / std::sqrt(m.R(2, 2));
+  fr->direction_arcmin = cell->direction_errors_arcmin.back();
+  fr->range_percent = 100.0 * err[2] / zt[2];
+  fr->direction_sigma_arcmin = RadToDeg(std::sqrt(0.5 * m.R.topLeftCorner<2, 2>().trace())) * 60.0;
+  fr->range_sigma_percent = 100.0 * std::sqrt(m.R(2, 2)) / zt[2];
+  fr->rho_arcmin = RadToDeg(det.rho_rad) * 60.0;
+}
+
 // Whether the ball is wholly visible at close (every pixel whose centre ray lies inside its cap sees
 // it, and there are at least min_pixels of them) and clear of the image's border at both ends (its cap, 1.3 times wider plus
 // a degree, lands on the image).
@@ -199,7 +226,7 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
         cell.camera = o.cameras[ci];
         cell.color = o.colors[k];
         const CameraModel& camera = *rig.cameras[ci];
-        std::vector<double> dir_err, dir_err_px, range_err;
+        std::vector<double> dir_err_px;  // the direction's errors in local pixels
         for (int attempt = 0; cell.frames < o.frames_per_cell && attempt < 50 * o.frames_per_cell; ++attempt) {
           RandomStream rng(o.seed, StreamPurpose::kTest, {static_cast<std::uint64_t>(cell_index), static_cast<std::uint64_t>(attempt)});
           const std::size_t pair = li * n_colors + k;
@@ -234,35 +261,12 @@ std::vector<GridCell> RunPerceptionGrid(const scenes::Scene& base, const Percept
           fr.snr = det.snr;
           if (det.streak) ScoreStreak(*det.streak, d, &fr, &cell);
           if (!det.measurement) continue;
-          fr.measured = true;
-          ++cell.measured;
           cell.visible_measured += clear;
-          const BallMeasurement& m = *det.measurement;
-          // The truth: the ball at mid-exposure, in the measurement's own eye frame.
-          const Eigen::Vector3d p_E = m.X_WE.inverse() * (0.5 * (d.p_open + d.p_close));
-          const Eigen::Vector3d zt = EyeSphericalFromPoint<double>(p_E);
-          Eigen::Vector3d err = m.z - zt;
-          err[0] = WrapAngle(err[0]);
-          const double md2 = err.head<2>().dot(m.R.topLeftCorner<2, 2>().inverse() * err.head<2>());
-          cell.direction_inside += md2 <= 9.0;
-          cell.range_inside += std::abs(err[2]) <= 3.0 * std::sqrt(m.R(2, 2));
-          const double angle = AngleBetween(PointFromEyeSpherical<double>(m.z), p_E);
-          dir_err.push_back(RadToDeg(angle) * 60.0);
-          dir_err_px.push_back(angle / camera.PixelAngularSize(det.centre_px));
-          range_err.push_back(100.0 * std::abs(err[2]) / zt[2]);
-          fr.direction_md = std::sqrt(md2);
-          fr.range_z = err[2] / std::sqrt(m.R(2, 2));
-          fr.direction_arcmin = dir_err.back();
-          fr.range_percent = 100.0 * err[2] / zt[2];
-          fr.direction_sigma_arcmin = RadToDeg(std::sqrt(0.5 * m.R.topLeftCorner<2, 2>().trace())) * 60.0;
-          fr.range_sigma_percent = 100.0 * std::sqrt(m.R(2, 2)) / zt[2];
-          fr.rho_arcmin = RadToDeg(det.rho_rad) * 60.0;
+          ScoreMeasurement(det, d, camera, &fr, &cell, &dir_err_px);
         }
-        cell.direction_errors_arcmin = dir_err;
-        cell.range_errors_percent = range_err;
-        cell.median_direction_arcmin = Median(dir_err);
+        cell.median_direction_arcmin = Median(cell.direction_errors_arcmin);
         cell.median_direction_px = Median(dir_err_px);
-        cell.median_range_percent = Median(range_err);
+        cell.median_range_percent = Median(cell.range_errors_percent);
         cells.push_back(cell);
         if (o.progress) o.progress(cell_index + 1, total);
        }
