@@ -1,15 +1,15 @@
 // The verdict on a pooled measurement (PooledVerdict; pooled_measure.cc measures): the matched
 // filter's signal to noise of the fitted cap,
 //   SNR = sum_i alpha_hat_i / sqrt(sum_i alpha_hat_i^2 Var[alpha_i]) ,
-// below min_snr: low_snr; the cap's colour (its least-squares amplitude B = G + sum alpha_hat (p' - G)
-// / sum alpha_hat^2, alpha_hat of the cap swept along the ball's streak when the pooled blob or the
-// coverages show one: swept_cap_fit.h) must differ from the background's chromaticity by 3 of its
-// sigmas (else low_snr) and lie within the tolerance and those sigmas of the nominal ball's (else
-// no_blob). The covariance is
-// the fit's residual noise, counted once where the sensor explains it and over edge_correlation_px
-// pixels beyond, plus the jackknife over the ring's sectors (SectorJackknife: errors shared along a
-// stretch of the edge), with floors in local pixels and in a share of rho, all grown by
-// 1 + (low_snr_inflation / SNR)^2 (the linearised fit's shortfall near the threshold), and a sweep's
+// below min_snr: low_snr; the cap's colour (its least-squares amplitude B = sum a (p' - (1 - a) g) /
+// sum a^2, a the still cap's coverage or, when the pooled blob or the coverages show a streak and it
+// explains the pixels better, the cap's swept along it: swept_cap_fit.h) must differ from the
+// background's chromaticity by 3 of its sigmas (else low_snr) and lie within the tolerance and those
+// sigmas of the nominal ball's (else no_blob). The covariance is the fit's residual noise, counted
+// once where the sensor explains it and over edge_correlation_px pixels beyond, plus the jackknife
+// over the ring's sectors (SectorJackknife: errors shared along a stretch of the edge), with floors in
+// local pixels and in a share of rho, all grown by 1 + (low_snr_inflation / SNR)^2 (the linearised
+// fit's shortfall near the threshold), and a sweep's
 // (the eye's, or the ball's own: the pooled blob's elongation, BlobStreak, or the coverages' moments,
 // CoverageStreak, both in pooled_streak.cc) inflation as the clean path's. Before the verdict, the
 // occlusion check (PooledOcclusion, pooled_occlusion.cc) reads the outline wedge by wedge and refits
@@ -26,29 +26,68 @@
 
 namespace eyecatch::perception {
 
+namespace {
+
+// The ball's colour as the least-squares amplitude of a coverage model over the fitted pixels,
+//   B = sum a_i (p_i - (1 - a_i) g_i) / sum a_i^2 ,  Var[B] = sum a_i^2 Var[p_i] / (sum a_i^2)^2 ,
+// and how well the model explains them: chi2 = sum_i |p_i - a_i B - (1 - a_i) g_i|^2 / Var[p_i].
+struct CapColour {
+  Eigen::Vector3d B = Eigen::Vector3d::Zero(), B_var = Eigen::Vector3d::Zero();
+  double chi2 = INFINITY;
+};
+
+CapColour FitColour(const internal::PooledPass& pass, const std::vector<double>& coverage) {
+  CapColour out;
+  double s2 = 0.0;
+  Eigen::Vector3d num = Eigen::Vector3d::Zero(), num_var = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < coverage.size(); ++i) {
+    const double a = coverage[i];
+    s2 += a * a;
+    num += a * (pass.colour[i] - (1.0 - a) * pass.bg[i]);
+    num_var += a * a * pass.var[i];
+  }
+  if (!(s2 > 0)) return out;
+  out.B = num / s2, out.B_var = num_var / (s2 * s2);
+  out.chi2 = 0.0;
+  for (std::size_t i = 0; i < coverage.size(); ++i) {
+    const Eigen::Vector3d r = pass.colour[i] - coverage[i] * out.B - (1.0 - coverage[i]) * pass.bg[i];
+    out.chi2 += r.cwiseAbs2().cwiseQuotient(pass.var[i].cwiseMax(1e-12)).sum();
+  }
+  return out;
+}
+
+}  // namespace
+
 void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
                                        const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
                                        const internal::PooledStreak& streak, Detection* det) const {
   // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
-  // amplitude B = G + sum alpha_hat (p' - G) / sum alpha_hat^2 with its noise. The colour's model is
-  // the ball's coverage over the exposure: a streak spreads it thinner over more pixels than the still
-  // cap covers, whose amplitude would mix the background into the colour.
+  // amplitude (FitColour). The colour's model is the ball's coverage over the exposure where that
+  // explains the pixels better than the still cap: a streak spreads the ball thinner over more pixels
+  // than the still cap covers, whose amplitude would mix the background into the colour, while a streak
+  // found where there is none (a ball on a wall's top, whose edge the coverages follow) would subtract
+  // background the ball never showed.
   const double pixel = camera_.PixelAngularSize(det->centre_px);
   const int positions = streak.length > 0.0 ? std::clamp(static_cast<int>(std::ceil(streak.length / (o_.streak_spacing_px * pixel))) + 1,
                                                          2, o_.streak_max_positions)
                                             : 0;
   const Eigen::Vector2d sweep_azel = streak.length * streak.major;
-  double signal = 0.0, noise2 = 0.0, area = 0.0, s2 = 0.0;
-  Eigen::Vector3d num = Eigen::Vector3d::Zero(), num_var = Eigen::Vector3d::Zero();
+  thread_local std::vector<double> still, swept;
+  still.resize(pass.samples.size());
+  swept.clear();
+  double signal = 0.0, noise2 = 0.0, area = 0.0;
   for (std::size_t i = 0; i < pass.samples.size(); ++i) {
     const double ah = CapCoverage(pass.samples[i], fit.axis, fit.rho);
-    const double ac = positions > 0 ? SweptCapCoverage(pass.samples[i], fit.axis, fit.rho, sweep_azel, positions) : ah;
+    still[i] = ah;
+    if (positions > 0) swept.push_back(SweptCapCoverage(pass.samples[i], fit.axis, fit.rho, sweep_azel, positions));
     signal += ah;
     noise2 += ah * ah * pass.var_alpha[i];
     area += pass.samples[i].alpha;
-    s2 += ac * ac;
-    num += ac * (pass.colour[i] - (1.0 - ac) * pass.bg[i]);
-    num_var += ac * ac * pass.var[i];
+  }
+  CapColour colour = FitColour(pass, still);
+  if (positions > 0) {
+    const CapColour c = FitColour(pass, swept);
+    if (c.chi2 < colour.chi2) colour = c;
   }
   det->area_px = area;
   det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
@@ -60,7 +99,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
   const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
   det->snr = snr;
-  if (!(s2 > 0) || snr < o_.min_snr) {
+  if (!std::isfinite(colour.chi2) || snr < o_.min_snr) {
     det->reason = Reason::kLowSnr;
     return;
   }
@@ -69,7 +108,7 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   // background's by more than 3 sigma of its own noise, else its colour cannot be told (low_snr), and
   // lie within the tolerance and those 3 sigma of the nominal, else it is something else (a brick, the
   // skin: no_blob).
-  const Eigen::Vector3d B = num / s2, B_var = num_var / (s2 * s2);
+  const Eigen::Vector3d &B = colour.B, &B_var = colour.B_var;
   if (!(B.sum() > 0)) {
     det->reason = Reason::kLowSnr;
     return;
