@@ -90,11 +90,16 @@ std::string BatchCommand(const HumanExperiment& e, const std::string& out_dir) {
   return c;
 }
 
-std::vector<HumanFinding> CompareWithHumans(const HumanComparisonOptions& o) {
-  const std::vector<HumanExperiment> experiments = HumanExperiments();
+namespace {
+
+using Results = std::map<std::string, Trials>;
+using Findings = std::vector<HumanFinding>;
+
+// Every experiment run as a batch under o.out_dir/<id>, its trials read back.
+Results RunExperiments(const std::vector<HumanExperiment>& experiments, const HumanComparisonOptions& o) {
   int total = 0, done_before = 0;
   for (const auto& e : experiments) total += e.trials;
-  std::map<std::string, Trials> r;
+  Results r;
   for (const auto& e : experiments) {
     std::vector<scenes::Override> overrides;
     for (const auto& s : e.sets) overrides.push_back(scenes::ParseOverride(s));
@@ -108,81 +113,85 @@ std::vector<HumanFinding> CompareWithHumans(const HumanComparisonOptions& o) {
     done_before += e.trials;
     r[e.id] = ReadTrials(b.out_dir);
   }
-  std::vector<HumanFinding> f;
-  const Trials& natural = r["natural"];
-  {
-    const double rate = CatchRate(natural);
-    f.push_back({"gentle underhand tosses: about 95% caught", "Pan & Niemeyer 2017",
-                 Percent(rate) + " of " + std::to_string(natural.size()) + " caught", ">= 95%", "natural", rate >= 0.95});
+  return r;
+}
+
+// The natural tosses: how often and when the hand catches.
+void CatchingFindings(const Trials& natural, Findings* f) {
+  const double rate = CatchRate(natural);
+  f->push_back({"gentle underhand tosses: about 95% caught", "Pan & Niemeyer 2017",
+                Percent(rate) + " of " + std::to_string(natural.size()) + " caught", ">= 95%", "natural", rate >= 0.95});
+  std::vector<double> lag;
+  int near = 0;
+  for (const auto& j : natural) {
+    const double d = Number(j, "decision_time_s") - Number(j, "apex_time_s");
+    lag.push_back(d);
+    near += std::abs(d) <= 0.15;
   }
-  {
-    std::vector<double> lag;
-    int near = 0;
-    for (const auto& j : natural) {
-      const double d = Number(j, "decision_time_s") - Number(j, "apex_time_s");
-      lag.push_back(d);
-      near += std::abs(d) <= 0.15;
-    }
-    const double share = static_cast<double>(near) / natural.size();
-    f.push_back({"the final movement starts near the apex (89 ms after it in self-tosses)",
-                 "Amazeen et al. 2001; Yeo et al. 2012",
-                 Percent(share) + " within 150 ms of the apex, median " + Format("%+.0f ms", 1e3 * Median(lag)),
-                 ">= 80% within 150 ms", "natural", share >= 0.8});
-  }
-  {
-    const double delay = Median(Observer(natural, "visual_delay_s"));
-    f.push_back({"visual delay, image to on-line correction: about 100 ms (80-120)", "Brenner & Smeets 1997",
-                 Format("median %.0f ms", 1e3 * delay), ">= 80 ms", "natural", delay >= 0.08 - 1e-9});
-  }
-  {
-    const double first = Median(Observer(natural, "first_saccade_s"));
-    f.push_back({"saccade latency 100-300 ms, mean about 200 ms", "Carpenter, Movements of the Eyes",
-                 Format("first saccade: median %.0f ms after release", 1e3 * first), "median in 100-300 ms", "natural",
-                 first >= 0.1 && first <= 0.3});
-  }
-  {
-    double frames = 0, used = 0;
-    for (const auto& j : natural) frames += Number(j, "observer", "saccade_frames"), used += Number(j, "observer", "saccade_frames_used");
-    const double share = frames > 0 ? used / frames : NAN;
-    f.push_back({"saccadic suppression: vision is suppressed from ~50 ms before a saccade to ~50 ms after",
-                 "Burr, Morrone & Ross 1994", Percent(share) + " of " + Format("%.0f", frames) + " frames taken in saccades used",
-                 "<= 25%", "natural", share <= 0.25});
-  }
-  {
-    const double gain = Median(Observer(natural, "pursuit_gain"));
-    f.push_back({"smooth pursuit gain below 1, 0.8-0.95 typical", "Lisberger 1987; de Brouwer et al. 2002",
-                 Format("median %.2f", gain), "in 0.8-0.95", "natural", gain >= 0.8 && gain <= 0.95});
-  }
-  {
-    const double with = Median(Observer(natural, "saccades_with_hand_onset"));
-    f.push_back({"saccades start with the hand's submovements", "Yeo et al. 2012",
-                 Format("median share of saccades with a hand onset within 20 ms: %.2f", with), ">= 0.9", "natural",
-                 with >= 0.9});
-  }
-  {
-    const double whole = CatchRate(r["whole_flight"]), hidden = CatchRate(r["end_hidden"]);
-    f.push_back({"hiding the last ~200 ms before the catch costs little", "Sharp & Whiting 1974; Lopez-Moliner & Brenner 2016",
-                 Percent(hidden) + " caught, against " + Percent(whole) + " seeing the whole flight",
-                 "at most 15 points lower", "end_hidden, whole_flight", hidden >= whole - 0.15 - 1e-9});
-  }
-  {
-    const double only = CatchRate(r["end_only"]);
-    f.push_back({"seeing only the last ~200 ms fails", "Sharp & Whiting 1974; Lopez-Moliner & Brenner 2016",
-                 Percent(only) + " caught", "<= 25%", "end_only", only <= 0.25});
-  }
-  {
-    const double gaze = Median(Observer(r["blank"], "gaze_error_after_blank_deg"));
-    f.push_back({"during a 500 ms blank the gaze moves on with the ball: within ~4 deg when it reappears",
-                 "Binaee & Diaz 2019", Format("median %.1f deg", gaze), "<= 5 deg", "blank", gaze <= 5.0});
-  }
-  {
-    const double slow = CatchRate(r["far_1.0"]), mid = CatchRate(r["far_0.75"]), fast = CatchRate(r["far_0.5"]);
-    f.push_back({"from about 8 m, success falls as the flight shortens (faster balls); long flights are easy",
-                 "Mazyn et al. 2007; Tijtgat et al. 2010",
-                 Percent(slow) + " caught at 1.0 s, " + Percent(mid) + " at 0.75 s, " + Percent(fast) + " at 0.5 s",
-                 ">= 90% at 1.0 s; falling; 0.5 s at least 30 points below", "far_*",
-                 slow >= 0.9 && mid <= slow && fast <= mid && fast <= slow - 0.3 + 1e-9});
-  }
+  const double share = static_cast<double>(near) / natural.size();
+  f->push_back({"the final movement starts near the apex (89 ms after it in self-tosses)",
+                "Amazeen et al. 2001; Yeo et al. 2012",
+                Percent(share) + " within 150 ms of the apex, median " + Format("%+.0f ms", 1e3 * Median(lag)),
+                ">= 80% within 150 ms", "natural", share >= 0.8});
+}
+
+// The natural tosses: the observer's delay and its eye movements.
+void EyeFindings(const Trials& natural, Findings* f) {
+  const double delay = Median(Observer(natural, "visual_delay_s"));
+  f->push_back({"visual delay, image to on-line correction: about 100 ms (80-120)", "Brenner & Smeets 1997",
+                Format("median %.0f ms", 1e3 * delay), ">= 80 ms", "natural", delay >= 0.08 - 1e-9});
+  const double first = Median(Observer(natural, "first_saccade_s"));
+  f->push_back({"saccade latency 100-300 ms, mean about 200 ms", "Carpenter, Movements of the Eyes",
+                Format("first saccade: median %.0f ms after release", 1e3 * first), "median in 100-300 ms", "natural",
+                first >= 0.1 && first <= 0.3});
+  double frames = 0, used = 0;
+  for (const auto& j : natural) frames += Number(j, "observer", "saccade_frames"), used += Number(j, "observer", "saccade_frames_used");
+  const double share = frames > 0 ? used / frames : NAN;
+  f->push_back({"saccadic suppression: vision is suppressed from ~50 ms before a saccade to ~50 ms after",
+                "Burr, Morrone & Ross 1994", Percent(share) + " of " + Format("%.0f", frames) + " frames taken in saccades used",
+                "<= 25%", "natural", share <= 0.25});
+  const double gain = Median(Observer(natural, "pursuit_gain"));
+  f->push_back({"smooth pursuit gain below 1, 0.8-0.95 typical", "Lisberger 1987; de Brouwer et al. 2002",
+                Format("median %.2f", gain), "in 0.8-0.95", "natural", gain >= 0.8 && gain <= 0.95});
+  const double with = Median(Observer(natural, "saccades_with_hand_onset"));
+  f->push_back({"saccades start with the hand's submovements", "Yeo et al. 2012",
+                Format("median share of saccades with a hand onset within 20 ms: %.2f", with), ">= 0.9", "natural",
+                with >= 0.9});
+}
+
+// Parts of the flight hidden: the end, all but the end, a blank in the middle.
+void OcclusionFindings(const Results& r, Findings* f) {
+  const double whole = CatchRate(r.at("whole_flight")), hidden = CatchRate(r.at("end_hidden"));
+  f->push_back({"hiding the last ~200 ms before the catch costs little", "Sharp & Whiting 1974; Lopez-Moliner & Brenner 2016",
+                Percent(hidden) + " caught, against " + Percent(whole) + " seeing the whole flight",
+                "at most 15 points lower", "end_hidden, whole_flight", hidden >= whole - 0.15 - 1e-9});
+  const double only = CatchRate(r.at("end_only"));
+  f->push_back({"seeing only the last ~200 ms fails", "Sharp & Whiting 1974; Lopez-Moliner & Brenner 2016",
+                Percent(only) + " caught", "<= 25%", "end_only", only <= 0.25});
+  const double gaze = Median(Observer(r.at("blank"), "gaze_error_after_blank_deg"));
+  f->push_back({"during a 500 ms blank the gaze moves on with the ball: within ~4 deg when it reappears",
+                "Binaee & Diaz 2019", Format("median %.1f deg", gaze), "<= 5 deg", "blank", gaze <= 5.0});
+}
+
+// Throws from 8 m with shorter and shorter flights.
+void FarFindings(const Results& r, Findings* f) {
+  const double slow = CatchRate(r.at("far_1.0")), mid = CatchRate(r.at("far_0.75")), fast = CatchRate(r.at("far_0.5"));
+  f->push_back({"from about 8 m, success falls as the flight shortens (faster balls); long flights are easy",
+                "Mazyn et al. 2007; Tijtgat et al. 2010",
+                Percent(slow) + " caught at 1.0 s, " + Percent(mid) + " at 0.75 s, " + Percent(fast) + " at 0.5 s",
+                ">= 90% at 1.0 s; falling; 0.5 s at least 30 points below", "far_*",
+                slow >= 0.9 && mid <= slow && fast <= mid && fast <= slow - 0.3 + 1e-9});
+}
+
+}  // namespace
+
+std::vector<HumanFinding> CompareWithHumans(const HumanComparisonOptions& o) {
+  const Results r = RunExperiments(HumanExperiments(), o);
+  Findings f;
+  CatchingFindings(r.at("natural"), &f);
+  EyeFindings(r.at("natural"), &f);
+  OcclusionFindings(r, &f);
+  FarFindings(r, &f);
   return f;
 }
 
