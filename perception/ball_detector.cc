@@ -263,7 +263,7 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
     const Blob* best = nullptr;
     double best_d2 = INFINITY;
     // Without a prediction: the blob nearest the visual axis, where the eye fixates (among those of
-    // min_blob_px pixels or more, else the largest).
+    // choice_min_px pixels or more, else the largest: a fragment of a streak is not the ball).
     double best_ecc = INFINITY;
     for (const Blob& b : c.blobs) {
       if (gate) {
@@ -278,7 +278,7 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
         continue;
       }
       const Eigen::Vector2d uv = b.centroid.array().round().matrix();
-      const double ecc = b.pixels >= o_.min_blob_px
+      const double ecc = b.pixels >= o_.choice_min_px
                              ? std::acos(std::clamp(static_cast<double>(At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x()), -1.0, 1.0))
                              : INFINITY;
       if (!best || ecc < best_ecc || (ecc == best_ecc && b.pixels > best->pixels)) best = &b, best_ecc = ecc;

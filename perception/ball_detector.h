@@ -113,7 +113,8 @@ struct DetectorOptions {
   // linearised covariance falls short of its errors (the cap's edge is then partly fitted to noise).
   // Fitted on the perception grid's seed 2 (not the tests' seeds): 97% inside 3 sigma at 20 e-.
   double low_snr_inflation = 12.0;
-  int min_blob_px = 3;              // less seen coverage (pixels) than this: too_small
+  int min_blob_px = 2;              // less seen coverage (pixels) than this: too_small
+  int choice_min_px = 3;            // ungated, clean: the blob nearest the axis among those this large
   double chroma_tolerance = 0.07;   // chromaticity distance from the ball's that still counts as ball
   double min_brightness = 0.01;     // darker pixels (sum of linear RGB) are never ball
   double gate_sigmas = 4.0;         // Mahalanobis radius of the gate

@@ -14,6 +14,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(ball_radius_m > 0)) return fail("ball_radius_m must be > 0");
   if (!(ball_color.minCoeff() >= 0 && ball_color.sum() > 0)) return fail("ball_color must be non-negative, not black");
   if (min_blob_px < 1) return fail("min_blob_px must be >= 1");
+  if (choice_min_px < 1) return fail("choice_min_px must be >= 1");
   if (!(chroma_tolerance > 0 && chroma_tolerance < 1)) return fail("chroma_tolerance must be in (0, 1)");
   if (!(min_brightness >= 0)) return fail("min_brightness must be >= 0");
   if (!(gate_sigmas > 0)) return fail("gate_sigmas must be > 0");

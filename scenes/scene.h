@@ -79,7 +79,7 @@ struct EyeOptions {
 struct PerceptionOptions {
   double acuity_arcmin = 1.0;       // MAR0 of the modelled observer
   std::vector<Interval> occlusions; // the ball is not visible in these windows
-  int min_blob_px = 3;              // smaller blobs give no measurement
+  int min_blob_px = 2;              // less seen coverage (pixels): too_small
   NoiseModel noise_model = NoiseModel::kNeural;  // a person: the report's Eq. 1 on top of the image's
   double coverage_noise = 0.1;      // image: prior noise of one pixel's ball coverage (0..1)
   double depth_weber = 0.002;       // image: floor of the relative depth error
