@@ -33,6 +33,8 @@ TEST(DetectorOptions, IsValidRefusesEachCalibrationOutOfRangeAndNamesIt) {
       {"low_snr_inflation", [](DetectorOptions& o) { o.low_snr_inflation = -1.0; }},
       {"matched_z", [nan](DetectorOptions& o) { o.matched_z = nan; }},
       {"matched_min_snr", [](DetectorOptions& o) { o.matched_min_snr = 4.0; }},  // < min_snr
+      {"min_blob_px", [](DetectorOptions& o) { o.min_blob_px = 0; }},
+      {"choice_min_px", [](DetectorOptions& o) { o.choice_min_px = 0; }},
       {"max_binning", [](DetectorOptions& o) { o.max_binning = DetectorOptions::kMaxBinning + 1; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 1.01; }},
       {"border_inside_fraction", [](DetectorOptions& o) { o.border_inside_fraction = 0.5; }},  // < min_inside_fraction
