@@ -39,6 +39,7 @@
 
 #include "core/fisheye_camera.h"
 #include "core/foveated_camera.h"
+#include "core/median.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
 #include "render/eye_camera.h"
@@ -125,8 +126,7 @@ void RunVsBare(benchmark::State& state, Setup& setup) {
   benchmark::DoNotOptimize(checksum);
   const double n = static_cast<double>(state.iterations());
   const double primary = static_cast<double>(rays.primary_rays()), shadow = static_cast<double>(rays.shadow_rays());
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["vs_bare_embree"] = ratios[ratios.size() / 2];
+  state.counters["vs_bare_embree"] = eyecatch::Median(ratios);
   state.counters["frame_ms"] = 1e3 * ours_s / n;
   state.counters["bare_ms"] = 1e3 * bare_s / n;
   state.counters["Mrays_s"] = (primary + shadow) * n / ours_s * 1e-6;
@@ -182,8 +182,7 @@ void BM_IsaPaired(benchmark::State& state) {
     const auto t2 = Clock::now();
     ratios.push_back(std::chrono::duration<double>(t2 - t1).count() / std::chrono::duration<double>(t1 - t0).count());
   }
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["avx2_over_avx512"] = ratios[ratios.size() / 2];
+  state.counters["avx2_over_avx512"] = eyecatch::Median(ratios);
 }
 BENCHMARK(BM_IsaPaired)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -201,8 +200,7 @@ double PairedRatio(benchmark::State& state, const A& a, const B& b, double* a_s,
     *a_s += ta, *b_s += tb;
     ratios.push_back(ta / tb);
   }
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  return ratios[ratios.size() / 2];
+  return eyecatch::Median(ratios);
 }
 
 void BM_AdaptivePaired(benchmark::State& state) {

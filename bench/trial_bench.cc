@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "sim/closed_loop.h"
 #include "sim/trial_runner.h"
@@ -71,11 +72,10 @@ void BM_AdaptivePairedTrial(benchmark::State& state) {
     full_s += f.seconds, adaptive_s += a.seconds, full_ticks += f.ticks, adaptive_ticks += a.ticks;
     ratios.push_back((a.ticks / a.seconds) / (f.ticks / f.seconds));
   }
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   const double frames_full = f.result.frames, frames = a.result.frames;
   state.counters["ticks_per_s_full"] = full_ticks / full_s;
   state.counters["ticks_per_s_adaptive"] = adaptive_ticks / adaptive_s;
-  state.counters["adaptive_over_full"] = ratios[ratios.size() / 2];
+  state.counters["adaptive_over_full"] = eyecatch::Median(ratios);
   state.counters["primary_per_frame_full"] = static_cast<double>(f.result.rays.primary) / frames_full;
   state.counters["primary_per_frame_adaptive"] = static_cast<double>(a.result.rays.primary) / frames;
   state.counters["shadow_per_frame_full"] = static_cast<double>(f.result.rays.shadow) / frames_full;
@@ -95,8 +95,7 @@ void BM_BinocularPairedTrial(benchmark::State& state) {
     b = RunTrial(two);
     ratios.push_back((b.seconds / b.ticks) / (m.seconds / m.ticks));
   }
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["binocular_over_monocular"] = ratios[ratios.size() / 2];
+  state.counters["binocular_over_monocular"] = eyecatch::Median(ratios);
   state.counters["primary_per_tick_one_eye"] = static_cast<double>(m.result.rays.primary) / m.result.frames;
   state.counters["primary_per_tick_two_eyes"] = static_cast<double>(b.result.rays.primary) / b.result.frames;
 }
@@ -128,11 +127,10 @@ void BM_CatchOutputsPaired(benchmark::State& state) {
     ratios.push_back(wall[0] / wall[1]);
   }
   std::filesystem::remove_all(dir);
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   const double n = static_cast<double>(state.iterations());
   state.counters["x_realtime_before"] = realtime[0] / n;
   state.counters["x_realtime_writer"] = realtime[1] / n;
-  state.counters["writer_speedup"] = ratios[ratios.size() / 2];
+  state.counters["writer_speedup"] = eyecatch::Median(ratios);
   state.counters["output_s_before"] = output_s[0] / n;
   state.counters["output_s_writer"] = output_s[1] / n;
   state.counters["outputs_work_s"] = (writer_s[0] + writer_s[1]) / (2 * n);

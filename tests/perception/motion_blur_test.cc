@@ -11,6 +11,7 @@
 
 #include "core/eye_coordinates.h"
 #include "core/foveated_camera.h"
+#include "core/median.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
 #include "core/units.h"
@@ -150,9 +151,8 @@ TEST(BallDetector, AMotionBlurredBallIsMeasuredHonestlyAtMidExposure) {
                 "direction %.3f, depth %.3f; rms normalised error: direction %.2f, depth %.2f\n",
                 1e3 * exposure, measured, frames, smeared, smear_max, dir_frac, depth_frac,
                 std::sqrt(dir_sq / measured), std::sqrt(depth_sq / measured));
-    std::sort(angle_err.begin(), angle_err.end()), std::sort(depth_err.begin(), depth_err.end());
-    std::printf("  median errors: direction %.2f arcmin, depth %.2f%%\n", RadToDeg(angle_err[angle_err.size() / 2]) * 60,
-                100 * depth_err[depth_err.size() / 2]);
+    std::printf("  median errors: direction %.2f arcmin, depth %.2f%%\n", RadToDeg(Median(angle_err)) * 60,
+                100 * Median(depth_err));
     EXPECT_GE(frames, 60);
     EXPECT_GE(measured, 0.8 * frames);
     EXPECT_GE(dir_frac, 0.97) << exposure;

@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/median.h"
 #include "scenes/scene_loader.h"
 #include "scenes/trial_variation.h"
 #include "sim/closed_loop.h"
@@ -118,14 +119,10 @@ TEST(Binocular, TwoEyesCatchTheFastThrowsAtLeastAsOften) {
       range[k].push_back(r.range_rmse_m);
     }
   }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   std::printf("fast throws: one eye %d/30 caught, range RMSE median %.3f m; two eyes %d/30, %.3f m\n", caught[0],
-              median(range[0]), caught[1], median(range[1]));
+              Median(range[0]), caught[1], Median(range[1]));
   EXPECT_GE(caught[1], caught[0]);
-  EXPECT_LT(median(range[1]), median(range[0]) / 2);
+  EXPECT_LT(Median(range[1]), Median(range[0]) / 2);
 }
 
 // A dataset labels both eyes' frames of a tick (the dominant eye's line first), each with its own

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/eye_coordinates.h"
 #include "core/frame_metadata.h"
+#include "core/median.h"
 #include "core/rotation.h"
 #include "core/units.h"
 #include "perception/ball_detector.h"
@@ -268,11 +269,7 @@ struct Scores {
   }
 
   ordered_json Summary() const {
-    auto median = [](std::vector<double> v) {
-      if (v.empty()) return ordered_json(nullptr);
-      std::sort(v.begin(), v.end());
-      return ordered_json(v[v.size() / 2]);
-    };
+    auto median = [](const std::vector<double>& v) { return v.empty() ? ordered_json(nullptr) : ordered_json(Median(v)); };
     auto share = [&](int n) { return scored ? ordered_json(static_cast<double>(n) / scored) : ordered_json(nullptr); };
     return {{"scored", scored},
             {"inside_3sigma_direction", share(dir_in)},
