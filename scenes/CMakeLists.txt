@@ -4,6 +4,6 @@ configure_file(default_scene.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cc 
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS default.yaml)
 
 eyecatch_module(scenes
-  SOURCES ball_flight.cc humanoid.cc key_kinds.cc scene_loader.cc scene_schema.cc trial_variation.cc ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cc
+  SOURCES ball_flight.cc humanoid.cc key_kinds.cc scene_loader.cc scene_keys.cc scene_schema.cc trial_variation.cc ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cc
   PUBLIC_DEPS eyecatch::core
   PRIVATE_DEPS yaml-cpp)
