@@ -1,14 +1,15 @@
 #include "sim/regression.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv_records.h"
 #include "core/error.h"
 #include "core/eye_coordinates.h"
 #include "core/foveated_camera.h"
@@ -123,23 +124,19 @@ constexpr Column kColumns[] = {{"t_s", 'x'},        {"phase", 'x'},       {"hand
                                {"est_x", 'm'},      {"est_y", 'm'},       {"est_z", 'm'},       {"gaze_az_deg", 'd'},
                                {"gaze_el_deg", 'd'}, {"hand_x", 'm'},     {"hand_y", 'm'},      {"hand_z", 'm'}};
 
-std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
+// A timeline's cells as text (RFC 4180, core/csv_records.h), row by row.
+std::vector<std::vector<std::string>> CsvRows(const std::string& text, const std::string& name) {
   std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::string cell;
-    std::istringstream cells(line);
-    while (std::getline(cells, cell, ',')) row.push_back(cell);
-    if (!line.empty() && line.back() == ',') row.push_back("");
-    rows.push_back(row);
+  for (const CsvRecord& r : ParseCsv(text, name)) {
+    std::vector<std::string>& row = rows.emplace_back();
+    for (const CsvCell& c : r.cells) row.push_back(c.text);
   }
   return rows;
 }
 
 // The compared subset of a full timeline CSV.
 std::string TimelineSubset(const std::string& full) {
-  const auto rows = ParseCsv(full);
+  const auto rows = CsvRows(full, "timeline.csv");
   std::vector<int> index;
   for (const auto& c : kColumns) {
     const auto it = std::find(rows[0].begin(), rows[0].end(), c.name);
@@ -157,7 +154,7 @@ std::string TimelineSubset(const std::string& full) {
 }
 
 std::string CompareTimelines(const std::string& now, const std::string& ref, const RegressOptions& o) {
-  const auto a = ParseCsv(now), b = ParseCsv(ref);
+  const auto a = CsvRows(now, "timeline.csv"), b = CsvRows(ref, "the reference timeline");
   if (a.size() != b.size()) return "ticks: " + std::to_string(a.size() - 1) + ", was " + std::to_string(b.size() - 1);
   char buf[200];
   for (std::size_t r = 1; r < a.size(); ++r) {

@@ -91,7 +91,7 @@ eyecatch_test(motor_test TRIALS SOURCES
 eyecatch_test(perception_grid_test TRIALS COST 30 SOURCES sim/perception_grid_test.cc sim/adaptive_sampling_accuracy_test.cc DEPS eyecatch::sim TBB::tbb)
 eyecatch_test(human_comparison_test TRIALS HEAVY COST 60 TIMEOUT 900 SOURCES sim/human_comparison_test.cc DEPS eyecatch::sim)
 # The command line's own pieces that need no program run.
-eyecatch_test(tools_test SOURCES tools/csv_table_test.cc ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_records.cc
+eyecatch_test(tools_test SOURCES tools/csv_table_test.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test TRIALS WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc sim/meas_reason_test.cc
   sim/trial_writer_thread_test.cc sim/binocular_trial_test.cc sim/unknown_size_trial_test.cc

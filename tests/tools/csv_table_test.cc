@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "tools/eyecatch/csv_records.h"
+#include "core/csv_records.h"
 #include "tools/eyecatch/csv_table.h"
 
 namespace eyecatch::tools {

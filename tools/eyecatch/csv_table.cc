@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/parse_number.h"
-#include "tools/eyecatch/csv_records.h"
+#include "core/csv_records.h"
 
 namespace eyecatch::tools {
 namespace {

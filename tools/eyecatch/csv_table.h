@@ -1,7 +1,7 @@
 #pragma once
 // Numeric columns of a CSV file with a header row, by name: the simulator's timeline.csv or any other
 // table with a time column (motion capture exports, say). The syntax is RFC 4180's
-// (tools/eyecatch/csv_records.h: quoted cells, with commas, doubled quotes and line breaks inside);
+// (core/csv_records.h: quoted cells, with commas, doubled quotes and line breaks inside);
 // an empty cell is a missing value (the simulator writes one for NaN), and rows missing any requested
 // column are skipped. Anything else that is not a number is bad input; numbers are read whatever the
 // locale (core/parse_number.h).

@@ -1,8 +1,8 @@
-#include "tools/eyecatch/csv_records.h"
+#include "core/csv_records.h"
 
 #include "core/error.h"
 
-namespace eyecatch::tools {
+namespace eyecatch {
 namespace {
 
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
@@ -107,4 +107,4 @@ std::vector<CsvRecord> ParseCsv(std::string_view text, const std::string& path) 
   return records;
 }
 
-}  // namespace eyecatch::tools
+}  // namespace eyecatch

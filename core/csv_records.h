@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace eyecatch::tools {
+namespace eyecatch {
 
 struct CsvCell {
   std::string text;  // without the quotes, a doubled quote made one
@@ -30,4 +30,4 @@ std::vector<CsvRecord> ParseCsv(std::string_view text, const std::string& path);
 // "path:line:column", as InputError's messages name a cell.
 std::string CsvWhere(const std::string& path, int line, int column);
 
-}  // namespace eyecatch::tools
+}  // namespace eyecatch
