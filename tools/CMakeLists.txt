@@ -2,7 +2,7 @@ add_executable(eyecatch
   eyecatch/main.cc eyecatch/cmd_catch.cc eyecatch/cmd_detect.cc eyecatch/stored_frames.cc eyecatch/cmd_keys.cc eyecatch/cmd_render.cc eyecatch/plots.cc
   eyecatch/progress.cc eyecatch/scene_args.cc eyecatch/cmd_batch.cc eyecatch/cmd_dataset.cc eyecatch/cmd_regress.cc
   eyecatch/cmd_sweep.cc eyecatch/cmd_decompose.cc eyecatch/cmd_perception_grid.cc eyecatch/cmd_compare_human.cc
-  eyecatch/csv_table.cc eyecatch/decomposition_output.cc eyecatch/data_dir.cc eyecatch/cmd_report.cc)
+  eyecatch/csv_table.cc eyecatch/decomposition_output.cc eyecatch/data_dir.cc eyecatch/cmd_report.cc eyecatch/streak_json.cc)
 target_link_libraries(eyecatch PRIVATE eyecatch::sim eyecatch::flags CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(eyecatch PRIVATE EYECATCH_VERSION="${PROJECT_VERSION}")
 target_sources(eyecatch PRIVATE eyecatch/coco_results.cc)  # detect --format coco

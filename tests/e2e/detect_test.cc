@@ -225,6 +225,33 @@ TEST(DetectWithAnExposure, StoredFramesArePerceivedAsInTheLoopAndScoredAtMidExpo
   EXPECT_EQ(doc["score"]["scored"].get<int>(), static_cast<int>(doc["detections"].size()) - 1);
   EXPECT_GE(doc["score"]["inside_3sigma_direction"].get<double>(), 0.9);
   EXPECT_GE(doc["score"]["inside_3sigma_range"].get<double>(), 0.9);
+  // The streak is the swept cap's fit only: with perception.retinal_motion (which fits it), each frame's
+  // retinal motion, scored against the ball's path from shutter open to close in the timeline.
+  EXPECT_FALSE(doc.contains("streak_score"));
+  for (const auto& d : doc["detections"]) EXPECT_FALSE(d.contains("streak"));
+  r = eyecatch::testing::RunEyecatch("detect " + (trial / "eye").string() + "/*.png --labels " +
+                                     (trial / "timeline.csv").string() + " --set perception.retinal_motion=true --quiet --out " +
+                                     json.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto fitted = nlohmann::json::parse(Slurp(json));
+  int streaks = 0, scored = 0, inside = 0;
+  for (const auto& d : fitted["detections"]) {
+    if (!d.contains("streak")) continue;
+    const auto& s = d["streak"];
+    ++streaks;
+    EXPECT_NEAR(s["rate_rad_s"][0].get<double>(), s["d_azel_rad"][0].get<double>() / 0.01, 1e-9);
+    if (!s.contains("truth")) continue;
+    ++scored;
+    inside += s["truth"]["inside_3sigma"].get<bool>();
+    // The ball rises through the still eye's view at the launch: mostly in elevation.
+    const auto& t = s["truth"]["d_azel_rad"];
+    EXPECT_GT(std::abs(t[1].get<double>()), std::abs(t[0].get<double>()));
+  }
+  std::printf("streaks %d, scored %d, inside 3 sigma %d\n", streaks, scored, inside);
+  EXPECT_GE(streaks, static_cast<int>(fitted["detections"].size()) / 2);
+  EXPECT_EQ(fitted["streak_score"]["scored"].get<int>(), scored);
+  EXPECT_GE(scored, streaks - 1);  // all but a streak from before the timeline's first row
+  EXPECT_GE(fitted["streak_score"]["inside_3sigma"].get<double>(), 0.9);
   fs::remove_all(trial);
 }
 

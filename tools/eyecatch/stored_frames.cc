@@ -21,6 +21,7 @@
 #include "sim/stage_options.h"
 #include "tools/eyecatch/csv_table.h"
 #include "tools/eyecatch/progress.h"
+#include "tools/eyecatch/streak_json.h"
 
 namespace eyecatch::tools {
 namespace {
@@ -59,6 +60,8 @@ class Labels {
   // The truth for an image whose measurement is of the ball at t_s: its own line, else the timeline
   // at t_s (its row there, written with 6 decimals, or between the two rows around it: a measurement
   // made over an exposure is of the ball at mid-exposure, between two ticks).
+  bool timeline() const { return !by_time_.empty(); }  // the ball at any instant, not per image
+
   std::optional<Truth> Find(const std::string& image, double t_s) const {
     const std::string relative = std::filesystem::path(image).lexically_relative(dir_).generic_string();
     if (auto it = by_path_.find(relative); it != by_path_.end()) return it->second;
@@ -125,6 +128,9 @@ class Labels {
 class Detectors {
  public:
   Detectors(const scenes::Scene& scene, const StoredFramesOptions& a) : options_(sim::DetectorOptionsFor(scene)), a_(a) {}
+
+  // Whether a streak is the swept cap's fit (calibrated), not the moments' start.
+  bool streak_fit() const { return options_.streak_fit; }
 
   struct Seen {
     FrameMetadata md;
@@ -235,6 +241,15 @@ void MeasurementJson(const Detectors::Seen& seen, const BallMeasurement& m, orde
   (*f)["sigma_range_m"] = std::sqrt(m.R(2, 2));
 }
 
+// The ball's true retinal path over the frame's exposure, where a timeline gives the ball at shutter
+// open and close and the frame the eye's pose at both.
+std::optional<Eigen::Vector2d> TruePath(const std::optional<Labels>& labels, const std::string& path, const FrameMetadata& md) {
+  if (!labels || !labels->timeline() || !(md.exposure_s > 0) || !md.X_WE_open) return std::nullopt;
+  const auto open = labels->Find(path, md.t_s - md.exposure_s), close = labels->Find(path, md.t_s);
+  if (!open || !close) return std::nullopt;
+  return TrueRetinalPath(*md.X_WE_open, open->p, md.X_WE, close->p);
+}
+
 // The scores over the scored frames.
 struct Scores {
   int scored = 0, dir_in = 0, range_in = 0;
@@ -293,6 +308,7 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
   std::map<std::string, int> reasons;
   int measured = 0;
   Scores scores;
+  StreakScores streaks;
   Progress progress("detect");
   for (std::size_t k = 0; k < a.images.size(); ++k) {
     const std::string& path = a.images[k];
@@ -312,6 +328,7 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
       if (labels) {
         if (const auto truth = labels->Find(path, m.t_s)) f["truth"] = scores.Score(m, seen.md, *truth);
       }
+      if (d.streak && detectors.streak_fit()) f["streak"] = streaks.Json(*d.streak, seen.md.exposure_s, TruePath(labels, path, seen.md));
     }
     frames.push_back(f);
     if (!a.quiet) progress.Update(static_cast<double>(k + 1), static_cast<double>(a.images.size()), "frames");
@@ -320,6 +337,7 @@ StoredFramesResult DetectStoredFrames(const scenes::Scene& scene, const StoredFr
 
   ordered_json doc = {{"frames", frames.size()}, {"measured", measured}, {"reasons", reasons}};
   if (labels) doc["score"] = scores.Summary();
+  if (streaks.scored) doc["streak_score"] = streaks.Summary();
   doc["detections"] = frames;
   StoredFramesResult result;
   result.doc = std::move(doc);
