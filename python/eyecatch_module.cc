@@ -187,9 +187,10 @@ py::dict Detect(const Scene& scene, const py::array& image, const Eigen::Matrix4
   // A C-contiguous copy only when the array is not one already.
   const auto pixels = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
   eyecatch::perception::Detection d;
+  const eyecatch::perception::DetectorOptions options = eyecatch::sim::DetectorOptionsFor(scene);
   {
     py::gil_scoped_release release;
-    const eyecatch::perception::BallDetector detector(*camera, eyecatch::sim::DetectorOptionsFor(scene));
+    const eyecatch::perception::BallDetector detector(*camera, options);
     eyecatch::perception::FrameInfo info(Pose(X_WE), t_s, frame);
     if (exposure_s > 0.0) {
       info.exposure_s = exposure_s;
@@ -217,6 +218,19 @@ py::dict Detect(const Scene& scene, const py::array& image, const Eigen::Matrix4
     out["p_W"] = Vec(m.X_WE * p_E);
   } else {
     for (const char* k : {"t_s", "z", "R", "X_WE", "p_E", "p_W"}) out[k] = py::none();
+  }
+  // The swept cap's streak (with perception.retinal_motion, which fits it; as detect's JSON).
+  out["streak"] = py::none();
+  if (d.measurement && d.streak && options.streak_fit) {
+    py::dict streak;
+    streak["d_azel_rad"] = Vec(d.streak->d_azel);
+    py::array_t<double> cov({2, 2});
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) cov.mutable_at(r, c) = d.streak->cov(r, c);
+    streak["cov_rad2"] = cov;
+    streak["length_rad"] = d.streak->length_rad;
+    streak["resolved"] = d.streak->resolved;
+    out["streak"] = streak;
   }
   return out;
 }

@@ -171,7 +171,9 @@ def detect(scene, image, X_WE, t_s=0.0, *, frame=0, camera=None, exposure_s=0.0,
     Returns a dict: measured (bool), reason ('' or no_blob, too_small, at_border, occluded, smeared,
     low_snr), blobs, area_px, centre_px (u, v), radius_px and, when measured (else None): t_s, z
     (azimuth, elevation in rad, range in m, in the eye frame), R (3x3 covariance of z), X_WE, p_E and
-    p_W (the measured position in the eye frame and the world)."""
+    p_W (the measured position in the eye frame and the world); streak: with perception.retinal_motion
+    and an exposure, the ball's retinal path over it (d_azel_rad, cov_rad2, length_rad, resolved: as
+    detect's JSON), else None."""
     scene = _scene(scene)
     if not isinstance(image, _np.ndarray):
         raise ValueError(f"argument image: expected a numpy uint8 array (H, W, 3), got {type(image).__name__}")

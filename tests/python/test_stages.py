@@ -57,6 +57,8 @@ class RenderDetectTest(unittest.TestCase):
         cls.blurred = os.path.join(cls.tmp.name, "blurred.png")
         cli("render", "--time", "0.3", "--frame", "7", "--saccade-from", "10,5", "--out", cls.blurred, *SMALL_SETS,
             "--set", "eye.exposure_s=0.02", "--set", "eye.light_level=2000")
+        cls.streaked = os.path.join(cls.tmp.name, "streaked.png")  # the ball rising through the still eye's view
+        cli("render", "--time", "0.1", "--out", cls.streaked, *SMALL_SETS, "--set", "eye.exposure_s=0.01")
 
     @classmethod
     def tearDownClass(cls):
@@ -99,6 +101,23 @@ class RenderDetectTest(unittest.TestCase):
             np.testing.assert_allclose(got[key], want[key], rtol=1e-12, atol=1e-12, err_msg=key)
         np.testing.assert_allclose(got["R"], want["R"], rtol=1e-12, atol=0, err_msg="R")
         self.assertAlmostEqual(got["area_px"], want["area_px"], places=9)
+
+    def test_detect_gives_the_cli_streak(self):
+        png, X_WE, info = png_with_pose(self.streaked)
+        X_WE_open = np.eye(4)
+        X_WE_open[:3, :] = np.reshape([float(x) for x in info["eyecatch:X_WE_open"].split()], (3, 4))
+        want = json.loads(cli("detect", self.streaked, "--quiet", *SMALL_SETS, "--set", "perception.retinal_motion=true"))
+        want = want["detections"][0]
+        scene = eyecatch.load_scene(SCENE, set={**SMALL, "perception.retinal_motion": True})
+        got = eyecatch.detect(scene, png, X_WE, t_s=0.1, exposure_s=0.01, X_WE_open=X_WE_open)
+        self.assertTrue(want["streak"]["resolved"])
+        np.testing.assert_allclose(got["streak"]["d_azel_rad"], want["streak"]["d_azel_rad"], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(got["streak"]["cov_rad2"], want["streak"]["cov_rad2"], rtol=1e-12, atol=0)
+        self.assertTrue(got["streak"]["resolved"])
+        without = eyecatch.detect(eyecatch.load_scene(SCENE, set=SMALL), png, X_WE, t_s=0.1, exposure_s=0.01,
+                                  X_WE_open=X_WE_open)
+        self.assertTrue(without["measured"])
+        self.assertIsNone(without["streak"])
 
     def test_a_ball_at_a_known_place_is_measured_within_three_sigma(self):
         scene = eyecatch.load_scene(SCENE, set={**SMALL, "eye.camera": "pinhole", "eye.fov_deg": 20})
