@@ -133,7 +133,7 @@ void PerceptionKeys(std::vector<KeyEntry>* k) {
                      [](Scene& s) -> double& { return s.perception.acuity_arcmin; }));
   k->push_back(Intervals("perception.occlusions", "the ball is not visible in these windows",
                         [](Scene& s) -> std::vector<Interval>& { return s.perception.occlusions; }));
-  k->push_back(Integer("perception.min_blob_px", 1, 10000, "smaller blobs give no measurement",
+  k->push_back(Integer("perception.min_blob_px", 1, 10000, "less seen ball coverage (pixels) than this: too_small",
                       [](Scene& s) -> int& { return s.perception.min_blob_px; }));
   k->push_back(Choice<NoiseModel>("perception.noise_model",
                      "neural: a person, the report's eye-frame noise (Eq. 1) on top of the image's; image: "

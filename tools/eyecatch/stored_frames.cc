@@ -57,11 +57,11 @@ class Labels {
     }
   }
 
+  bool timeline() const { return !by_time_.empty(); }  // the ball at any instant, not per image
+
   // The truth for an image whose measurement is of the ball at t_s: its own line, else the timeline
   // at t_s (its row there, written with 6 decimals, or between the two rows around it: a measurement
   // made over an exposure is of the ball at mid-exposure, between two ticks).
-  bool timeline() const { return !by_time_.empty(); }  // the ball at any instant, not per image
-
   std::optional<Truth> Find(const std::string& image, double t_s) const {
     const std::string relative = std::filesystem::path(image).lexically_relative(dir_).generic_string();
     if (auto it = by_path_.find(relative); it != by_path_.end()) return it->second;
