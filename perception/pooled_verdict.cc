@@ -56,73 +56,99 @@ CapColour FitColour(const internal::PooledPass& pass, const std::vector<double>&
   return out;
 }
 
-}  // namespace
+// The matched filter's signal to noise of the fitted cap, the seen coverage, and the ball's colour
+// (FitColour) from the still cap's coverage or, with a streak (`positions` > 0), the swept cap's where
+// that explains the pixels better: a streak spreads the ball thinner over more pixels than the still
+// cap covers, whose amplitude would mix the background into the colour, while a streak found where
+// there is none (a ball on a wall's top, whose edge the coverages follow) would subtract background
+// the ball never showed.
+struct CapSignal {
+  double snr = 0.0, area = 0.0;
+  CapColour colour;
+};
 
-void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
-                                       const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
-                                       const internal::PooledStreak& streak, Detection* det) const {
-  // The matched filter's signal to noise, and the ball's colour as the fitted cap's least-squares
-  // amplitude (FitColour). The colour's model is the ball's coverage over the exposure where that
-  // explains the pixels better than the still cap: a streak spreads the ball thinner over more pixels
-  // than the still cap covers, whose amplitude would mix the background into the colour, while a streak
-  // found where there is none (a ball on a wall's top, whose edge the coverages follow) would subtract
-  // background the ball never showed.
-  const double pixel = camera_.PixelAngularSize(det->centre_px);
-  const int positions = streak.length > 0.0 ? std::clamp(static_cast<int>(std::ceil(streak.length / (o_.streak_spacing_px * pixel))) + 1,
-                                                         2, o_.streak_max_positions)
-                                            : 0;
-  const Eigen::Vector2d sweep_azel = streak.length * streak.major;
+CapSignal MeasureSignal(const internal::PooledPass& pass, const CapFit& fit, const Eigen::Vector2d& sweep_azel, int positions) {
   thread_local std::vector<double> still, swept;
   still.resize(pass.samples.size());
   swept.clear();
-  double signal = 0.0, noise2 = 0.0, area = 0.0;
+  CapSignal out;
+  double signal = 0.0, noise2 = 0.0;
   for (std::size_t i = 0; i < pass.samples.size(); ++i) {
     const double ah = CapCoverage(pass.samples[i], fit.axis, fit.rho);
     still[i] = ah;
     if (positions > 0) swept.push_back(SweptCapCoverage(pass.samples[i], fit.axis, fit.rho, sweep_azel, positions));
     signal += ah;
     noise2 += ah * ah * pass.var_alpha[i];
-    area += pass.samples[i].alpha;
+    out.area += pass.samples[i].alpha;
   }
-  CapColour colour = FitColour(pass, still);
+  out.snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
+  out.colour = FitColour(pass, still);
   if (positions > 0) {
     const CapColour c = FitColour(pass, swept);
-    if (c.chi2 < colour.chi2) colour = c;
+    if (c.chi2 < out.colour.chi2) out.colour = c;
   }
-  det->area_px = area;
-  det->radius_px = std::sqrt(std::max(0.0, area) / kPi);
+  return out;
+}
+
+// The ball's colour must show: a patch merely darker or brighter than its surround also unmixes to
+// some coverage (a dark one as a ball of no brightness). Its chromaticity must differ from the
+// background's (G) by more than 3 sigma of its own noise, else its colour cannot be told (low_snr),
+// and lie within the tolerance and those 3 sigma of the nominal (q_ball), else it is something else (a
+// brick, the skin: no_blob).
+Reason ColourReason(const CapColour& colour, const Eigen::Vector3d& G, const Eigen::Vector3d& q_ball, double tolerance) {
+  const Eigen::Vector3d &B = colour.B, &B_var = colour.B_var;
+  if (!std::isfinite(colour.chi2) || !(B.sum() > 0)) return Reason::kLowSnr;
+  const Eigen::Vector3d q = B / B.sum();
+  double v = 0.0;
+  for (int c = 0; c < 3; ++c) v += B_var[c] * (1.0 - 2.0 * q[c] + q.squaredNorm());
+  const double chroma_3sigma = 3.0 * std::sqrt(v) / B.sum();
+  if ((q - G / G.sum()).norm() <= chroma_3sigma) return Reason::kLowSnr;
+  if ((q - q_ball).norm() > tolerance + chroma_3sigma) return Reason::kNoBlob;
+  return Reason::kNone;
+}
+
+// The still cap's covariance: the residual noise, once where the sensor explains it and correlated
+// beyond, the jackknife, floors in local pixels (the clean image's and the pooled model's own: a
+// constant background around the ball, the clamping undone from pooled values at its edge, the
+// shading of a large ball's unlit side: errors no residual shows) and a share of the ball's radius
+// (they grow with it), all grown near the SNR threshold (snr_inflation).
+Eigen::Matrix3d StillCovariance(const DetectorOptions& o, const CapFit& fit, double pred_var, const Eigen::Matrix3d& jackknife,
+                                double pixel, double snr_inflation) {
+  const double f2 = fit.sigma * fit.sigma, s0 = o.fit.prior_sigma;
+  const double noise = f2 + (o.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
+  Eigen::Matrix3d cov = noise * fit.unit_cov + jackknife;
+  const double floor_rel = o.pooled_floor_rel * fit.rho;
+  const double floor_dir = std::hypot(std::hypot(o.direction_floor_px, o.pooled_floor_px) * pixel, floor_rel);
+  const double floor_rho = std::hypot(std::hypot(o.radius_floor_px, o.pooled_floor_px) * pixel, floor_rel);
+  cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
+  return cov * (o.covariance_scale * o.covariance_scale * snr_inflation);
+}
+
+}  // namespace
+
+void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const CapFit& fit, double pred_var,
+                                       const Eigen::Matrix3d& jackknife, const FrameInfo& frame, int k,
+                                       const internal::PooledStreak& streak, Detection* det) const {
+  const double pixel = camera_.PixelAngularSize(det->centre_px);
+  const int positions = streak.length > 0.0 ? std::clamp(static_cast<int>(std::ceil(streak.length / (o_.streak_spacing_px * pixel))) + 1,
+                                                         2, o_.streak_max_positions)
+                                            : 0;
+  const CapSignal signal = MeasureSignal(pass, fit, streak.length * streak.major, positions);
+  det->area_px = signal.area;
+  det->radius_px = std::sqrt(std::max(0.0, signal.area) / kPi);
   det->axis_E = fit.axis;
   det->rho_rad = fit.rho;
   det->coverage_sigma = fit.sigma;
   det->fit_unit_cov = fit.unit_cov;
   if (const auto uv = camera_.RayToPixel(fit.axis)) det->centre_px = *uv;
   det->pixel_rad = camera_.PixelAngularSize(det->centre_px);
-  const double snr = noise2 > 0 ? signal / std::sqrt(noise2) : 0.0;
-  det->snr = snr;
-  if (!std::isfinite(colour.chi2) || snr < o_.min_snr) {
+  det->snr = signal.snr;
+  if (!std::isfinite(signal.colour.chi2) || signal.snr < o_.min_snr) {
     det->reason = Reason::kLowSnr;
     return;
   }
-  // The ball's colour must show: a patch merely darker or brighter than its surround also unmixes to
-  // some coverage (a dark one as a ball of no brightness). Its chromaticity must differ from the
-  // background's by more than 3 sigma of its own noise, else its colour cannot be told (low_snr), and
-  // lie within the tolerance and those 3 sigma of the nominal, else it is something else (a brick, the
-  // skin: no_blob).
-  const Eigen::Vector3d &B = colour.B, &B_var = colour.B_var;
-  if (!(B.sum() > 0)) {
-    det->reason = Reason::kLowSnr;
-    return;
-  }
-  const Eigen::Vector3d q = B / B.sum(), q_ball = o_.ball_color / o_.ball_color.sum();
-  double v = 0.0;
-  for (int c = 0; c < 3; ++c) v += B_var[c] * (1.0 - 2.0 * q[c] + q.squaredNorm());
-  const double chroma_3sigma = 3.0 * std::sqrt(v) / B.sum();
-  if ((q - pass.G / pass.G.sum()).norm() <= chroma_3sigma) {
-    det->reason = Reason::kLowSnr;
-    return;
-  }
-  if ((q - q_ball).norm() > tolerance_ + chroma_3sigma) {
-    det->reason = Reason::kNoBlob;
+  if (const Reason r = ColourReason(signal.colour, pass.G, o_.ball_color / o_.ball_color.sum(), tolerance_); r != Reason::kNone) {
+    det->reason = r;
     return;
   }
   const double cap = 2.0 * kPi * (1.0 - std::cos(fit.rho));
@@ -132,21 +158,8 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   const bool ring_cut =
       det->inside_fraction >= o_.border_inside_fraction && !CapInsideImage(fit.axis, fit.rho + (k + 4) * pixel, pixel);
   if (ring_cut) det->inside_fraction = 0.99;
-
-  // The covariance: the residual noise, once where the sensor explains it, correlated beyond.
-  const double f2 = fit.sigma * fit.sigma, s0 = o_.fit.prior_sigma;
-  const double noise = f2 + (o_.edge_correlation_px - 1.0) * std::max(0.0, f2 - pred_var - s0 * s0);
-  Eigen::Matrix3d cov = noise * fit.unit_cov;
-  cov += jackknife;
-  // Floors in local pixels, the clean image's and the pooled model's own (a constant background
-  // around the ball, the clamping undone from pooled values at its edge, the shading of a large
-  // ball's unlit side: errors no residual shows), and a share of the ball's radius (they grow with it).
-  const double floor_rel = o_.pooled_floor_rel * fit.rho;
-  const double floor_dir = std::hypot(std::hypot(o_.direction_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
-  const double floor_rho = std::hypot(std::hypot(o_.radius_floor_px, o_.pooled_floor_px) * pixel, floor_rel);
-  cov += Eigen::Vector3d(floor_dir * floor_dir, floor_dir * floor_dir, floor_rho * floor_rho).asDiagonal();
-  const double snr_inflation = 1.0 + std::pow(o_.low_snr_inflation / snr, 2);
-  cov *= o_.covariance_scale * o_.covariance_scale * snr_inflation;
+  const double snr_inflation = 1.0 + std::pow(o_.low_snr_inflation / signal.snr, 2);
+  Eigen::Matrix3d cov = StillCovariance(o_, fit, pred_var, jackknife, pixel, snr_inflation);
   // A sweep over the exposure smears the disc along it: the eye's (the efference copy tells how far)
   // or the ball's own (the pooled blob's elongation). The disc fitted to a streak sits near its middle
   // and grows with it: as the clean path's, streak_rho_share of it on rho, streak_across_share across,
@@ -178,5 +191,4 @@ void BallDetector::Impl::PooledVerdict(const internal::PooledPass& pass, const C
   if (det->streak) det->streak->cov *= snr_inflation * inflate * inflate;
   SetMeasurement(fit.axis, fit.rho, cov, frame, det);
 }
-
 }  // namespace eyecatch::perception
