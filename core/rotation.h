@@ -46,6 +46,15 @@ inline Eigen::Vector2d AzElFromDirection(const Eigen::Vector3d& d) {
 
 inline Eigen::Matrix3d RotationFromAzEl(double az, double el) { return RotZ(az) * RotY(-el); }
 
+// A frame at `position` whose x axis points at `target` (a different point), without torsion.
+inline Eigen::Isometry3d PoseLookingAt(const Eigen::Vector3d& position, const Eigen::Vector3d& target) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = position;
+  const Eigen::Vector2d d = AzElFromDirection(target - position);
+  X.linear() = RotationFromAzEl(d.x(), d.y());
+  return X;
+}
+
 // Angle between two non-zero vectors, accurate at small and large angles.
 inline double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));

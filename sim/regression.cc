@@ -5,25 +5,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <map>
 
 #include <nlohmann/json.hpp>
 
-#include "core/csv_records.h"
 #include "core/error.h"
-#include "core/eye_coordinates.h"
-#include "core/foveated_camera.h"
-#include "core/parse_number.h"
-#include "core/pinhole_camera.h"
-#include "core/rotation.h"
-#include "core/units.h"
-#include "motor/body_ik.h"
 #include "perception/ball_detector.h"
 #include "render/eye_camera.h"
 #include "render/eye_renderer.h"
 #include "render/image_io.h"
 #include "scenes/humanoid.h"
 #include "sim/atomic_file.h"
+#include "sim/internal/regression_frames.h"
+#include "sim/internal/timeline_compare.h"
 #include "sim/read_file.h"
 #include "sim/stage_options.h"
 #include "sim/trial_runner.h"
@@ -32,153 +25,14 @@
 namespace eyecatch::sim {
 
 namespace fs = std::filesystem;
+using internal::CompareTimelines;
+using internal::DetectionJson;
+using internal::ReferenceFrame;
+using internal::ReferenceFrames;
+using internal::TimelineSubset;
 using nlohmann::ordered_json;
 
 namespace {
-
-// One reference frame: a camera, an eye pose at shutter open and close, a ball at open and close, and
-// the body's posture.
-struct ReferenceFrame {
-  std::string name;
-  std::string description;
-  std::unique_ptr<CameraModel> camera;
-  render::Exposure exposure;
-  double exposure_s = 0.0;  // the shutter time those poses span (0: a still frame)
-};
-
-Eigen::Isometry3d EyeLooking(const Eigen::Vector3d& p_WE, const Eigen::Vector3d& target) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = p_WE;
-  const Eigen::Vector2d d = AzElFromDirection(target - p_WE);
-  X.linear() = RotationFromAzEl(d.x(), d.y());
-  return X;
-}
-
-std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const scenes::Humanoid& body) {
-  const scenes::HumanoidPose rest = body.ForwardKinematics(body.rest());
-  const Eigen::Vector3d eye = rest.X_WL[scenes::kHead] * body.X_HE0().translation();
-  const double e2 = DegToRad(scene.eye.e2_deg);
-  auto foveated = [&] { return std::make_unique<FoveatedCamera>(FoveatedCamera::FromFieldOfView(128, 128, DegToRad(90), e2)); };
-  auto pinhole = [&] { return std::make_unique<PinholeCamera>(PinholeCamera::FromFieldOfView(160, 120, DegToRad(60))); };
-  const Eigen::Vector3d ball = eye + 3.0 * DirectionFromAzEl(0.05, 0.1);
-  auto still = [&](const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball, const scenes::HumanoidPose& pose) {
-    return render::Exposure::Still(X_WE, {p_ball, true, pose.X_WL});
-  };
-  auto off_axis = [&](double ecc_deg) {  // the gaze turned away from the ball by ecc_deg
-    const Eigen::Vector2d d = AzElFromDirection(ball - eye);
-    return EyeLooking(eye, eye + DirectionFromAzEl(d.x() - DegToRad(ecc_deg), d.y()));
-  };
-  std::vector<ReferenceFrame> f;
-  f.push_back({"foveated_fovea", "foveated, ball at the fovea, 3 m", foveated(), still(EyeLooking(eye, ball), ball, rest)});
-  f.push_back({"foveated_ecc10", "foveated, ball 10 degrees out", foveated(), still(off_axis(10), ball, rest)});
-  f.push_back({"foveated_ecc30", "foveated, ball 30 degrees out", foveated(), still(off_axis(30), ball, rest)});
-  f.push_back({"pinhole_centre", "pinhole, ball near the centre", pinhole(), still(off_axis(3), ball, rest)});
-  {
-    // A saccade during a 10 ms exposure: the eye turns 8 degrees while the shutter is open.
-    render::Exposure e = still(off_axis(4), ball, rest);
-    e.X_WC_close = off_axis(-4);
-    f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(), e, 0.01});
-  }
-  {
-    // A fast ball: 6 m/s across 10 ms.
-    render::Exposure e = still(EyeLooking(eye, ball), ball - Eigen::Vector3d(0, 0.03, 0), rest);
-    e.close.p_WBall = ball + Eigen::Vector3d(0, 0.03, 0);
-    f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(), e, 0.01});
-  }
-  {
-    // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
-    const Eigen::Vector3d near_ball = eye + 1.2 * DirectionFromAzEl(-0.25, -0.35);
-    const Eigen::Vector3d palm = eye + 0.5 * DirectionFromAzEl(-0.25 + 0.09, -0.35);
-    const motor::IkResult ik =
-        motor::SolvePalmIk(body, body.rest(), scenes::Side::kRight, motor::PalmTarget{palm, std::nullopt}, motor::IkOptions{});
-    const scenes::HumanoidPose pose = body.ForwardKinematics(ik.q);
-    f.push_back({"foveated_hand_occlusion", "foveated, the hand partly in front of the ball", foveated(),
-                 still(EyeLooking(eye, near_ball), near_ball, pose)});
-  }
-  return f;
-}
-
-// What the detector is told about a reference frame (taken at t = 0): the eye's poses over its exposure.
-perception::FrameInfo Info(const ReferenceFrame& f, std::uint64_t index) {
-  if (f.exposure_s > 0) return {f.exposure.X_WC_close, 0.0, index, f.exposure_s, f.exposure.X_WC_open};
-  return {f.exposure.X_WC_close, 0.0, index};
-}
-
-ordered_json DetectionJson(const perception::Detection& d) {
-  ordered_json j;
-  j["reason"] = perception::ReasonName(d.reason);
-  j["area_px"] = d.area_px;
-  j["centre_px"] = {d.centre_px.x(), d.centre_px.y()};
-  if (d.measurement) {
-    j["z"] = {d.measurement->z[0], d.measurement->z[1], d.measurement->z[2]};
-  }
-  return j;
-}
-
-// The timeline columns regression compares, with their tolerance kinds.
-struct Column {
-  const char* name;
-  char kind;  // 'x' exact, 'm' metres, 'd' degrees
-};
-constexpr Column kColumns[] = {{"t_s", 'x'},        {"phase", 'x'},       {"hand_phase", 'x'},  {"meas", 'x'},
-                               {"est_x", 'm'},      {"est_y", 'm'},       {"est_z", 'm'},       {"gaze_az_deg", 'd'},
-                               {"gaze_el_deg", 'd'}, {"hand_x", 'm'},     {"hand_y", 'm'},      {"hand_z", 'm'}};
-
-// A timeline's cells as text (RFC 4180, core/csv_records.h), row by row.
-std::vector<std::vector<std::string>> CsvRows(const std::string& text, const std::string& name) {
-  std::vector<std::vector<std::string>> rows;
-  for (const CsvRecord& r : ParseCsv(text, name)) {
-    std::vector<std::string>& row = rows.emplace_back();
-    for (const CsvCell& c : r.cells) row.push_back(c.text);
-  }
-  return rows;
-}
-
-// The compared subset of a full timeline CSV.
-std::string TimelineSubset(const std::string& full) {
-  const auto rows = CsvRows(full, "timeline.csv");
-  std::vector<int> index;
-  for (const auto& c : kColumns) {
-    const auto it = std::find(rows[0].begin(), rows[0].end(), c.name);
-    index.push_back(it == rows[0].end() ? -1 : static_cast<int>(it - rows[0].begin()));
-  }
-  std::string out;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (std::size_t k = 0; k < index.size(); ++k) {
-      if (k) out += ",";
-      out += r == 0 ? kColumns[k].name : index[k] >= 0 && index[k] < static_cast<int>(rows[r].size()) ? rows[r][index[k]] : "";
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-std::string CompareTimelines(const std::string& now, const std::string& ref, const RegressOptions& o) {
-  const auto a = CsvRows(now, "timeline.csv"), b = CsvRows(ref, "the reference timeline");
-  if (a.size() != b.size()) return "ticks: " + std::to_string(a.size() - 1) + ", was " + std::to_string(b.size() - 1);
-  char buf[200];
-  for (std::size_t r = 1; r < a.size(); ++r) {
-    for (std::size_t k = 0; k < std::size(kColumns); ++k) {
-      const std::string& x = k < a[r].size() ? a[r][k] : "";
-      const std::string& y = k < b[r].size() ? b[r][k] : "";
-      if (kColumns[k].kind == 'x' || x.empty() || y.empty()) {
-        if (x != y) {
-          std::snprintf(buf, sizeof buf, "t = %s s: %s is '%s', was '%s'", a[r][0].c_str(), kColumns[k].name, x.c_str(), y.c_str());
-          return buf;
-        }
-        continue;
-      }
-      const double tol = kColumns[k].kind == 'm' ? o.trial_m : o.trial_deg;
-      // A cell that is not a number is a difference too (NaN fails the comparison).
-      if (!(std::abs(ParseDouble(x).value_or(NAN) - ParseDouble(y).value_or(NAN)) <= tol)) {
-        std::snprintf(buf, sizeof buf, "t = %s s: %s is %s, was %s (tolerance %g)", a[r][0].c_str(), kColumns[k].name,
-                      x.c_str(), y.c_str(), tol);
-        return buf;
-      }
-    }
-  }
-  return "";
-}
 
 constexpr const char* kNoReference = "no reference here (run eyecatch regress --update to create it)";
 
@@ -364,7 +218,7 @@ void CheckTrial(RegressRun& run, const std::string& name, const scenes::Scene& s
     WriteFileAtomic(ref_csv.string(), subset);
   } else {
     std::string why = CompareSummaries(summary, run.ref_json["trials"][name], run.o);
-    if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), run.o);
+    if (why.empty()) why = CompareTimelines(subset, ReadFileText(ref_csv, kNoReference), run.o.trial_m, run.o.trial_deg);
     if (!why.empty()) {
       tr.status = CheckStatus::kFailed;
       tr.detail = why;

@@ -64,7 +64,7 @@ eyecatch_test(core_test SOURCES
 eyecatch_test(scenes_test SOURCES
   scenes/scene_loader_test.cc scenes/ball_flight_test.cc scenes/humanoid_test.cc
   DEPS eyecatch::scenes)
-eyecatch_test(render_test TRIALS SOURCES render/eye_renderer_test.cc render/adaptive_sampling_test.cc render/smear_tier_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
+eyecatch_test(render_test TRIALS SOURCES render/eye_renderer_test.cc render/world_look_test.cc render/motion_blur_render_test.cc render/adaptive_sampling_test.cc render/smear_tier_test.cc render/image_io_test.cc render/pixel_sampler_test.cc
   render/sensor_noise_test.cc render/srgb_test.cc render/camera_path_test.cc render/embree_isa_test.cc
   render/eye_camera_test.cc render/video_writer_test.cc
   DEPS eyecatch::render TBB::tbb opencv_videoio OpenImageIO::OpenImageIO)

@@ -26,14 +26,6 @@ namespace {
 constexpr double kBaseline = 0.063;
 constexpr double kArcsec = kArcminToRad / 60.0;
 
-Eigen::Isometry3d EyeAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& look_at) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = centre;
-  const Eigen::Vector2d d = AzElFromDirection(look_at - centre);
-  X.linear() = RotationFromAzEl(d.x(), d.y());
-  return X;
-}
-
 // The exact measurement of the point p_W from an eye, with direction sigma `sigma` on each axis.
 BallMeasurement Exact(const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_W, double sigma, double range_sigma = 0.1) {
   BallMeasurement m;
@@ -55,8 +47,8 @@ TEST(StereoDepth, ExactDirectionsGiveTheExactRange) {
     const double r = std::exp(rng.Uniform(std::log(0.3), std::log(8.0)));
     const Eigen::Vector3d p = eyes.right + r * DirectionFromAzEl(rng.Uniform(-0.7, 0.7), rng.Uniform(-0.5, 0.5));
     // Each eye looks near the ball, not at it: the directions are in eye frames of their own.
-    const BallMeasurement a = Exact(EyeAt(eyes.right, p + Eigen::Vector3d(0, 0.05, 0.02)), p, 1e-4);
-    const BallMeasurement b = Exact(EyeAt(eyes.left, p - Eigen::Vector3d(0, 0.03, 0.04)), p, 1e-4);
+    const BallMeasurement a = Exact(PoseLookingAt(eyes.right, p + Eigen::Vector3d(0, 0.05, 0.02)), p, 1e-4);
+    const BallMeasurement b = Exact(PoseLookingAt(eyes.left, p - Eigen::Vector3d(0, 0.03, 0.04)), p, 1e-4);
     const StereoResult s = TriangulateRange(a, b, o, i);
     ASSERT_TRUE(s.range) << i;
     EXPECT_NEAR(s.range->range_m, r, 1e-9 * r) << i;
@@ -72,7 +64,7 @@ TEST(StereoDepth, SigmaIsTheClosedForm) {
   for (double r : {0.5, 1.0, 2.0, 4.0, 8.0}) {
     // Straight ahead of the eyes' midpoint: the baseline across both lines of sight.
     const Eigen::Vector3d p(r, 0.0, 1.6);
-    const StereoResult s = TriangulateRange(Exact(EyeAt(eyes.right, p), p, sigma), Exact(EyeAt(eyes.left, p), p, sigma), o, 0);
+    const StereoResult s = TriangulateRange(Exact(PoseLookingAt(eyes.right, p), p, sigma), Exact(PoseLookingAt(eyes.left, p), p, sigma), o, 0);
     ASSERT_TRUE(s.range);
     // dr/dth = r^2 / b exactly for the symmetric pair, up to the (b / 2r)^2 of the half-angle.
     const double expected = r * r / kBaseline * std::sqrt(2 * sigma * sigma + acuity * acuity);
@@ -87,7 +79,7 @@ TEST(StereoDepth, TheAcuityDrawIsUnbiasedAndAsLargeAsItsSigma) {
   o.seed = 7;
   for (double r : {1.0, 2.0, 3.0}) {
     const Eigen::Vector3d p(r, 0.3, 1.2);
-    const BallMeasurement a = Exact(EyeAt(eyes.right, p), p, 1e-9), b = Exact(EyeAt(eyes.left, p), p, 1e-9);
+    const BallMeasurement a = Exact(PoseLookingAt(eyes.right, p), p, 1e-9), b = Exact(PoseLookingAt(eyes.left, p), p, 1e-9);
     const int n = 4000;
     double sum = 0, sq = 0, stated = 0;
     for (int k = 0; k < n; ++k) {
@@ -114,21 +106,21 @@ TEST(StereoDepth, NoRangeWhereDisparityTellsNothingOrTwoThingsWereSeen) {
   const double sigma = kArcminToRad;
   // Far: 63 mm at 2 km is 6.5 arcsec of disparity, far below one arcminute's sigma.
   const Eigen::Vector3d far(2000.0, 0.0, 1.6);
-  StereoResult s = TriangulateRange(Exact(EyeAt(eyes.right, far), far, sigma), Exact(EyeAt(eyes.left, far), far, sigma), o, 0);
+  StereoResult s = TriangulateRange(Exact(PoseLookingAt(eyes.right, far), far, sigma), Exact(PoseLookingAt(eyes.left, far), far, sigma), o, 0);
   EXPECT_FALSE(s.range);
   EXPECT_EQ(s.failure, StereoFailure::kParallel);
   // No baseline.
   const Eigen::Vector3d p(2.0, 0.0, 1.6);
-  s = TriangulateRange(Exact(EyeAt(eyes.right, p), p, sigma), Exact(EyeAt(eyes.right, p), p, sigma), o, 0);
+  s = TriangulateRange(Exact(PoseLookingAt(eyes.right, p), p, sigma), Exact(PoseLookingAt(eyes.right, p), p, sigma), o, 0);
   EXPECT_EQ(s.failure, StereoFailure::kParallel);
   // The other eye saw something 1 degree higher: its line passes 3.5 cm from the dominant one's at 2 m.
   const Eigen::Vector3d above = eyes.left + RotationFromAzEl(0, DegToRad(1.0)) * (p - eyes.left);
-  s = TriangulateRange(Exact(EyeAt(eyes.right, p), p, sigma), Exact(EyeAt(eyes.left, p), above, sigma), o, 0);
+  s = TriangulateRange(Exact(PoseLookingAt(eyes.right, p), p, sigma), Exact(PoseLookingAt(eyes.left, p), above, sigma), o, 0);
   EXPECT_FALSE(s.range);
   EXPECT_EQ(s.failure, StereoFailure::kMismatch);
   // Lines that diverge (crossed the wrong way) meet behind the eyes.
   const Eigen::Vector3d left_of = eyes.left + Eigen::Vector3d(2.0, 0.2, 0.0), right_of = eyes.right + Eigen::Vector3d(2.0, -0.2, 0.0);
-  s = TriangulateRange(Exact(EyeAt(eyes.right, right_of), right_of, sigma), Exact(EyeAt(eyes.left, left_of), left_of, sigma), o, 0);
+  s = TriangulateRange(Exact(PoseLookingAt(eyes.right, right_of), right_of, sigma), Exact(PoseLookingAt(eyes.left, left_of), left_of, sigma), o, 0);
   EXPECT_FALSE(s.range);
   EXPECT_EQ(s.failure, StereoFailure::kBehind);
 }
@@ -180,7 +172,7 @@ TEST(StereoDepth, RenderedEyesMeasureDepthAsStereoAcuityPredicts) {
       const double y = rng.Uniform(-1, 1), z = rng.Uniform(-1, 1);  // in this order
       return Eigen::Vector3d(0.0, 0.004 * r * y, 0.004 * r * z);
     };
-    const Eigen::Isometry3d X_R = EyeAt(right, p + off()), X_L = EyeAt(left, p + off());
+    const Eigen::Isometry3d X_R = PoseLookingAt(right, p + off()), X_L = PoseLookingAt(left, p + off());
     const Detection a = detector.Detect(world.Render(camera, X_R, p, 2 * i).rgb.view(), FrameInfo(X_R, 0, 2 * i), std::nullopt);
     const Detection b = detector.Detect(world.Render(camera, X_L, p, 2 * i + 1).rgb.view(), FrameInfo(X_L, 0, 2 * i + 1), std::nullopt);
     ASSERT_TRUE(a.image_measurement && b.image_measurement) << i;

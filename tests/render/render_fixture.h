@@ -23,11 +23,7 @@ struct RenderFixture {
 
   // The eye at its place in the head, looking at `target`.
   Eigen::Isometry3d EyeLookingAt(const Eigen::Vector3d& target) const {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = EyePosition();
-    const Eigen::Vector2d d = AzElFromDirection(target - EyePosition());
-    X.linear() = RotationFromAzEl(d.x(), d.y());
-    return X;
+    return PoseLookingAt(EyePosition(), target);
   }
 
   render::Frame Render(const CameraModel& camera, const Eigen::Isometry3d& X_WE, const Eigen::Vector3d& p_ball,
