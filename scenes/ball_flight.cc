@@ -38,8 +38,21 @@ void Hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& m0, const Eigen::
 }
 }  // namespace
 
+// Before the release (a frame whose exposure opens before t = 0) the model run backwards from the
+// release, as the vacuum flight's closed form is: with drag too, the ball of the first frames is where the
+// observer's internal model of the flight puts it.
+void BallFlight::Backwards(double t, Eigen::Vector3d* p, Eigen::Vector3d* v) const {
+  *p = p0_, *v = v0_;
+  PropagateBallistic(model_, t, *p, *v);
+}
+
 Eigen::Vector3d BallFlight::PositionAt(double t) const {
   if (table_p_.empty()) return p0_ + v0_ * t + 0.5 * model_.g_W * t * t;
+  if (t < 0.0) {
+    Eigen::Vector3d p, v;
+    Backwards(t, &p, &v);
+    return p;
+  }
   const double x = std::clamp(t / kTableStep, 0.0, static_cast<double>(table_p_.size() - 2));
   const int i = static_cast<int>(x);
   Eigen::Vector3d p;
@@ -49,6 +62,11 @@ Eigen::Vector3d BallFlight::PositionAt(double t) const {
 
 Eigen::Vector3d BallFlight::VelocityAt(double t) const {
   if (table_p_.empty()) return v0_ + model_.g_W * t;
+  if (t < 0.0) {
+    Eigen::Vector3d p, v;
+    Backwards(t, &p, &v);
+    return v;
+  }
   const double x = std::clamp(t / kTableStep, 0.0, static_cast<double>(table_p_.size() - 2));
   const int i = static_cast<int>(x);
   Eigen::Vector3d v;

@@ -1,6 +1,7 @@
 #pragma once
 // The true flight of the ball: released at t = 0 from the launch position with the launch velocity,
-// under gravity and optional quadratic drag (core/ballistics.h). Only the renderer (to draw it) and the
+// under gravity and optional quadratic drag (core/ballistics.h); before t = 0 (an exposure that opens
+// before the release) the same flight run backwards, with drag as without. Only the renderer (to draw it) and the
 // scoring (to label and judge) read it.
 
 #include <optional>
@@ -27,6 +28,8 @@ class BallFlight {
   const BallisticParams& model() const { return model_; }
 
  private:
+  void Backwards(double t_s, Eigen::Vector3d* p, Eigen::Vector3d* v) const;
+
   BallisticParams model_;
   Eigen::Vector3d p0_, v0_;
   // With drag: states every kTableStep seconds, interpolated by cubic Hermite.

@@ -95,7 +95,7 @@ eyecatch_test(tools_test SOURCES tools/csv_table_test.cc
   ${PROJECT_SOURCE_DIR}/tools/eyecatch/csv_table.cc DEPS eyecatch::core)
 eyecatch_test(sim_test TRIALS WHOLE COST 40 SOURCES sim/closed_loop_test.cc sim/filter_replay_test.cc sim/trial_outcome_test.cc sim/meas_reason_test.cc
   sim/trial_writer_thread_test.cc sim/binocular_trial_test.cc sim/unknown_size_trial_test.cc
-  sim/looming_trial_test.cc DEPS eyecatch::sim TBB::tbb nlohmann_json::nlohmann_json)
+  sim/looming_trial_test.cc sim/option_matrix_test.cc DEPS eyecatch::sim TBB::tbb nlohmann_json::nlohmann_json)
 eyecatch_test(e2e_test COST 10 SOURCES e2e/cli_test.cc e2e/detect_test.cc e2e/emulated_cpu_test.cc e2e/catch_outputs_test.cc
               DEPS eyecatch::core eyecatch::render eyecatch::sim nlohmann_json::nlohmann_json opencv_videoio)
 eyecatch_test(batch_cli_test WHOLE COST 40 SOURCES e2e/batch_cli_test.cc DEPS eyecatch::render nlohmann_json::nlohmann_json)

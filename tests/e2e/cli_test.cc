@@ -173,10 +173,10 @@ TEST_F(Cli, NonFiniteStateEndsTheTrialAsANumericalFailure) {
                                  out.string() + " --inject-fault " + fault);
     EXPECT_EQ(r.code, 1) << r.out << r.err;  // a failed run, not a crash
     EXPECT_NE(r.out.find("numerical failure"), std::string::npos) << r.out;
-    const std::string json = Slurp(out / "trial.json");
-    EXPECT_NE(json.find("\"outcome\": \"numerical_failure\""), std::string::npos) << json;
-    EXPECT_NE(json.find("not finite at t = "), std::string::npos) << json;
-    EXPECT_NE(json.find("\"caught\": false"), std::string::npos);
+    const nlohmann::json trial = nlohmann::json::parse(Slurp(out / "trial.json"));
+    EXPECT_EQ(trial.value("outcome", ""), "numerical_failure");
+    EXPECT_NE(trial.value("outcome_reason", "").find("not finite at t = "), std::string::npos) << trial.dump();
+    EXPECT_EQ(trial.value("caught", true), false);
   }
 }
 
@@ -244,16 +244,16 @@ TEST_F(Cli, DecomposeFitsAnyCsvWithATimeColumn) {
                                out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("residual"), std::string::npos) << r.out;
-  const std::string json = Slurp(out / "decomposition.json");
-  for (const char* key : {"\"submovements\"", "\"onset_s\"", "\"duration_s\"", "\"amplitude\"", "\"residual\"", "\"rms\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
-  }
-  // The onsets, in order (the JSON lists them by onset).
+  const nlohmann::json json = nlohmann::json::parse(Slurp(out / "decomposition.json"));
+  EXPECT_LT(json.at("residual").at("rms").get<double>(), 1e-3);
+  // The onsets, in order (the JSON lists them by onset), with the bells' durations and amplitudes.
   std::vector<double> onsets;
-  for (std::size_t at = json.find("\"onset_s\": "); at != std::string::npos; at = json.find("\"onset_s\": ", at + 1)) {
-    onsets.push_back(std::stod(json.substr(at + 11)));
+  for (const nlohmann::json& s : json.at("submovements")) {
+    onsets.push_back(s.at("onset_s").get<double>());
+    EXPECT_GT(s.at("duration_s").get<double>(), 0.25) << s.dump();
+    EXPECT_GT(s.at("amplitude").get<double>(), 0.1) << s.dump();
   }
-  ASSERT_EQ(onsets.size(), 3u) << json;
+  ASSERT_EQ(onsets.size(), 3u) << json.dump();
   EXPECT_NEAR(onsets[0], 0.10, 0.01);
   EXPECT_NEAR(onsets[1], 0.35, 0.01);
   EXPECT_NEAR(onsets[2], 0.60, 0.01);

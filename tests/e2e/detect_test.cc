@@ -48,21 +48,27 @@ TEST_F(Detect, ScoresATrialsFramesAgainstItsTimeline) {
                           json.string() + " --quiet --require-inside 0.9");
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("inside 3 sigma"), std::string::npos) << r.out;
-  const std::string text = Slurp(json);
-  for (const char* key : {"\"frames\"", "\"measured\"", "\"score\"", "\"scored\"", "\"inside_3sigma_direction\"",
-                          "\"detections\"", "\"z\"", "\"R\"", "\"p_W\"", "\"truth\"", "\"direction_error_deg\""}) {
-    EXPECT_NE(text.find(key), std::string::npos) << key;
-  }
+  const nlohmann::json out = nlohmann::json::parse(Slurp(json));
   // Every frame of the trial was measured in the loop (the default trial, gated there); offline,
-  // ungated, the same pixels give a measurement for each of them too.
+  // ungated, the same pixels give a measurement for each of them too, scored against the timeline.
   const auto frames = std::distance(fs::directory_iterator(trial_ / "eye"), fs::directory_iterator{});
-  EXPECT_NE(text.find("\"frames\": " + std::to_string(frames)), std::string::npos);
-  EXPECT_NE(text.find("\"measured\": " + std::to_string(frames)), std::string::npos) << text.substr(0, 300);
+  EXPECT_EQ(out.at("frames").get<long>(), frames);
+  EXPECT_EQ(out.at("measured").get<long>(), frames);
+  EXPECT_GE(out.at("score").at("scored").get<long>(), frames - 2);
+  EXPECT_GE(out.at("score").at("inside_3sigma_direction").get<double>(), 0.9);
+  ASSERT_EQ(out.at("detections").size(), static_cast<std::size_t>(frames));
+  for (const nlohmann::json& d : out.at("detections")) {
+    EXPECT_EQ(d.at("z").size(), 3u);
+    EXPECT_EQ(d.at("R").size(), 3u);
+    EXPECT_EQ(d.at("p_W").size(), 3u);
+    if (d.contains("truth")) {
+      EXPECT_GE(d.at("truth").at("direction_error_deg").get<double>(), 0.0);
+    }
+  }
   // Without --out: the JSON on stdout.
   const RunResult p = Run("detect " + (trial_ / "eye" / "000003.png").string() + " --quiet");
   ASSERT_EQ(p.code, 0) << p.err;
-  EXPECT_EQ(p.out.front(), '{');
-  EXPECT_NE(p.out.find("\"detections\""), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(p.out).at("detections").size(), 1u);
 }
 
 TEST_F(Detect, LabelsAsJsonLinesToo) {
@@ -72,8 +78,9 @@ TEST_F(Detect, LabelsAsJsonLinesToo) {
   const RunResult r = Run("detect " + (trial_ / "eye" / "000003.png").string() + " --labels " + labels.string() +
                           " --quiet --require-inside 0.5");
   EXPECT_EQ(r.code, 1) << r.err;  // the check failed
-  EXPECT_NE(r.out.find("\"scored\": 1"), std::string::npos) << r.out.substr(0, 400);
-  EXPECT_NE(r.out.find("\"inside_3sigma\": false"), std::string::npos);
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out.at("score").at("scored").get<int>(), 1) << r.out.substr(0, 400);
+  EXPECT_EQ(out.at("detections").at(0).at("truth").at("inside_3sigma").get<bool>(), false);
 }
 
 TEST_F(Detect, BadInputExitsWithTwoNamingTheFileAndKey) {

@@ -242,7 +242,17 @@ TEST(Renderer, RecordedRaysAreTheRenderedOnes) {
   EXPECT_EQ(rays.primary_rays(), 64 * 48 * 4);
   EXPECT_GT(rays.shadow_rays(), 0);
   EXPECT_LT(rays.shadow_rays(), rays.primary_rays());
-  EXPECT_EQ(fx.renderer.TraceBare(rays), fx.renderer.TraceBare(rays));
+  // The bare loop meets what the renderer met (its checksum counts hits and occlusions): nothing in a
+  // view of the sky alone, and the same again for the same rays.
+  const std::uint64_t sum = fx.renderer.TraceBare(rays);
+  EXPECT_NE(sum, 0u);
+  EXPECT_EQ(fx.renderer.TraceBare(rays), sum);
+  RecordedRays sky;
+  const auto narrow = PinholeCamera::FromFieldOfView(64, 48, DegToRad(20));
+  const Eigen::Isometry3d up = fx.EyeLookingAt(fx.EyePosition() + Eigen::Vector3d(0.01, 0.0, 1.0));
+  fx.renderer.RecordRays(narrow, Exposure::Still(up, {ball, true, fx.pose.X_WL}), r, &sky);
+  EXPECT_EQ(sky.primary_rays(), rays.primary_rays());
+  EXPECT_EQ(fx.renderer.TraceBare(sky), 0u);
 }
 
 // Without EYECATCH_EMBREE_ISA the renderer runs the best ISA this CPU has; each other ISA it runs (pinned

@@ -8,6 +8,7 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/median.h"
 #include "motor/submovement_decomposition.h"
@@ -260,8 +261,12 @@ TEST(ClosedLoop, SameOutputWithAnyThreadCount) {
 TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
   const TrialResult& r = Default();
   EXPECT_EQ(r.filter, FilterKind::kUkf);
-  EXPECT_TRUE(std::isfinite(r.nees_mean));
-  EXPECT_TRUE(std::isfinite(r.nis_mean));
+  // Not overconfident: the mean NIS over the flight under the upper 95% bound of a mean of n chi-square(3)
+  // draws, the mean NEES under twice the 6 of a consistent filter (and neither degenerate).
+  EXPECT_GT(r.nis_mean, 0.5);
+  EXPECT_LT(r.nis_mean, 3.0 + 1.96 * std::sqrt(6.0 / r.measurements));
+  EXPECT_GT(r.nees_mean, 0.5);
+  EXPECT_LT(r.nees_mean, 12.0);
   EXPECT_LE(r.rejected_measurements, r.measurements / 10);  // the gate rejects outliers, not the track
   EXPECT_GT(r.reference_measurements, r.measurements / 2);
   EXPECT_LT(r.reference_position_rmse_m, 0.5 * r.position_rmse_m);
@@ -275,11 +280,12 @@ TEST(ClosedLoop, EstimatorReportsItsStatisticsAndTheOfflineReference) {
       EXPECT_NEAR(rec.meas_t_s, rec.t_s, 1e-9);  // no latency: measured and used at once
     }
   }
-  const std::string json = TrialJson(r);
-  for (const char* key : {"\"nis_mean\"", "\"rejected_measurements\"", "\"reference_position_rmse_m\"",
-                          "\"covariance_repairs\"", "\"filter\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
-  }
+  const nlohmann::json estimator = nlohmann::json::parse(TrialJson(r)).at("estimator");
+  EXPECT_EQ(estimator.at("filter"), "ukf");
+  EXPECT_EQ(estimator.at("nis_mean").get<double>(), r.nis_mean);
+  EXPECT_EQ(estimator.at("rejected_measurements").get<int>(), r.rejected_measurements);
+  EXPECT_EQ(estimator.at("reference_position_rmse_m").get<double>(), r.reference_position_rmse_m);
+  EXPECT_EQ(estimator.at("covariance_repairs").get<int>(), r.covariance_repairs);
 }
 
 // Visual latency: each measurement reaches the estimator at the first tick at least latency_s after
@@ -375,31 +381,6 @@ TEST(ClosedLoop, AcuityActsOnTheImageObserverToo) {
   const TrialResult& coarse = Trial({"perception.acuity_arcmin=30"});
   EXPECT_GT(coarse.position_rmse_m, 1.5 * Default().position_rmse_m);
 }
-
-// The person's defaults on the default throw with each eye, filter, hand and ball the scene offers: the
-// ball is caught, and the filter is not overconfident (its mean NIS over the flight under the upper 95%
-// bound of a mean of n chi-square(3) draws, its mean NEES under twice the 6 of a consistent filter).
-class EveryConfiguration : public ::testing::TestWithParam<std::vector<std::string>> {};
-
-TEST_P(EveryConfiguration, CatchesTheDefaultThrowConsistently) {
-  EYECATCH_SKIP_UNDER_ASAN("whole trials under the sanitizers (each part has its own tests there)");
-  std::vector<scenes::Override> overrides;
-  for (const auto& s : GetParam()) overrides.push_back(scenes::ParseOverride(s));
-  const TrialResult r = RunTrial(scenes::DefaultScene(overrides), RunOptions{});
-  EXPECT_EQ(ToString(r.outcome), "caught") << OutcomeReasonText(r);
-  ASSERT_GT(r.measurements, 10);
-  EXPECT_LT(r.nis_mean, 3.0 + 1.96 * std::sqrt(6.0 / r.measurements));
-  EXPECT_LT(r.nees_mean, 12.0);
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    ClosedLoop, EveryConfiguration,
-    ::testing::Values(std::vector<std::string>{"character.hand=left", "ball.launch.position=[5,-0.2,1.4]",
-                                               "ball.launch.target=[0.3,0.18,1.15]"},
-                      std::vector<std::string>{"eye.camera=pinhole"}, std::vector<std::string>{"eye.camera=fisheye"},
-                      std::vector<std::string>{"estimator.filter=kf"}, std::vector<std::string>{"estimator.filter=ekf"},
-                      std::vector<std::string>{"ball.drag_coefficient=0.5"}, std::vector<std::string>{"eye.exposure_s=0.01"},
-                      std::vector<std::string>{"eye.exposure_s=0.01", "perception.retinal_motion=true", "estimator.filter=ekf"}));
 
 }  // namespace
 }  // namespace eyecatch::sim
