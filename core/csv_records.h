@@ -3,6 +3,8 @@
 // quoted: "a, b" holds a comma, "say ""hi""" a doubled quote, and a quoted cell may span lines. For
 // the tables people export, blanks around an unquoted cell are trimmed and blanks around a quoted one
 // ignored; blank lines are skipped. Where each cell starts is kept, for messages naming line:column.
+// Written here rather than taken from a library: Debian's CSV parsers (libcsv, fast-cpp-csv-parser)
+// report neither where a cell starts nor where a bad quote is, and every bad-input message needs both.
 
 #include <string>
 #include <string_view>

@@ -44,6 +44,55 @@ constexpr int kSectors = 8;           // the background ring's sectors around th
 constexpr int kSectorMinPixels = 4;    // fewer ring pixels in a sector: it takes the whole ring's mean
 constexpr double kSectorChi2 = 30.0;   // chi-square, 3 dof, p < 1e-6
 
+// The ring's colour sums and pixel counts by sector around the cap.
+struct SectorSums {
+  std::array<Eigen::Vector3d, kSectors> sum;
+  std::array<int, kSectors> n{};
+  SectorSums() { sum.fill(Eigen::Vector3d::Zero()); }
+};
+
+// Each fit pixel's background, out->bg: a sector keeps its own mean only where it differs from the whole
+// ring's (out->G) beyond its noise (chi-square, 3 dof, p < 1e-6, under the sensor's variance there);
+// else, and with too few pixels to tell, the whole ring's, whose noise is smaller.
+void SectorBackgrounds(const SensorModel& sensor, const SectorSums& sums, internal::PooledPass* out) {
+  std::array<Eigen::Vector3d, kSectors> G_sector;
+  for (int i = 0; i < kSectors; ++i) {
+    G_sector[i] = out->G;
+    if (sums.n[i] < kSectorMinPixels) continue;
+    const Eigen::Vector3d mean = sums.sum[i] / sums.n[i];
+    double chi2 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double var = sensor.Variance(mean[c]) / sums.n[i] + sensor.Variance(out->G[c]) / out->ring;
+      chi2 += std::pow(mean[c] - out->G[c], 2) / std::max(1e-12, var);
+    }
+    if (chi2 > kSectorChi2) G_sector[i] = mean;
+  }
+  out->bg.resize(out->samples.size());
+  for (std::size_t i = 0; i < out->samples.size(); ++i) out->bg[i] = G_sector[static_cast<std::size_t>(out->sector[i])];
+}
+
+// Each pixel unmixed into the ball's colour direction c (any brightness: shading varies over the ball)
+// and its background G, weighted by its channels' noise W = Sigma^-1:
+//   p' = a c + beta G,  [a, beta] = (A^T W A)^-1 A^T W p',  alpha = 1 - beta,
+//   Var[alpha] = [(A^T W A)^-1]_11 ;
+// false where a background has the ball's colour (the unmixing is singular).
+bool UnmixPooled(const Eigen::Vector3d& c_ball, internal::PooledPass* out) {
+  Eigen::Matrix<double, 3, 2> A;
+  A.col(0) = c_ball;
+  out->var_alpha.resize(out->samples.size());
+  for (std::size_t i = 0; i < out->samples.size(); ++i) {
+    A.col(1) = out->bg[i];
+    const Eigen::Vector3d wdiag = out->var[i].cwiseMax(1e-9).cwiseInverse();
+    const Eigen::Matrix2d N = A.transpose() * wdiag.asDiagonal() * A;
+    if (!(std::abs(N.determinant()) > 1e-9 * N.trace() * N.trace())) return false;
+    const Eigen::Matrix2d Ninv = N.inverse();
+    const Eigen::Vector2d ab = Ninv * (A.transpose() * wdiag.cwiseProduct(out->colour[i]));
+    out->samples[i].alpha = static_cast<float>(1.0 - ab[1]);
+    out->var_alpha[i] = Ninv(1, 1);
+  }
+  return true;
+}
+
 }  // namespace
 
 void BallDetector::Impl::PoolWindow(const ImageView<const std::uint8_t>& rgb, const Window& w, int k, cv::Mat* raw,
@@ -132,10 +181,7 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   *out = internal::PooledPass{};
   out->box_pixels = (2 * k + 1) * (2 * k + 1);
   Eigen::Vector3d G = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, kSectors> G_sector;
-  std::array<int, kSectors> n_sector{};
-  G_sector.fill(Eigen::Vector3d::Zero());
-  std::vector<int>& sector = out->sector;
+  SectorSums ring;
   for (int y = 0; y < h; ++y) {
     const float* r = raw.ptr<float>(y);
     const float* m = pooled.ptr<float>(y);
@@ -145,8 +191,8 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
       // How far outside the cap's edge, in the pixel's own steps.
       const double phi = std::acos(std::clamp(static_cast<double>(a.dot(g.ray)), -1.0, 1.0));
       const double beyond = (phi - rho) / g.size;
-      const bool fit = beyond <= k + 3, ring = beyond >= k + 2 && beyond <= k + 5;
-      if (!fit && !ring) continue;
+      const bool fit = beyond <= k + 3, in_ring = beyond >= k + 2 && beyond <= k + 5;
+      if (!fit && !in_ring) continue;
       Eigen::Vector3d p, var, box;
       for (int c = 0; c < 3; ++c) {
         const double mc = m[3 * x + c];
@@ -157,9 +203,9 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
       }
       const double around = std::atan2(static_cast<double>(t2f.dot(g.ray)), static_cast<double>(t1f.dot(g.ray)));
       const int sec = std::clamp(static_cast<int>((around + kPi) / (2.0 * kPi) * kSectors), 0, kSectors - 1);
-      if (ring) G += p, ++out->ring, G_sector[sec] += p, ++n_sector[sec];
+      if (in_ring) G += p, ++out->ring, ring.sum[sec] += p, ++ring.n[sec];
       if (fit) {
-        sector.push_back(sec);
+        out->sector.push_back(sec);
         out->samples.push_back({g.ray, g.d_du, g.d_dv, g.solid_angle, 0.0f, true, g.reach});
         out->colour.push_back(p);
         out->box.push_back(box);
@@ -169,42 +215,8 @@ bool BallDetector::Impl::PooledPixels(const ImageView<const std::uint8_t>& rgb, 
   }
   if (out->ring < 8 || out->samples.size() < 8) return false;
   out->G = G / out->ring;
-  // A sector keeps its own mean only where it differs from the whole ring's beyond its noise (chi-square,
-  // 3 dof, p < 1e-6, under the sensor's variance there); else, and with too few pixels to tell, the
-  // whole ring's, whose noise is smaller.
-  for (int i = 0; i < kSectors; ++i) {
-    if (n_sector[i] < kSectorMinPixels) {
-      G_sector[i] = out->G;
-      continue;
-    }
-    const Eigen::Vector3d mean = G_sector[i] / n_sector[i];
-    double chi2 = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double var = o_.sensor.Variance(mean[c]) / n_sector[i] + o_.sensor.Variance(out->G[c]) / out->ring;
-      chi2 += std::pow(mean[c] - out->G[c], 2) / std::max(1e-12, var);
-    }
-    G_sector[i] = chi2 > kSectorChi2 ? mean : out->G;
-  }
-  out->bg.resize(out->samples.size());
-  for (std::size_t i = 0; i < out->samples.size(); ++i) out->bg[i] = G_sector[static_cast<std::size_t>(sector[i])];
-  // Each pixel unmixed into the ball's colour direction c (any brightness: shading varies over the
-  // ball) and the background G, weighted by its channels' noise W = Sigma^-1:
-  //   p' = a c + beta G,  [a, beta] = (A^T W A)^-1 A^T W p',  alpha = 1 - beta,
-  //   Var[alpha] = [(A^T W A)^-1]_11 .
-  Eigen::Matrix<double, 3, 2> A;
-  A.col(0) = c_ball_.cast<double>();
-  out->var_alpha.resize(out->samples.size());
-  for (std::size_t i = 0; i < out->samples.size(); ++i) {
-    A.col(1) = out->bg[i];
-    const Eigen::Vector3d wdiag = out->var[i].cwiseMax(1e-9).cwiseInverse();
-    const Eigen::Matrix2d N = A.transpose() * wdiag.asDiagonal() * A;
-    if (!(std::abs(N.determinant()) > 1e-9 * N.trace() * N.trace())) return false;  // background of the ball's colour
-    const Eigen::Matrix2d Ninv = N.inverse();
-    const Eigen::Vector2d ab = Ninv * (A.transpose() * wdiag.cwiseProduct(out->colour[i]));
-    out->samples[i].alpha = static_cast<float>(1.0 - ab[1]);
-    out->var_alpha[i] = Ninv(1, 1);
-  }
-  return true;
+  SectorBackgrounds(o_.sensor, ring, out);
+  return UnmixPooled(c_ball_.cast<double>(), out);
 }
 
 namespace {

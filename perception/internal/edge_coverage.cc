@@ -184,6 +184,127 @@ struct CoverageScratch {
   std::vector<RegionPixel> pixels;
 };
 
+// One measurement's inputs and scratch: the region's colours, the ball's colour direction, the blob's
+// centroid and pixel count.
+struct CoverageJob {
+  const RegionColour& colour;
+  Eigen::Vector3f cb;
+  int w, h;
+  const std::vector<std::uint8_t>& blob;
+  const std::vector<std::uint8_t>& other;
+  Eigen::Vector2d centroid;
+  int count;
+  CoverageScratch& s;
+
+  // s.pixels unmixed against `ring` into s.alpha, s.ball and s.ok.
+  void Unmix(RingBackground& ring) const {
+    s.alpha.resize(s.pixels.size()), s.ball.resize(s.pixels.size()), s.ok.resize(s.pixels.size());
+    ring.Unmix(s.pixels, centroid, cb, s.alpha.data(), s.ball.data(), s.ok.data());
+  }
+  std::size_t Index(const RegionPixel& p) const { return static_cast<std::size_t>(p.y) * w + p.x; }
+};
+
+// The blob's centroid (exact integer sums, so the same as summing in double) and pixel count.
+Eigen::Vector2d BlobCentroid(const std::vector<std::uint8_t>& blob, int w, int h, int* count) {
+  std::int64_t sum_x = 0, sum_y = 0;
+  int n = 0;
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = blob.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const int on = row[x] != 0;  // without a branch: a blob's rows switch twice
+      sum_x += on * x, sum_y += on * y, n += on;
+    }
+  }
+  *count = n;
+  return Eigen::Vector2d(static_cast<double>(sum_x), static_cast<double>(sum_y)) / std::max(1, n);
+}
+
+// One pass of the soft blob's growth: the pixels just outside `set` (not another blob) unmixed against
+// the ring beyond it, those that join marked in set and grown_alpha; false when none joins.
+bool GrowOnce(const CoverageJob& j, float ball_ref, std::vector<std::uint8_t>& set, std::vector<float>& grown_alpha) {
+  constexpr float kTail = 0.15f, kRise = 0.1f;
+  const int w = j.w, h = j.h;
+  CoverageScratch& s = j.s;
+  ChessboardDistance(set, w, h, false, false, &s.d);
+  RingBackground ring(j.colour, w, h, s.d, j.other, s.ring);
+  s.pixels.clear(), s.parents.clear();
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (s.d[i] != 1 || j.other[i]) continue;
+      float parent = 0.0f;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+          if (set[yy * w + xx]) parent = std::max(parent, grown_alpha[yy * w + xx]);
+        }
+      }
+      s.pixels.push_back({x, y}), s.parents.push_back(parent);
+    }
+  }
+  j.Unmix(ring);
+  bool added = false;
+  for (std::size_t k = 0; k < s.pixels.size(); ++k) {
+    const float a = s.alpha[k];
+    if (s.ok[k] && a > kTail && a < s.parents[k] + kRise && s.ball[k] > 0.5f * a * ball_ref) {
+      const std::size_t i = j.Index(s.pixels[k]);
+      set[i] = 1, grown_alpha[i] = a, added = true;
+    }
+  }
+  return added;
+}
+
+// The soft blob: a streak's tail (the ball swept over the exposure covers its pixels only part of the
+// time, too little to pass the chroma test) reaches beyond the edge band; unmixed against a ring that
+// lies on it, the band's coverage would be too low and the tail's lost. Grown from the band outwards,
+// one pixel at a time, by the pixels that unmix to a clear share of the ball (alpha over kTail, with the
+// ball's radiance behind it at least half the blob's: a dark texture unmixes to some alpha with no ball
+// in it) that fade (no more than kRise above their neighbours in the set: a tail fades outwards, a
+// texture does not), each against the ring beyond the set so far. A sharp edge does not grow (its band
+// ends the coverage), so then nothing changes. When it grows, c.outside is taken from the grown set.
+void GrowSoftBlob(const CoverageJob& j, int max_growth, EdgeCoverage* c) {
+  const int w = j.w, h = j.h;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  // The blob's mean radiance along the ball's colour.
+  float ball_ref = 0.0f;
+  ForEachSet(j.blob.data(), w, h, [&](int x, int y) { ball_ref += j.cb.dot(j.colour.At(x, y)); });
+  ball_ref /= static_cast<float>(std::max(1, j.count));
+  if (!(ball_ref > 0.0f)) return;
+  std::vector<std::uint8_t>& set = j.s.set;
+  std::vector<float>& grown_alpha = j.s.grown_alpha;
+  set.resize(n), grown_alpha.assign(n, 1.0f);  // the band's counts as 1
+  for (std::size_t i = 0; i < n; ++i) set[i] = c->outside[i] <= 1;
+  bool grown = false;
+  for (int pass = 0; pass < max_growth && GrowOnce(j, ball_ref, set, grown_alpha); ++pass) grown = true;
+  if (!grown) return;
+  ChessboardDistance(set, w, h, false, false, &c->outside);
+  c->grown = true;
+  for (int y = 0; y < h && !c->reaches_region_edge; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (set[y * w + x] && (x < 5 || y < 5 || x >= w - 5 || y >= h - 5)) {
+        c->reaches_region_edge = true;
+        break;
+      }
+    }
+  }
+}
+
+// Near the blob (dilated by a pixel): alpha 1 in its interior (eroded by a pixel), else in the band
+// (measured next).
+void MarkBand(std::size_t n, EdgeCoverage* c) {
+  c->alpha.resize(n), c->band.resize(n);
+  const std::uint8_t *__restrict d_out = c->outside.data(), *__restrict d_in = c->inside.data();
+  float* __restrict a = c->alpha.data();
+  std::uint8_t* __restrict band = c->band.data();
+  std::uint8_t any_interior = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t near = d_out[i] <= 1, interior = d_in[i] >= 2;
+    a[i] = (near & interior) ? 1.0f : 0.0f;
+    band[i] = near & !interior;
+    any_interior |= near & interior;
+  }
+  c->resolved = any_interior != 0;
+}
+
 }  // namespace
 
 void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, int w, int h,
@@ -195,131 +316,35 @@ void MeasureCoverage(const ImageView<const std::uint8_t>& rgb, int x0, int y0, i
   const std::size_t n = static_cast<std::size_t>(w) * h;
   ChessboardDistance(blob, w, h, true, /*complement=*/true, &c.inside);
   const RegionColour colour(rgb, x0, y0, chroma.linear_table());
-  const Eigen::Vector3f cb = chroma.ball_direction();
-  std::int64_t sum_x = 0, sum_y = 0;  // exact, so the same as summing in double
   int count = 0;
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = blob.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const int on = row[x] != 0;  // without a branch: a blob's rows switch twice
-      sum_x += on * x, sum_y += on * y, count += on;
-    }
-  }
-  const Eigen::Vector2d centroid =
-      Eigen::Vector2d(static_cast<double>(sum_x), static_cast<double>(sum_y)) / std::max(1, count);
-
-  // The soft blob: a streak's tail (the ball swept over the exposure covers its pixels only part of
-  // the time, too little to pass the chroma test) reaches beyond the edge band; unmixed against a ring
-  // that lies on it, the band's coverage would be too low and the tail's lost. Grown from the band
-  // outwards, one pixel at a time, by the pixels that unmix to a clear share of the ball (alpha over
-  // kTail, with the ball's radiance behind it at least half the blob's: a dark texture unmixes to some
-  // alpha with no ball in it) that fades (no more than kRise above its neighbours in the set: a tail
-  // fades outwards, a texture does not), each against the ring beyond the set so far. A sharp edge
-  // does not grow (its band ends the coverage), so then nothing changes.
-  constexpr float kTail = 0.15f, kRise = 0.1f;
-  std::vector<std::uint8_t>& outside = c.outside;
-  ChessboardDistance(blob, w, h, false, false, &outside);
-  std::vector<RegionPixel>& pixels = s.pixels;  // those to unmix
-  std::vector<float>&alpha = s.alpha, &ball = s.ball;
-  std::vector<std::uint8_t>& ok = s.ok;
-  auto unmix = [&](RingBackground& ring) {
-    alpha.resize(pixels.size()), ball.resize(pixels.size()), ok.resize(pixels.size());
-    ring.Unmix(pixels, centroid, cb, alpha.data(), ball.data(), ok.data());
-  };
-  // The blob's mean radiance along the ball's colour (only a growing band needs it).
-  float ball_ref = 0.0f;
-  if (max_growth > 0) {
-    ForEachSet(blob.data(), w, h, [&](int x, int y) { ball_ref += cb.dot(colour.At(x, y)); });
-    ball_ref /= static_cast<float>(std::max(1, count));
-  }
-  if (max_growth > 0 && ball_ref > 0.0f) {
-    std::vector<std::uint8_t>& set = s.set;
-    std::vector<float>& grown_alpha = s.grown_alpha;
-    set.resize(n), grown_alpha.assign(n, 1.0f);  // the band's counts as 1
-    for (std::size_t i = 0; i < n; ++i) set[i] = outside[i] <= 1;
-    bool grown = false;
-    std::vector<float>& parents = s.parents;
-    std::vector<std::uint8_t>& d = s.d;
-    for (int pass = 0; pass < max_growth; ++pass) {
-      ChessboardDistance(set, w, h, false, false, &d);
-      RingBackground ring(colour, w, h, d, other, s.ring);
-      pixels.clear(), parents.clear();
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          const std::size_t i = static_cast<std::size_t>(y) * w + x;
-          if (d[i] != 1 || other[i]) continue;
-          float parent = 0.0f;
-          for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
-            for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
-              if (set[yy * w + xx]) parent = std::max(parent, grown_alpha[yy * w + xx]);
-            }
-          }
-          pixels.push_back({x, y}), parents.push_back(parent);
-        }
-      }
-      unmix(ring);
-      bool added = false;
-      for (std::size_t k = 0; k < pixels.size(); ++k) {
-        const float a = alpha[k];
-        if (ok[k] && a > kTail && a < parents[k] + kRise && ball[k] > 0.5f * a * ball_ref) {
-          const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
-          set[i] = 1, grown_alpha[i] = a, added = true;
-        }
-      }
-      if (!added) break;
-      grown = true;
-    }
-    if (grown) {
-      ChessboardDistance(set, w, h, false, false, &outside);
-      c.grown = true;
-      for (int y = 0; y < h && !c.reaches_region_edge; ++y) {
-        for (int x = 0; x < w; ++x) {
-          if (set[y * w + x] && (x < 5 || y < 5 || x >= w - 5 || y >= h - 5)) {
-            c.reaches_region_edge = true;
-            break;
-          }
-        }
-      }
-    }
-  }
+  const Eigen::Vector2d centroid = BlobCentroid(blob, w, h, &count);
+  const CoverageJob j{colour, chroma.ball_direction(), w, h, blob, other, centroid, count, s};
+  ChessboardDistance(blob, w, h, false, false, &c.outside);
+  if (max_growth > 0) GrowSoftBlob(j, max_growth, &c);
   RingBackground background(colour, w, h, c.outside, other, s.ring);
-  // Near the blob (dilated by a pixel): 1 in its interior (eroded by a pixel), else in the band.
-  c.alpha.resize(n), c.band.resize(n);
-  {
-    const std::uint8_t *__restrict d_out = c.outside.data(), *__restrict d_in = c.inside.data();
-    float* __restrict a = c.alpha.data();
-    std::uint8_t* __restrict band = c.band.data();
-    std::uint8_t any_interior = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint8_t near = d_out[i] <= 1, interior = d_in[i] >= 2;
-      a[i] = (near & interior) ? 1.0f : 0.0f;
-      band[i] = near & !interior;
-      any_interior |= near & interior;
-    }
-    c.resolved = any_interior != 0;
-  }
-  pixels.clear();
-  ForEachSet(c.band.data(), w, h, [&](int x, int y) { pixels.push_back({x, y}); });
+  MarkBand(n, &c);
   // The band's pixels against the nearest side of the ring, outwards from the blob's centroid.
-  unmix(background);
-  for (std::size_t k = 0; k < pixels.size(); ++k) {
-    const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
-    c.alpha[i] = ok[k] ? std::clamp(alpha[k], -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
+  s.pixels.clear();
+  ForEachSet(c.band.data(), w, h, [&](int x, int y) { s.pixels.push_back({x, y}); });
+  j.Unmix(background);
+  for (std::size_t k = 0; k < s.pixels.size(); ++k) {
+    const std::size_t i = j.Index(s.pixels[k]);
+    c.alpha[i] = s.ok[k] ? std::clamp(s.alpha[k], -0.5f, 1.5f) : (blob[i] ? 1.0f : 0.0f);
   }
   c.swept_alpha.clear();
   if (!unmix_interior) return;
+  // The interior too, where a streak's ball was there for part of the exposure only.
   c.swept_alpha = c.alpha;
-  pixels.clear();
+  s.pixels.clear();
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (c.outside[i] <= 1 && c.inside[i] >= 2) pixels.push_back({x, y});
+      if (c.outside[i] <= 1 && c.inside[i] >= 2) s.pixels.push_back({x, y});
     }
   }
-  unmix(background);
-  for (std::size_t k = 0; k < pixels.size(); ++k) {
-    const std::size_t i = static_cast<std::size_t>(pixels[k].y) * w + pixels[k].x;
-    if (ok[k]) c.swept_alpha[i] = std::clamp(alpha[k], -0.5f, 1.5f);
+  j.Unmix(background);
+  for (std::size_t k = 0; k < s.pixels.size(); ++k) {
+    if (s.ok[k]) c.swept_alpha[j.Index(s.pixels[k])] = std::clamp(s.alpha[k], -0.5f, 1.5f);
   }
 }
 
