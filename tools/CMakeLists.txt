@@ -11,7 +11,10 @@ target_sources(eyecatch PRIVATE eyecatch/coco_results.cc)  # detect --format coc
 eyecatch_fast_compile(eyecatch <CLI/CLI.hpp> <nlohmann/json.hpp>)
 set_target_properties(eyecatch PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 
-# Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path.
+# Plot scripts live next to the program (build/<preset>/share/eyecatch), found from its own path, and so
+# do regress's references: a link to the source tree's, so the build-tree program run anywhere checks
+# (and --update writes) the references of its checkout, as an installed one reads its installed copy.
 foreach(script plot_trial.py plot_batch.py plot_sweep.py plot_decomposition.py)
   configure_file(plots/${script} ${CMAKE_BINARY_DIR}/share/eyecatch/${script} COPYONLY)
 endforeach()
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tests/golden ${CMAKE_BINARY_DIR}/share/eyecatch/golden SYMBOLIC)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the build to a temporary prefix and uses it as a user would: the installed program runs the
-# default catch from outside the source tree (its trial.json is the reference) and finds its installed
-# references; examples/consumer is configured against the prefix with find_package(eyecatch), built
+# default catch from outside the source tree (its trial.json is the reference) and passes `regress`
+# against its installed references (and the build tree's program against its checkout's); examples/consumer is configured against the prefix with find_package(eyecatch), built
 # with the default flags and with -march=native (AVX-512 here: another Eigen alignment than the
 # library's unless the exported definitions pin it), and each build must report exactly the reference
 # outcome and numbers.
@@ -30,6 +30,10 @@ if find "$prefix/include" -name internal | grep -q .; then fail "internal header
 cd "$tmp"
 "$prefix/bin/eyecatch" regress --help | grep -q -- "$prefix/share/eyecatch/golden" ||
   fail "the installed eyecatch regress does not default to $prefix/share/eyecatch/golden"
+"$prefix/bin/eyecatch" regress --quiet > "$tmp/regress.log" || { cat "$tmp/regress.log"; fail "the installed regress failed"; }
+# So does the build tree's program (its share/eyecatch links the checkout's references).
+"$build/bin/eyecatch" regress --quiet > "$tmp/regress_build.log" ||
+  { cat "$tmp/regress_build.log"; fail "the build tree's regress, run outside the checkout, failed"; }
 "$prefix/bin/eyecatch" catch --out "$tmp/ref" --set output.eye_frames=false --set output.video=false \
   --set output.plots=false > /dev/null
 

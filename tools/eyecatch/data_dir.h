@@ -11,7 +11,8 @@ namespace eyecatch::tools {
 std::filesystem::path DataDir();
 
 // The default reference directory of `regress`: tests/golden of the source tree the program is run
-// from, else the installed copy (DataDir()/golden), else tests/golden (which then reports as missing).
+// from, else the program's own copy (DataDir()/golden: installed, or in the build tree a link to its
+// checkout's), else tests/golden (which then reports as missing).
 std::filesystem::path DefaultGoldenDir();
 
 }  // namespace eyecatch::tools
