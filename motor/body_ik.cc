@@ -67,87 +67,107 @@ class PalmSolver {
     const Eigen::Matrix<double, 3, kNumJoints> Jp_full = body_.PalmJacobian(pose, side_);
     const Eigen::Matrix<double, 3, kNumJoints> Jw_full = body_.PalmAngularJacobian(pose, side_);
     const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
-    TaskJacobian Jp0, Jn0;
+    Tasks t;
     for (int k = 0; k < kDof; ++k) {
-      Jp0.col(k) = Jp_full.col(index_[k]);
-      Jn0.col(k) = across * Jw_full.col(index_[k]);  // only rotations across the normal turn it
+      t.Jp0.col(k) = Jp_full.col(index_[k]);
+      t.Jn0.col(k) = across * Jw_full.col(index_[k]);  // only rotations across the normal turn it
     }
     const double e_norm = e_p.norm();
-    const Eigen::Vector3d e_step = e_norm > kMaxTravel ? Eigen::Vector3d(e_p * (kMaxTravel / e_norm)) : e_p;
-
-    // Position first. Joints its step would push past a limit are frozen there, and the step solved
-    // again without them. The arm tries alone first; the (weighted) torso joins only when the arm
-    // cannot make the step (out of reach, or at its limits).
-    DofVector active, dq_p;
-    auto position_step = [&](const DofVector& joints) {
-      active = joints;
-      for (int pass = 0; pass <= kDof; ++pass) {
-        const TaskJacobian Jp = Jp0 * active.asDiagonal();
-        dq_p = active.asDiagonal() * (DampedPinv<3>(Jp, o_.damping) * e_step);
-        if (!Freeze(q, dq_p, active)) break;
-      }
-      return (e_step - Jp0 * dq_p).norm();  // what the linearised step leaves undone
-    };
-    DofVector arm_only = weight_;
-    arm_only.head<3>().setZero();
-    if (position_step(arm_only) > kArmShortfall * e_step.norm() + 1e-6 && weight_.head<3>().any()) position_step(weight_);
+    t.e_step = e_norm > kMaxTravel ? Eigen::Vector3d(e_p * (kMaxTravel / e_norm)) : e_p;
+    DofVector active;
+    const DofVector dq_p = PositionStep(q, t, &active);
     DofVector dq = dq_p;
-
-    if (lower) {
-      // The palm normal in the position task's null space (turned by the arm), then the posture in the
-      // null space of both, over the joints these would not push past a limit.
-      Eigen::Vector3d e_n = Eigen::Vector3d::Zero();
-      if (target_.normal_W) {
-        const Eigen::Vector3d axis = n.cross(*target_.normal_W);
-        if (axis.norm() > 1e-12) e_n = axis.normalized() * std::min(AngleBetweenUnit(n, *target_.normal_W), kMaxTurn);
-      }
-      // Posture: a pull toward rest (once per solve) and, every iteration, a push out of the margin
-      // near each joint limit, so that the tasks keep room to move instead of pinning a joint.
-      DofVector posture = DofVector::Zero();
-      for (int k = 0; k < kDof; ++k) {
-        const int j = index_[k];
-        if (with_posture) posture[k] = o_.posture_gain * (body_.rest()[j] - q[j]);
-        const double lo = body_.lower_limits()[j], hi = body_.upper_limits()[j];
-        const double margin = kLimitMargin * (hi - lo);
-        if (q[j] - lo < margin) posture[k] += kLimitPush * (margin - (q[j] - lo));
-        if (hi - q[j] < margin) posture[k] -= kLimitPush * (margin - (hi - q[j]));
-      }
-      // The arm alone turns the palm (its six joints suffice for position and normal; the torso is
-      // for reach), then the posture pulls every joint toward rest without disturbing either task.
-      DofVector lower_active = active, dq_l = DofVector::Zero();
-      for (int pass = 0; pass <= kDof; ++pass) {
-        DofVector arm = lower_active;
-        arm.head<3>().setZero();
-        DofVector z = DofVector::Zero();
-        if (target_.normal_W) {
-          const TaskJacobian Jp = Jp0 * arm.asDiagonal(), Jn = Jn0 * arm.asDiagonal();
-          const DofMatrix N = DofMatrix::Identity() - DampedPinv<3>(Jp, o_.damping) * Jp;
-          z = arm.asDiagonal() * (DampedPinv<3>(TaskJacobian(Jn * N), o_.normal_damping) * (e_n - Jn0 * dq_p));
-        }
-        // The posture of the arm is resolved by the arm alone (else the torso would twist to rest the
-        // wrist); the torso's, with the arm making up for it.
-        auto null_space = [&](const DofVector& joints) {
-          const auto S = joints.asDiagonal();
-          Eigen::Matrix<double, 6, kDof> A;
-          A << Jp0 * S, (target_.normal_W ? TaskJacobian(Jn0 * S) : TaskJacobian(TaskJacobian::Zero()));
-          return DofMatrix(DofMatrix::Identity() - DampedPinv<6>(A, o_.damping) * A);
-        };
-        DofVector arm_posture = posture, torso_posture = posture;
-        arm_posture.head<3>().setZero();
-        torso_posture.tail<kDof - 3>().setZero();
-        const auto S = lower_active.asDiagonal();
-        dq_l = z + arm.asDiagonal() * (null_space(arm) * (arm.asDiagonal() * arm_posture)) +
-               S * (null_space(lower_active) * (S * torso_posture));
-        if (!Freeze(q + Expand(dq_p), dq_l, lower_active)) break;
-      }
-      dq += dq_l;
-    }
+    if (lower) dq += LowerStep(q, t, n, dq_p, active, Posture(q, with_posture));
     const double biggest = dq.cwiseAbs().maxCoeff();
     if (biggest > kMaxJointStep) dq *= kMaxJointStep / biggest;
     return body_.Clamp(q + Expand(dq));
   }
 
  private:
+  // The tasks' Jacobians over the solver's joints (the normal's: rotations across it) and the
+  // position step asked for.
+  struct Tasks {
+    TaskJacobian Jp0, Jn0;
+    Eigen::Vector3d e_step;
+  };
+
+  // Position first. Joints its step would push past a limit are frozen there, and the step solved
+  // again without them. The arm tries alone first; the (weighted) torso joins only when the arm
+  // cannot make the step (out of reach, or at its limits). *active: the joints left free.
+  DofVector PositionStep(const JointVector& q, const Tasks& t, DofVector* active) const {
+    DofVector dq_p;
+    auto position_step = [&](const DofVector& joints) {
+      *active = joints;
+      for (int pass = 0; pass <= kDof; ++pass) {
+        const TaskJacobian Jp = t.Jp0 * active->asDiagonal();
+        dq_p = active->asDiagonal() * (DampedPinv<3>(Jp, o_.damping) * t.e_step);
+        if (!Freeze(q, dq_p, *active)) break;
+      }
+      return (t.e_step - t.Jp0 * dq_p).norm();  // what the linearised step leaves undone
+    };
+    DofVector arm_only = weight_;
+    arm_only.head<3>().setZero();
+    if (position_step(arm_only) > kArmShortfall * t.e_step.norm() + 1e-6 && weight_.head<3>().any()) {
+      position_step(weight_);
+    }
+    return dq_p;
+  }
+
+  // Posture: a pull toward rest (once per solve) and, every iteration, a push out of the margin near
+  // each joint limit, so that the tasks keep room to move instead of pinning a joint.
+  DofVector Posture(const JointVector& q, bool with_posture) const {
+    DofVector posture = DofVector::Zero();
+    for (int k = 0; k < kDof; ++k) {
+      const int j = index_[k];
+      if (with_posture) posture[k] = o_.posture_gain * (body_.rest()[j] - q[j]);
+      const double lo = body_.lower_limits()[j], hi = body_.upper_limits()[j];
+      const double margin = kLimitMargin * (hi - lo);
+      if (q[j] - lo < margin) posture[k] += kLimitPush * (margin - (q[j] - lo));
+      if (hi - q[j] < margin) posture[k] -= kLimitPush * (margin - (hi - q[j]));
+    }
+    return posture;
+  }
+
+  // The palm normal in the position task's null space (turned by the arm), then the posture in the
+  // null space of both, over the joints these would not push past a limit. The arm alone turns the
+  // palm (its six joints suffice for position and normal; the torso is for reach), then the posture
+  // pulls every joint toward rest without disturbing either task.
+  DofVector LowerStep(const JointVector& q, const Tasks& t, const Eigen::Vector3d& n, const DofVector& dq_p,
+                      const DofVector& active, const DofVector& posture) const {
+    Eigen::Vector3d e_n = Eigen::Vector3d::Zero();
+    if (target_.normal_W) {
+      const Eigen::Vector3d axis = n.cross(*target_.normal_W);
+      if (axis.norm() > 1e-12) e_n = axis.normalized() * std::min(AngleBetweenUnit(n, *target_.normal_W), kMaxTurn);
+    }
+    // The posture of the arm is resolved by the arm alone (else the torso would twist to rest the
+    // wrist); the torso's, with the arm making up for it.
+    auto null_space = [&](const DofVector& joints) {
+      const auto S = joints.asDiagonal();
+      Eigen::Matrix<double, 6, kDof> A;
+      A << t.Jp0 * S, (target_.normal_W ? TaskJacobian(t.Jn0 * S) : TaskJacobian(TaskJacobian::Zero()));
+      return DofMatrix(DofMatrix::Identity() - DampedPinv<6>(A, o_.damping) * A);
+    };
+    DofVector arm_posture = posture, torso_posture = posture;
+    arm_posture.head<3>().setZero();
+    torso_posture.tail<kDof - 3>().setZero();
+    DofVector lower_active = active, dq_l = DofVector::Zero();
+    for (int pass = 0; pass <= kDof; ++pass) {
+      DofVector arm = lower_active;
+      arm.head<3>().setZero();
+      DofVector z = DofVector::Zero();
+      if (target_.normal_W) {
+        const TaskJacobian Jp = t.Jp0 * arm.asDiagonal(), Jn = t.Jn0 * arm.asDiagonal();
+        const DofMatrix N = DofMatrix::Identity() - DampedPinv<3>(Jp, o_.damping) * Jp;
+        z = arm.asDiagonal() * (DampedPinv<3>(TaskJacobian(Jn * N), o_.normal_damping) * (e_n - t.Jn0 * dq_p));
+      }
+      const auto S = lower_active.asDiagonal();
+      dq_l = z + arm.asDiagonal() * (null_space(arm) * (arm.asDiagonal() * arm_posture)) +
+             S * (null_space(lower_active) * (S * torso_posture));
+      if (!Freeze(q + Expand(dq_p), dq_l, lower_active)) break;
+    }
+    return dq_l;
+  }
+
   // Freezes (zeroes the weight of) active joints that q + dq would take past a limit; true if any.
   bool Freeze(const JointVector& q, const DofVector& dq, DofVector& active) const {
     bool froze = false;

@@ -70,6 +70,48 @@ std::uint8_t SrgbByte(double x) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * 255.0));
 }
 
+// Each pixel's ray, its steps across the pixel, solid angle, size and reach (zero where invalid).
+std::vector<internal::PixelGeometry> PixelGeometries(const CameraModel& camera) {
+  const int W = camera.width(), H = camera.height();
+  std::vector<internal::PixelGeometry> px(static_cast<std::size_t>(W) * H);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const Eigen::Vector2d uv(x, y);
+      if (!camera.IsValidPixel(uv)) continue;
+      internal::PixelGeometry& p = px[static_cast<std::size_t>(y) * W + x];
+      const Eigen::Vector3d du = camera.PixelToRay(uv + Eigen::Vector2d(0.5, 0)) - camera.PixelToRay(uv - Eigen::Vector2d(0.5, 0));
+      const Eigen::Vector3d dv = camera.PixelToRay(uv + Eigen::Vector2d(0, 0.5)) - camera.PixelToRay(uv - Eigen::Vector2d(0, 0.5));
+      p.ray = camera.PixelToRay(uv).cast<float>();
+      p.d_du = du.cast<float>();
+      p.d_dv = dv.cast<float>();
+      p.solid_angle = static_cast<float>(du.cross(dv).norm());
+      p.size = static_cast<float>(std::max(du.norm(), dv.norm()));
+      p.reach = static_cast<float>(du.norm() + dv.norm());
+    }
+  }
+  return px;
+}
+
+// The cone about the visual axis that the image holds: the least angle of its border, sampled every
+// quarter pixel, less two of its pixels for the gaps between samples (0 when the axis is not in the
+// image). Exact for the models here, whose image is star-shaped about the axis; past its last valid
+// pixel the foveated retina sees nothing further out.
+double InscribedAngle(const CameraModel& camera) {
+  const auto centre = camera.RayToPixel(Eigen::Vector3d::UnitX());
+  if (!centre || !camera.IsValidPixel(*centre)) return 0.0;
+  const int W = camera.width(), H = camera.height();
+  double least = 0.5 * kPi;
+  auto probe = [&](double u, double v) {
+    const Eigen::Vector2d uv(u, v);
+    if (!camera.IsValidPixel(uv)) return;
+    const double angle = std::acos(std::clamp(camera.PixelToRay(uv).x(), -1.0, 1.0));
+    least = std::min(least, angle - 2.0 * camera.PixelAngularSize(uv));
+  };
+  for (int i = 0; i <= 4 * W; ++i) probe(-0.5 + 0.25 * i, -0.5), probe(-0.5 + 0.25 * i, H - 0.5);
+  for (int j = 0; j <= 4 * H; ++j) probe(-0.5, -0.5 + 0.25 * j), probe(W - 0.5, -0.5 + 0.25 * j);
+  return std::max(0.0, least);
+}
+
 }  // namespace
 
 BallDetector::Impl::~Impl() = default;  // binned_'s Binned is complete here (detector_impl.h)
@@ -85,22 +127,7 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
   // trials instead. Set once per process, before the first detection (the call is not thread-safe).
   static std::once_flag sequential_opencv;
   std::call_once(sequential_opencv, [] { cv::setNumThreads(0); });
-  px_.resize(static_cast<std::size_t>(W_) * H_);
-  for (int y = 0; y < H_; ++y) {
-    for (int x = 0; x < W_; ++x) {
-      const Eigen::Vector2d uv(x, y);
-      if (!camera.IsValidPixel(uv)) continue;
-      PixelGeometry& p = px_[static_cast<std::size_t>(y) * W_ + x];
-      const Eigen::Vector3d du = camera.PixelToRay(uv + Eigen::Vector2d(0.5, 0)) - camera.PixelToRay(uv - Eigen::Vector2d(0.5, 0));
-      const Eigen::Vector3d dv = camera.PixelToRay(uv + Eigen::Vector2d(0, 0.5)) - camera.PixelToRay(uv - Eigen::Vector2d(0, 0.5));
-      p.ray = camera.PixelToRay(uv).cast<float>();
-      p.d_du = du.cast<float>();
-      p.d_dv = dv.cast<float>();
-      p.solid_angle = static_cast<float>(du.cross(dv).norm());
-      p.size = static_cast<float>(std::max(du.norm(), dv.norm()));
-      p.reach = static_cast<float>(du.norm() + dv.norm());
-    }
-  }
+  px_ = PixelGeometries(camera);
   if (options.noise_model == NoiseModel::kNeural) {
     neural_.emplace(options.neural);
   } else if (options.image_acuity_rad > 0) {
@@ -133,22 +160,7 @@ BallDetector::Impl::Impl(const CameraModel& camera, const DetectorOptions& optio
   }
   linear_to_srgb_.resize(4097);
   for (int i = 0; i <= 4096; ++i) linear_to_srgb_[static_cast<std::size_t>(i)] = SrgbByte(i / 4096.0);
-  // The cone about the visual axis that the image holds: the least angle of its border, sampled every
-  // quarter pixel, less two of its pixels for the gaps between samples. Exact for the models here,
-  // whose image is star-shaped about the axis; past its last valid pixel the foveated retina sees
-  // nothing further out.
-  if (const auto centre = camera.RayToPixel(Eigen::Vector3d::UnitX()); centre && camera.IsValidPixel(*centre)) {
-    double least = 0.5 * kPi;
-    auto probe = [&](double u, double v) {
-      const Eigen::Vector2d uv(u, v);
-      if (!camera.IsValidPixel(uv)) return;
-      const double angle = std::acos(std::clamp(camera.PixelToRay(uv).x(), -1.0, 1.0));
-      least = std::min(least, angle - 2.0 * camera.PixelAngularSize(uv));
-    };
-    for (int i = 0; i <= 4 * W_; ++i) probe(-0.5 + 0.25 * i, -0.5), probe(-0.5 + 0.25 * i, H_ - 0.5);
-    for (int j = 0; j <= 4 * H_; ++j) probe(-0.5, -0.5 + 0.25 * j), probe(W_ - 0.5, -0.5 + 0.25 * j);
-    inscribed_rad_ = std::max(0.0, least);
-  }
+  inscribed_rad_ = InscribedAngle(camera);
 }
 
 Window BallDetector::Impl::GateWindow(const Gate& gate) const {
@@ -240,6 +252,41 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
   return *failed;
 }
 
+const internal::Blob* BallDetector::Impl::ChooseBlob(const Components& c, const std::optional<Gate>& gate, int k,
+                                                     double* gate_distance) const {
+  const Blob* best = nullptr;
+  double best_d2 = INFINITY;
+  // Without a prediction: the blob nearest the visual axis, where the eye fixates (among those of
+  // choice_min_px pixels or more, else the largest: a fragment of a streak is not the ball).
+  double best_ecc = INFINITY;
+  for (const Blob& b : c.blobs) {
+    if (gate) {
+      const double d2 = gate->Distance2(b.centroid);
+      if (d2 < best_d2) best_d2 = d2, best = &b;
+      continue;
+    }
+    // Pooled, noise leaves small specks of chance colour anywhere: the most evidence wins.
+    if (k > 0) {
+      const auto evidence = [](const Blob& x) { return x.evidence > 0.0 ? x.evidence : x.pixels; };
+      if (!best || evidence(b) > evidence(*best)) best = &b;
+      continue;
+    }
+    const Eigen::Vector2d uv = b.centroid.array().round().matrix();
+    const double ecc = b.pixels >= o_.choice_min_px
+                           ? std::acos(std::clamp(static_cast<double>(At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x()), -1.0, 1.0))
+                           : INFINITY;
+    if (!best || ecc < best_ecc || (ecc == best_ecc && b.pixels > best->pixels)) best = &b, best_ecc = ecc;
+  }
+  *gate_distance = gate ? std::sqrt(best_d2) : 0.0;
+  return best;
+}
+
+bool BallDetector::Impl::CutByWindow(const Blob& b, const Window& w) const {
+  const int m = 4;
+  return (b.x0 - m < w.x && w.x > 0) || (b.y0 - m < w.y && w.y > 0) || (b.x1 + m > w.x + w.width && w.x + w.width < W_) ||
+         (b.y1 + m > w.y + w.height && w.y + w.height < H_);
+}
+
 Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                                        const std::optional<Gate>& gate, int k, internal::Search search,
                                        const internal::ClassifiedWindow* classified, int matched_r) const {
@@ -258,51 +305,16 @@ Detection BallDetector::Impl::DetectAt(const ImageView<const std::uint8_t>& rgb,
   // ball's colour lie anywhere: the whole image would say nothing.
   const bool widen = search == internal::Search::kWidenToImage;
   if (comps.blobs.empty() && !SameWindow(comps.window, full) && widen) comps = label(full);
-
-  auto choose = [&](const Components& c) -> const Blob* {
-    const Blob* best = nullptr;
-    double best_d2 = INFINITY;
-    // Without a prediction: the blob nearest the visual axis, where the eye fixates (among those of
-    // choice_min_px pixels or more, else the largest: a fragment of a streak is not the ball).
-    double best_ecc = INFINITY;
-    for (const Blob& b : c.blobs) {
-      if (gate) {
-        const double d2 = gate->Distance2(b.centroid);
-        if (d2 < best_d2) best_d2 = d2, best = &b;
-        continue;
-      }
-      // Pooled, noise leaves small specks of chance colour anywhere: the most evidence wins.
-      if (k > 0) {
-        const auto evidence = [](const Blob& x) { return x.evidence > 0.0 ? x.evidence : x.pixels; };
-        if (!best || evidence(b) > evidence(*best)) best = &b;
-        continue;
-      }
-      const Eigen::Vector2d uv = b.centroid.array().round().matrix();
-      const double ecc = b.pixels >= o_.choice_min_px
-                             ? std::acos(std::clamp(static_cast<double>(At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x()), -1.0, 1.0))
-                             : INFINITY;
-      if (!best || ecc < best_ecc || (ecc == best_ecc && b.pixels > best->pixels)) best = &b, best_ecc = ecc;
-    }
-    det.gate_distance = gate ? std::sqrt(best_d2) : 0.0;
-    return best;
-  };
-  const Blob* best = choose(comps);
+  const Blob* best = ChooseBlob(comps, gate, k, &det.gate_distance);
   // The window cuts the chosen blob: look again at the whole image (not pooled: see above; binned,
-  // the full image decides).
-  if (best && !SameWindow(comps.window, full) && k == 0) {
-    const Window& w = comps.window;
-    const int m = 4;
-    const bool cut = (best->x0 - m < w.x && w.x > 0) || (best->y0 - m < w.y && w.y > 0) ||
-                     (best->x1 + m > w.x + w.width && w.x + w.width < W_) ||
-                     (best->y1 + m > w.y + w.height && w.y + w.height < H_);
-    if (cut && !widen) {
+  // the full image decides), or, where the search may not widen, no blob.
+  if (best && !SameWindow(comps.window, full) && k == 0 && CutByWindow(*best, comps.window)) {
+    if (!widen) {
       det.reason = Reason::kNoBlob;
       return det;
     }
-    if (cut) {
-      comps = label(full);
-      best = choose(comps);
-    }
+    comps = label(full);
+    best = ChooseBlob(comps, gate, k, &det.gate_distance);
   }
   det.blobs = static_cast<int>(comps.blobs.size());
   if (!best) {

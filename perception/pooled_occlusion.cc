@@ -97,47 +97,48 @@ std::vector<bool> ForegroundPixels(const internal::PooledPass& pass, const Eigen
   return fg;
 }
 
-}  // namespace
-
-internal::PooledCap BallDetector::Impl::PooledOcclusion(const CapFit& fit, const CapFitOptions& fit_options, double pixel,
-                                                        internal::PooledPass* pass) const {
-  internal::PooledCap cap{fit, 1.0, false};
-  if (fit.rho < kMinRhoPx * pixel) return cap;  // a few pixels: its wedges hold no outline
-  const std::vector<bool> foreground = ForegroundPixels(*pass, c_ball_.cast<double>(), o_.sensor);
+// Each wedge's edge point around the cap (its tolerance in OutlineRay::pixel, so that LargestArc's
+// tolerance is 1) from the coverage the wedge holds beyond an interior taken as covered, the foreground
+// left out; *wedge: each pixel's wedge.
+struct WedgeEdges {
+  std::vector<internal::OutlineRay> points;
+  std::vector<int> point_wedge;  // the wedge of each point
+  std::vector<int> wedge;        // of each pixel of the pass
+};
+WedgeEdges EdgesByWedge(const CapFit& fit, const internal::PooledPass& pass, const std::vector<bool>& foreground,
+                        double pixel) {
   const int n = kWedges;
   const double dtheta = 2.0 * kPi / n;
   Eigen::Vector3d t1, t2;
   AzElTangents(fit.axis, &t1, &t2);
   // The pass reaches `outer` beyond the cap's edge; as far inside it the cap is taken as covered (the
   // edge's position is all a wedge tells, and the interior's noise would hide it).
-  const std::size_t m = pass->samples.size();
+  const std::size_t m = pass.samples.size();
   std::vector<double> phi(m);
   double outer = 0.0;
   for (std::size_t i = 0; i < m; ++i) {
-    const Eigen::Vector3d r = pass->samples[i].ray.cast<double>();
+    const Eigen::Vector3d r = pass.samples[i].ray.cast<double>();
     phi[i] = std::atan2(fit.axis.cross(r).norm(), fit.axis.dot(r));
     outer = std::max(outer, phi[i] - fit.rho);
   }
   const double rho_in = std::max(0.0, fit.rho - outer);
-  std::vector<int> wedge(m);
+  WedgeEdges e;
+  e.wedge.resize(m);
   std::vector<double> area(static_cast<std::size_t>(n), dtheta * (1.0 - std::cos(rho_in)));
   std::vector<double> var(static_cast<std::size_t>(n), 0.0);
   std::vector<int> count(static_cast<std::size_t>(n), 0);
   for (std::size_t i = 0; i < m; ++i) {
-    const CoverageSample& px = pass->samples[i];
+    const CoverageSample& px = pass.samples[i];
     const Eigen::Vector3d r = px.ray.cast<double>();
     const double around = std::atan2(t2.dot(r), t1.dot(r));
     const int s = std::clamp(static_cast<int>((around + kPi) / dtheta), 0, n - 1);
-    wedge[i] = s;
+    e.wedge[i] = s;
     if (phi[i] < rho_in || foreground[i]) continue;
     const auto su = static_cast<std::size_t>(s);
     area[su] += px.alpha * px.solid_angle;
-    var[su] += pass->var_alpha[i] * px.solid_angle * px.solid_angle;
+    var[su] += pass.var_alpha[i] * px.solid_angle * px.solid_angle;
     ++count[su];
   }
-  // Each wedge's edge point, its tolerance in OutlineRay::pixel (LargestArc's tolerance is then 1).
-  std::vector<internal::OutlineRay> points;
-  std::vector<int> point_wedge;
   for (int s = 0; s < n; ++s) {
     const auto su = static_cast<std::size_t>(s);
     if (count[su] < kMinWedgePixels) continue;
@@ -145,9 +146,21 @@ internal::PooledCap BallDetector::Impl::PooledOcclusion(const CapFit& fit, const
     const double mid = -kPi + (s + 0.5) * dtheta;
     const Eigen::Vector3d p = std::cos(rho_s) * fit.axis + std::sin(rho_s) * (std::cos(mid) * t1 + std::sin(mid) * t2);
     const double sigma = std::sqrt(var[su]) / (dtheta * std::max(1e-12, std::sin(fit.rho)));
-    points.push_back({p, kWedgeSigmas * sigma + kWedgePx * pixel});
-    point_wedge.push_back(s);
+    e.points.push_back({p, kWedgeSigmas * sigma + kWedgePx * pixel});
+    e.point_wedge.push_back(s);
   }
+  return e;
+}
+
+}  // namespace
+
+internal::PooledCap BallDetector::Impl::PooledOcclusion(const CapFit& fit, const CapFitOptions& fit_options, double pixel,
+                                                        internal::PooledPass* pass) const {
+  internal::PooledCap cap{fit, 1.0, false};
+  if (fit.rho < kMinRhoPx * pixel) return cap;  // a few pixels: its wedges hold no outline
+  const std::vector<bool> foreground = ForegroundPixels(*pass, c_ball_.cast<double>(), o_.sensor);
+  const WedgeEdges edges = EdgesByWedge(fit, *pass, foreground, pixel);
+  const std::vector<internal::OutlineRay>& points = edges.points;
   const auto arc = internal::LargestArc(points, points, fit.axis, 0.25 * fit.rho, 2.5 * fit.rho, 1.0);
   std::vector<bool> all(foreground.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = !foreground[i];
@@ -166,14 +179,14 @@ internal::PooledCap BallDetector::Impl::PooledOcclusion(const CapFit& fit, const
   cap.occluded = true, cap.visible = 0.0;
   if (4 * arc->inliers < 3 * static_cast<int>(points.size())) return cap;
   // The points off the largest circle lie inside it (it is admissible): hidden.
-  std::vector<bool> hidden(static_cast<std::size_t>(n), false);
+  std::vector<bool> hidden(static_cast<std::size_t>(kWedges), false);
   for (std::size_t j = 0; j < points.size(); ++j) {
-    hidden[static_cast<std::size_t>(point_wedge[j])] = !internal::OnArc(*arc, points[j], 1.0);
+    hidden[static_cast<std::size_t>(edges.point_wedge[j])] = !internal::OnArc(*arc, points[j], 1.0);
   }
   std::vector<bool> keep(pass->samples.size());
   std::vector<CoverageSample> visible;
   for (std::size_t i = 0; i < keep.size(); ++i) {
-    keep[i] = !hidden[static_cast<std::size_t>(wedge[i])] && !foreground[i];
+    keep[i] = !hidden[static_cast<std::size_t>(edges.wedge[i])] && !foreground[i];
     if (keep[i]) visible.push_back(pass->samples[i]);
   }
   const std::optional<CapFit> refit = FitCap(visible, arc->axis, arc->rho, fit_options);

@@ -82,9 +82,23 @@ class Renderer::Impl {
   // Adaptive sampling over the traced tiles (of `tiles` in the frame).
   void RenderAdaptive(float threshold_levels, const std::vector<int>& traced, int tiles, internal::FrameJob* job);
   const std::string& isa() const { return isa_; }
+
+  // The smear tier's sampler and 4 x 4 blocks where the eye sees the ball move (none when the request
+  // has no tier above its samples, or the ball is still or hidden from the eye).
+  struct SmearTier {
+    std::optional<internal::PixelSampler> sampler;
+    std::vector<std::uint8_t> blocks;
+  };
   int num_triangles() const { return geometry_.num_triangles(); }
 
  private:
+  // What every tile of the frame reads: the scene, camera, path, sampler, light and the frame's outputs.
+  void SetUpJob(const CameraModel& camera, const internal::CameraPath& path, const internal::PixelSampler& sampler,
+                const FrameRequest& request, Frame* frame, internal::FrameJob* job) const;
+  void SetUpSmearTier(const CameraModel& camera, const internal::CameraPath& path, const Exposure& e,
+                      const std::vector<const SceneState*>& states, const FrameRequest& request, SmearTier* tier,
+                      internal::FrameJob* job) const;
+
   std::string isa_;
   internal::Device device_;
   internal::SceneGeometry geometry_;
@@ -109,6 +123,53 @@ Renderer::Impl::Impl(const scenes::Scene& scene, const scenes::Humanoid& body)
   eye_noise_.read_noise_e = scene.eye.read_noise_e;
 }
 
+void Renderer::Impl::SetUpJob(const CameraModel& camera, const internal::CameraPath& path,
+                              const internal::PixelSampler& sampler, const FrameRequest& request, Frame* frame,
+                              internal::FrameJob* job) const {
+  const int W = camera.width(), H = camera.height();
+  frame->rgb = ImageRgb8(W, H, 3);
+  if (request.aovs) {
+    frame->depth = ImageF(W, H, 1, std::numeric_limits<float>::infinity());  // invalid pixels see nothing
+    frame->ids = Image<std::uint32_t>(W, H, 1, 0u);
+    frame->samples = Image<std::uint16_t>(W, H, 1, std::uint16_t{0});
+  }
+  job->geometry = &geometry_;
+  job->camera = &camera;
+  job->path = &path;
+  job->sampler = &sampler;
+  job->tables = geometry_.tables();
+  job->tables.sun_x = sun_dir_.x(), job->tables.sun_y = sun_dir_.y(), job->tables.sun_z = sun_dir_.z();
+  job->tables.sun = sun_;
+  job->tables.ambient = ambient_;
+  job->sun_x = sun_x_, job->sun_y = sun_y_, job->sun_z = sun_z_;
+  job->mask = request.view == View::kEye ? internal::kMaskEye : internal::kMaskThirdPerson;
+  job->all_valid = camera.AllPixelsValid();
+  job->aovs = request.aovs;
+  if (request.view == View::kEye && request.sensor_noise) job->noise = eye_noise_;
+  job->seed = seed_;
+  job->frame_index = request.frame_index;
+  job->width = W;
+  job->height = H;
+  job->tiles_x = (W + kTile - 1) / kTile;
+  job->frame = frame;
+}
+
+void Renderer::Impl::SetUpSmearTier(const CameraModel& camera, const internal::CameraPath& path, const Exposure& e,
+                                    const std::vector<const SceneState*>& states, const FrameRequest& request,
+                                    SmearTier* tier, internal::FrameJob* job) const {
+  if (!(request.smear_samples_per_pixel > request.samples_per_pixel && geometry_.ball_moving() &&
+        (request.view != View::kEye || e.close.ball_visible))) {
+    return;
+  }
+  std::vector<Eigen::Vector3d> ball;
+  for (const SceneState* s : states) ball.push_back(s->p_WBall);
+  tier->blocks = internal::SmearBlocks(camera, path, ball, ball_radius_m_);
+  tier->sampler.emplace(seed_, request.frame_index, request.smear_samples_per_pixel);
+  job->smear_sampler = &*tier->sampler;
+  job->smear_blocks = tier->blocks.data();
+  job->smear_blocks_x = (camera.width() + 3) / 4, job->smear_blocks_y = (camera.height() + 3) / 4;
+}
+
 Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const FrameRequest& request,
                              RecordedRays::Data* record) {
   EYECATCH_CHECK(e.X_WC_inner.size() == e.inner.size(), "Exposure: X_WC_inner and inner differ in length");
@@ -122,36 +183,10 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   geometry_.SetMotion(states);
   const internal::CameraPath path(poses);
   const internal::PixelSampler sampler(seed_, request.frame_index, request.samples_per_pixel);
-
-  const int W = camera.width(), H = camera.height();
   Frame frame;
-  frame.rgb = ImageRgb8(W, H, 3);
-  if (request.aovs) {
-    frame.depth = ImageF(W, H, 1, std::numeric_limits<float>::infinity());  // invalid pixels see nothing
-    frame.ids = Image<std::uint32_t>(W, H, 1, 0u);
-    frame.samples = Image<std::uint16_t>(W, H, 1, std::uint16_t{0});
-  }
   internal::FrameJob job;
-  job.geometry = &geometry_;
-  job.camera = &camera;
-  job.path = &path;
-  job.sampler = &sampler;
-  job.tables = geometry_.tables();
-  job.tables.sun_x = sun_dir_.x(), job.tables.sun_y = sun_dir_.y(), job.tables.sun_z = sun_dir_.z();
-  job.tables.sun = sun_;
-  job.tables.ambient = ambient_;
-  job.sun_x = sun_x_, job.sun_y = sun_y_, job.sun_z = sun_z_;
-  job.mask = request.view == View::kEye ? internal::kMaskEye : internal::kMaskThirdPerson;
-  job.all_valid = camera.AllPixelsValid();
-  job.aovs = request.aovs;
-  if (request.view == View::kEye && request.sensor_noise) job.noise = eye_noise_;
-  job.seed = seed_;
-  job.frame_index = request.frame_index;
-  job.width = W;
-  job.height = H;
-  job.tiles_x = (W + kTile - 1) / kTile;
-  const int tiles = job.tiles_x * ((H + kTile - 1) / kTile);
-  job.frame = &frame;
+  SetUpJob(camera, path, sampler, request, &frame, &job);
+  const int tiles = job.tiles_x * ((camera.height() + kTile - 1) / kTile);
   if (record) {
     record->mask = job.mask;
     record->tiles.assign(tiles, {});
@@ -161,27 +196,15 @@ Frame Renderer::Impl::Render(const CameraModel& camera, const Exposure& e, const
   job.counts = &counts;
   std::vector<int> traced;
   if (request.region) {
-    traced = TilesMeeting(*request.region, job.tiles_x, (H + kTile - 1) / kTile);
+    traced = TilesMeeting(*request.region, job.tiles_x, (camera.height() + kTile - 1) / kTile);
   } else {
     traced.resize(static_cast<std::size_t>(tiles));
     std::iota(traced.begin(), traced.end(), 0);
   }
+  SmearTier tier;
+  SetUpSmearTier(camera, path, e, states, request, &tier, &job);
   // A camera moving in the exposure moves every pixel: adaptive sampling would refine them all.
-  const bool adaptive = request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving();
-  // The smear tier where the eye sees the ball move.
-  std::optional<internal::PixelSampler> smear_sampler;
-  std::vector<std::uint8_t> smear_blocks;
-  if (request.smear_samples_per_pixel > request.samples_per_pixel && geometry_.ball_moving() &&
-      (request.view != View::kEye || e.close.ball_visible)) {
-    std::vector<Eigen::Vector3d> ball;
-    for (const SceneState* s : states) ball.push_back(s->p_WBall);
-    smear_blocks = internal::SmearBlocks(camera, path, ball, ball_radius_m_);
-    smear_sampler.emplace(seed_, request.frame_index, request.smear_samples_per_pixel);
-    job.smear_sampler = &*smear_sampler;
-    job.smear_blocks = smear_blocks.data();
-    job.smear_blocks_x = (W + 3) / 4, job.smear_blocks_y = (H + 3) / 4;
-  }
-  if (adaptive) {
+  if (request.adaptive_sampling && request.samples_per_pixel > 1 && !path.moving()) {
     RenderAdaptive(request.adaptive_threshold, traced, tiles, &job);
   } else {
     ForEach(static_cast<int>(traced.size()), [&](int i) { internal::RenderTile(job, traced[static_cast<std::size_t>(i)]); });

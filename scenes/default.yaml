@@ -15,7 +15,7 @@ character:
   yaw_deg: 0                    # 0 = facing +x
   hand: right
 eye:
-  camera: foveated              # foveated | pinhole
+  camera: foveated              # foveated | pinhole | fisheye (equidistant)
   image_size: [256, 256]
   fov_deg: 90
   samples_per_pixel: 4

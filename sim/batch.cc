@@ -66,17 +66,11 @@ scenes::Scene TrialScene(const scenes::Scene& base, int i, bool eye_frames) {
   return s;
 }
 
-}  // namespace
-
-BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
-  if (o.trials < 1) throw InputError("argument --trials", "", "must be at least 1");
-  if (o.jobs < 1) throw InputError("argument --jobs", "", "must be at least 1");
-  const int begin = o.shard.Begin(o.trials), end = o.shard.End(o.trials), total = end - begin;
-  // Every trial's scene is checked before anything is written (a drawn throw may be impossible).
-  for (int i = begin; i < end; ++i) TrialScene(base, i, o.eye_frames);
-  const fs::path dir(o.out_dir), trials_dir = dir / "trials";
+// The batch's identity in dir/batch.json, written on a first run, checked on a resumed one; the
+// leftovers of an interrupted run removed.
+void OpenBatchDirectory(const fs::path& dir, const ordered_json& identity) {
+  const fs::path trials_dir = dir / "trials";
   EnsureDirectory(trials_dir.string());
-  const ordered_json identity = Identity(base, o);
   const fs::path id_path = dir / "batch.json";
   if (fs::exists(id_path)) {
     if (ReadJsonFile(id_path) != identity) {
@@ -86,11 +80,37 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
   } else {
     WriteFileAtomic(id_path.string(), identity.dump(2) + "\n");
   }
-  // Leftovers of an interrupted run.
   for (const auto& e : fs::directory_iterator(trials_dir)) {
     if (e.path().filename().string().find(".partial") != std::string::npos) fs::remove_all(e.path());
   }
+}
 
+// Trial i into trials/, written under a temporary name and renamed into place when whole.
+void RunBatchTrial(const scenes::Scene& base, const BatchOptions& o, const fs::path& trials_dir, int i) {
+  tbb::task_arena single(1);  // one thread per trial: parallelism is across trials
+  const fs::path partial = trials_dir / ("." + TrialName(i) + ".partial");
+  fs::remove_all(partial);
+  RunOptions run;
+  run.out_dir = partial.string();
+  run.timing_in_trial_json = false;
+  run.dataset = o.dataset;
+  run.dataset_every = o.dataset_every;
+  run.writer_queue = o.writer_queue;
+  run.compression = o.compression;
+  single.execute([&] { RunTrial(TrialScene(base, i, o.eye_frames), run); });
+  fs::rename(partial, trials_dir / TrialName(i));
+}
+
+}  // namespace
+
+BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
+  if (o.trials < 1) throw InputError("argument --trials", "", "must be at least 1");
+  if (o.jobs < 1) throw InputError("argument --jobs", "", "must be at least 1");
+  const int begin = o.shard.Begin(o.trials), end = o.shard.End(o.trials), total = end - begin;
+  // Every trial's scene is checked before anything is written (a drawn throw may be impossible).
+  for (int i = begin; i < end; ++i) TrialScene(base, i, o.eye_frames);
+  const fs::path dir(o.out_dir), trials_dir = dir / "trials";
+  OpenBatchDirectory(dir, Identity(base, o));
   std::vector<int> todo;
   BatchResult result;
   for (int i = begin; i < end; ++i) {
@@ -100,31 +120,18 @@ BatchResult RunBatch(const scenes::Scene& base, const BatchOptions& o) {
       todo.push_back(i);
     }
   }
-
   std::atomic<int> next{0}, done{result.skipped};
   std::mutex mu;
   std::exception_ptr failure;
   if (o.progress) o.progress(done, total);
   auto worker = [&] {
-    tbb::task_arena single(1);  // one thread per trial: parallelism is across trials
     for (int k = next++; k < static_cast<int>(todo.size()); k = next++) {
       {
         std::lock_guard<std::mutex> lock(mu);
         if (failure) return;
       }
-      const int i = todo[k];
       try {
-        const fs::path partial = trials_dir / ("." + TrialName(i) + ".partial");
-        fs::remove_all(partial);
-        RunOptions run;
-        run.out_dir = partial.string();
-        run.timing_in_trial_json = false;
-        run.dataset = o.dataset;
-        run.dataset_every = o.dataset_every;
-        run.writer_queue = o.writer_queue;
-        run.compression = o.compression;
-        single.execute([&] { RunTrial(TrialScene(base, i, o.eye_frames), run); });
-        fs::rename(partial, trials_dir / TrialName(i));
+        RunBatchTrial(base, o, trials_dir, todo[k]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!failure) failure = std::current_exception();

@@ -1,5 +1,7 @@
 #include "sim/internal/regression_frames.h"
 
+#include <functional>
+
 #include "core/foveated_camera.h"
 #include "core/pinhole_camera.h"
 #include "core/rotation.h"
@@ -26,18 +28,20 @@ std::vector<ReferenceFrame> ReferenceFrames(const scenes::Scene& scene, const sc
   f.push_back({"foveated_ecc10", "foveated, ball 10 degrees out", foveated(), still(off_axis(10), ball, rest)});
   f.push_back({"foveated_ecc30", "foveated, ball 30 degrees out", foveated(), still(off_axis(30), ball, rest)});
   f.push_back({"pinhole_centre", "pinhole, ball near the centre", pinhole(), still(off_axis(3), ball, rest)});
-  {
-    // A saccade during a 10 ms exposure: the eye turns 8 degrees while the shutter is open.
-    render::Exposure e = still(off_axis(4), ball, rest);
-    e.X_WC_close = off_axis(-4);
-    f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(), e, 0.01});
-  }
-  {
-    // A fast ball: 6 m/s across 10 ms.
-    render::Exposure e = still(PoseLookingAt(eye, ball), ball - Eigen::Vector3d(0, 0.03, 0), rest);
-    e.close.p_WBall = ball + Eigen::Vector3d(0, 0.03, 0);
-    f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(), e, 0.01});
-  }
+  // Exposures of two keyframes, shutter open (k = 0) and close (k = 1), as the loop builds them.
+  auto sampled = [&](const std::function<render::Exposure::Keyframe(int)>& at) { return render::Exposure::Sampled(2, at); };
+  // A saccade during a 10 ms exposure: the eye turns 8 degrees while the shutter is open.
+  f.push_back({"foveated_saccade_blur", "foveated, 8 degree eye rotation during the exposure", foveated(),
+               sampled([&](int k) -> render::Exposure::Keyframe {
+                 return {off_axis(k == 0 ? 4 : -4), {ball, true, rest.X_WL}};
+               }),
+               0.01});
+  // A fast ball: 6 m/s across 10 ms.
+  f.push_back({"pinhole_ball_blur", "pinhole, ball moving 6 cm during the exposure", pinhole(),
+               sampled([&](int k) -> render::Exposure::Keyframe {
+                 return {PoseLookingAt(eye, ball), {ball + Eigen::Vector3d(0, k == 0 ? -0.03 : 0.03, 0), true, rest.X_WL}};
+               }),
+               0.01});
   {
     // The right palm between the eye and the ball, a little to the side: the ball is partly hidden.
     const Eigen::Vector3d near_ball = eye + 1.2 * DirectionFromAzEl(-0.25, -0.35);

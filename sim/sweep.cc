@@ -90,13 +90,10 @@ std::string CsvField(const std::string& s) {
   return q + "\"";
 }
 
-}  // namespace
-
-void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Override>&)>& load, const SweepOptions& o) {
-  if (o.axes.empty()) throw InputError("argument --set", "", "a sweep needs a key with several values: --set key=v1,v2");
-  // The grid, first axis slowest; every setting's scene is loaded up front so bad values fail early.
+// The grid of settings, first axis slowest.
+std::vector<std::vector<scenes::Override>> SweepGrid(const std::vector<SweepAxis>& axes) {
   std::vector<std::vector<scenes::Override>> grid(1);
-  for (const auto& axis : o.axes) {
+  for (const auto& axis : axes) {
     std::vector<std::vector<scenes::Override>> next;
     for (const auto& partial : grid) {
       for (const auto& v : axis.values) {
@@ -107,32 +104,12 @@ void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Overri
     }
     grid = std::move(next);
   }
-  std::vector<scenes::Scene> scenes;
-  for (const auto& overrides : grid) scenes.push_back(load(overrides));
+  return grid;
+}
 
-  const fs::path dir(o.out_dir);
-  EnsureDirectory((dir / "settings").string());
-  const int total = static_cast<int>(grid.size()) * o.trials;
-  std::vector<SettingStats> stats;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%03zu", k);
-    const fs::path setting_dir = dir / "settings" / name;
-    EnsureDirectory(setting_dir.string());
-    ordered_json setting = ordered_json::object();
-    for (const auto& ov : grid[k]) setting[ov.key] = ov.value;
-    WriteFileAtomic((setting_dir / "setting.json").string(), setting.dump(2) + "\n");
-    BatchOptions b;
-    b.out_dir = setting_dir.string();
-    b.trials = o.trials;
-    b.jobs = o.jobs;
-    const int before = static_cast<int>(k) * o.trials;
-    if (o.progress) b.progress = [&](int done, int) { o.progress(before + done, total); };
-    RunBatch(scenes[k], b);
-    stats.push_back(Collect(setting_dir));
-  }
-
-  // Tables.
+// sweep.csv and report.md from each setting's statistics.
+void WriteSweepTables(const fs::path& dir, const SweepOptions& o, const std::vector<std::vector<scenes::Override>>& grid,
+                      const std::vector<SettingStats>& stats) {
   std::string csv = "setting";
   for (const auto& axis : o.axes) csv += "," + CsvField(axis.key);
   csv += ",trials,caught,catch_rate,catch_rate_lo,catch_rate_hi,rmse_median_m,decision_minus_apex_median_s,"
@@ -170,6 +147,39 @@ void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Overri
   md += "\n`paired vs setting 0`: trials caught in this setting and missed in setting 0 (+), and the reverse (-).\n";
   WriteFileAtomic((dir / "sweep.csv").string(), csv);
   WriteFileAtomic((dir / "report.md").string(), md);
+}
+
+}  // namespace
+
+void RunSweep(const std::function<scenes::Scene(const std::vector<scenes::Override>&)>& load, const SweepOptions& o) {
+  if (o.axes.empty()) throw InputError("argument --set", "", "a sweep needs a key with several values: --set key=v1,v2");
+  // Every setting's scene is loaded up front so bad values fail early.
+  const std::vector<std::vector<scenes::Override>> grid = SweepGrid(o.axes);
+  std::vector<scenes::Scene> scenes;
+  for (const auto& overrides : grid) scenes.push_back(load(overrides));
+
+  const fs::path dir(o.out_dir);
+  EnsureDirectory((dir / "settings").string());
+  const int total = static_cast<int>(grid.size()) * o.trials;
+  std::vector<SettingStats> stats;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%03zu", k);
+    const fs::path setting_dir = dir / "settings" / name;
+    EnsureDirectory(setting_dir.string());
+    ordered_json setting = ordered_json::object();
+    for (const auto& ov : grid[k]) setting[ov.key] = ov.value;
+    WriteFileAtomic((setting_dir / "setting.json").string(), setting.dump(2) + "\n");
+    BatchOptions b;
+    b.out_dir = setting_dir.string();
+    b.trials = o.trials;
+    b.jobs = o.jobs;
+    const int before = static_cast<int>(k) * o.trials;
+    if (o.progress) b.progress = [&](int done, int) { o.progress(before + done, total); };
+    RunBatch(scenes[k], b);
+    stats.push_back(Collect(setting_dir));
+  }
+  WriteSweepTables(dir, o, grid, stats);
 }
 
 }  // namespace eyecatch::sim

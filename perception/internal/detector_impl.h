@@ -219,6 +219,11 @@ class BallDetector::Impl {
   Detection DetectAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
                      int k, internal::Search search, const internal::ClassifiedWindow* classified = nullptr,
                      int matched_r = 0) const;
+  // The blob DetectAt measures: nearest the gate's prediction, or ungated the most evidence (pooled) or
+  // the one nearest the visual axis; its gate distance (0 ungated) into *gate_distance.
+  const Blob* ChooseBlob(const Components& c, const std::optional<Gate>& gate, int k, double* gate_distance) const;
+  // Whether the window (not the image's edge) cuts the blob, within a margin for its edge band.
+  bool CutByWindow(const Blob& b, const Window& w) const;
   // The binning a ball of this radius asks for (1: none; DetectorOptions::binned_radius_px), and
   // whether a binned detection measured a clean ball at that scale (DetectorOptions::binned_max_smear).
   int Binning(double radius_px) const;

@@ -30,6 +30,71 @@ RTCGeometry MakeTriangleGeometry(RTCDevice device, const std::vector<Eigen::Vect
   return g;
 }
 
+// An instance's shapes with their triangle meshes.
+struct ShapeSet {
+  std::vector<Shape> shapes;
+  std::vector<std::vector<Eigen::Vector3f>> pos;
+  std::vector<std::vector<Eigen::Vector3i>> tri;
+  void Add(const Shape& s, const Mesh& m) {
+    shapes.push_back(s);
+    pos.push_back(m.positions);
+    tri.push_back(m.triangles);
+  }
+};
+
+// The static world: a 100 m ground and an open room of three textured walls, 3 m high, and the
+// distractors. A textured shape's albedo multiplies its texture.
+ShapeSet StaticWorld(const scenes::Scene& scene) {
+  ShapeSet set;
+  const Eigen::Vector3f ground_color = scene.world.ground_color.cast<float>();
+  const Eigen::Vector3f wall_color = scene.world.wall_color.cast<float>();
+  auto quad = [&](Texture texture, int wall, Eigen::Vector3f c0, Eigen::Vector3f c1, Eigen::Vector3f c2,
+                  Eigen::Vector3f c3) {
+    const Mesh m = MakeQuad(c0, c1, c2, c3);
+    Shape s;
+    s.kind = ShapeKind::kPlane;
+    s.texture = texture;
+    s.albedo = texture == Texture::kGround ? ground_color : wall_color;
+    s.wall_index = static_cast<std::uint8_t>(wall);
+    s.a = m.normals[0];
+    set.Add(s, m);
+  };
+  quad(Texture::kGround, 0, {-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0});
+  const float h = 3.0f;
+  quad(Texture::kWall, 0, {8, 4, 0}, {8, -4, 0}, {8, -4, h}, {8, 4, h});      // back wall
+  quad(Texture::kWall, 1, {-2, 4, 0}, {8, 4, 0}, {8, 4, h}, {-2, 4, h});      // left wall
+  quad(Texture::kWall, 2, {8, -4, 0}, {-2, -4, 0}, {-2, -4, h}, {8, -4, h});  // right wall
+  for (const auto& d : scene.world.distractors) {
+    Shape s;
+    s.kind = ShapeKind::kSphere;
+    s.id = ObjectId::kDistractor;
+    s.albedo = d.color.cast<float>();
+    s.a = d.position.cast<float>();
+    s.radius = static_cast<float>(d.radius_m);
+    set.Add(s, MakeSphere(s.a, s.radius, 4));
+  }
+  return set;
+}
+
+// A body link's capsules, in the link's frame.
+ShapeSet LinkShapes(const scenes::Scene& scene, const scenes::Humanoid& body, int link) {
+  const Eigen::Vector3f colours[] = {scene.character.shirt_color.cast<float>(),
+                                     scene.character.skin_color.cast<float>(), Eigen::Vector3f(0.12f, 0.12f, 0.14f)};
+  ShapeSet set;
+  for (const auto& c : body.shapes()) {
+    if (c.link != link) continue;
+    Shape s;
+    s.kind = ShapeKind::kCapsule;
+    s.id = ObjectId::kBody;
+    s.albedo = colours[static_cast<int>(c.material)];
+    s.a = c.a_L.cast<float>();
+    s.b = c.b_L.cast<float>();
+    s.radius = static_cast<float>(c.radius);
+    set.Add(s, MakeCapsule(s.a, s.b, s.radius));
+  }
+  return set;
+}
+
 }  // namespace
 
 SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, const scenes::Humanoid& body)
@@ -38,46 +103,8 @@ SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, c
   // better tree and, measured, three times faster than the Morton one (low) at this size.
   rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_MEDIUM);
   rtcSetSceneFlags(top_.get(), RTC_SCENE_FLAG_DYNAMIC);
-  // The static world: a 100 m ground and an open room of three textured walls, 3 m high.
-  {
-    std::vector<Shape> shapes;
-    std::vector<std::vector<Eigen::Vector3f>> pos;
-    std::vector<std::vector<Eigen::Vector3i>> tri;
-    // A textured shape's albedo multiplies its texture.
-    const Eigen::Vector3f ground_color = scene.world.ground_color.cast<float>();
-    const Eigen::Vector3f wall_color = scene.world.wall_color.cast<float>();
-    auto quad = [&](Texture texture, int wall, Eigen::Vector3f c0, Eigen::Vector3f c1, Eigen::Vector3f c2,
-                    Eigen::Vector3f c3) {
-      const Mesh m = MakeQuad(c0, c1, c2, c3);
-      Shape s;
-      s.kind = ShapeKind::kPlane;
-      s.texture = texture;
-      s.albedo = texture == Texture::kGround ? ground_color : wall_color;
-      s.wall_index = static_cast<std::uint8_t>(wall);
-      s.a = m.normals[0];
-      shapes.push_back(s);
-      pos.push_back(m.positions);
-      tri.push_back(m.triangles);
-    };
-    quad(Texture::kGround, 0, {-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0});
-    const float h = 3.0f;
-    quad(Texture::kWall, 0, {8, 4, 0}, {8, -4, 0}, {8, -4, h}, {8, 4, h});      // back wall
-    quad(Texture::kWall, 1, {-2, 4, 0}, {8, 4, 0}, {8, 4, h}, {-2, 4, h});      // left wall
-    quad(Texture::kWall, 2, {8, -4, 0}, {-2, -4, 0}, {-2, -4, h}, {8, -4, h});  // right wall
-    for (const auto& d : scene.world.distractors) {
-      Shape s;
-      s.kind = ShapeKind::kSphere;
-      s.id = ObjectId::kDistractor;
-      s.albedo = d.color.cast<float>();
-      s.a = d.position.cast<float>();
-      s.radius = static_cast<float>(d.radius_m);
-      const Mesh m = MakeSphere(s.a, s.radius, 4);
-      shapes.push_back(s);
-      pos.push_back(m.positions);
-      tri.push_back(m.triangles);
-    }
-    AddInstance(std::move(shapes), std::move(pos), std::move(tri), kMaskAll, -1, false);
-  }
+  ShapeSet world = StaticWorld(scene);
+  AddInstance(std::move(world.shapes), std::move(world.pos), std::move(world.tri), kMaskAll, -1, false);
   // The ball, in its own frame (centre at the origin).
   {
     Shape s;
@@ -89,30 +116,12 @@ SceneGeometry::SceneGeometry(const Device& device, const scenes::Scene& scene, c
     const Mesh m = MakeSphere(s.a, s.radius, 4);
     AddInstance({s}, {m.positions}, {m.triangles}, kMaskAll, -1, true);
   }
-  // The body: one instance per link, one geometry per capsule.
-  const Eigen::Vector3f colours[] = {scene.character.shirt_color.cast<float>(),
-                                     scene.character.skin_color.cast<float>(), Eigen::Vector3f(0.12f, 0.12f, 0.14f)};
+  // The body: one instance per link, one geometry per capsule (the head's seen by the third person only).
   for (int link = 0; link < scenes::kNumLinks; ++link) {
-    std::vector<Shape> shapes;
-    std::vector<std::vector<Eigen::Vector3f>> pos;
-    std::vector<std::vector<Eigen::Vector3i>> tri;
-    for (const auto& c : body.shapes()) {
-      if (c.link != link) continue;
-      Shape s;
-      s.kind = ShapeKind::kCapsule;
-      s.id = ObjectId::kBody;
-      s.albedo = colours[static_cast<int>(c.material)];
-      s.a = c.a_L.cast<float>();
-      s.b = c.b_L.cast<float>();
-      s.radius = static_cast<float>(c.radius);
-      const Mesh m = MakeCapsule(s.a, s.b, s.radius);
-      shapes.push_back(s);
-      pos.push_back(m.positions);
-      tri.push_back(m.triangles);
-    }
-    if (shapes.empty()) continue;
-    AddInstance(std::move(shapes), std::move(pos), std::move(tri), link == scenes::kHead ? kMaskThirdPerson : kMaskAll,
-                link, false);
+    ShapeSet set = LinkShapes(scene, body, link);
+    if (set.shapes.empty()) continue;
+    AddInstance(std::move(set.shapes), std::move(set.pos), std::move(set.tri),
+                link == scenes::kHead ? kMaskThirdPerson : kMaskAll, link, false);
   }
   // Until the first SetMotion: everything at its model pose, one step.
   SceneState rest;

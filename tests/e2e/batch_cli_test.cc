@@ -292,6 +292,10 @@ TEST_F(BatchCli, DatasetLabelsAgreeWithTheImagesAndLoadAsCoco) {
   }
   EXPECT_GT(frames, 5);
   EXPECT_GT(visible, 3);
+  // A dataset is a batch: its report too.
+  const std::string report = Slurp(dir / "report.md");
+  EXPECT_NE(report.find("1 of 1 trials finished"), std::string::npos) << report.substr(0, 300);
+  EXPECT_NE(report.find("**Catch rate: "), std::string::npos) << report.substr(0, 300);
   const std::string coco_text = Slurp(dir / "annotations.json");
   const auto coco = nlohmann::json::parse(coco_text);
   // Streamed element by element (sim/dataset.cc), it is the very text of the whole object's dump.
