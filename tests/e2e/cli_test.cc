@@ -56,16 +56,31 @@ TEST_F(Cli, CatchWritesTheTrialOutputs) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("caught at"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("saccades"), std::string::npos);
-  const std::string json = Slurp(out / "trial.json");
-  for (const char* key : {"\"caught\": true", "\"outcome\"", "\"catch_time_s\"", "\"apex_time_s\"", "\"decision_time_s\"",
-                          "\"saccades\"", "\"onset_s\"", "\"amplitude_deg\"", "\"hand_submovements\"", "\"position_rmse_m\"",
-                          "\"nees_mean\"", "\"frames\"", "\"sim_time_s\"", "\"wall_s\"", "\"render_s\"", "\"perception_s\"",
-                          "\"estimator_s\"", "\"motor_s\"", "\"output_s\"", "\"head_submovements\"", "\"contact_time_s\"",
-                          "\"contact_distance_m\"", "\"outcome_reason\"", "\"b_m\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  const nlohmann::json trial = nlohmann::json::parse(Slurp(out / "trial.json"));
+  EXPECT_EQ(trial.at("caught"), true);
+  EXPECT_EQ(trial.at("outcome"), "caught");
+  EXPECT_EQ(trial.at("outcome_reason"), "");
+  for (const char* key : {"catch_time_s", "apex_time_s", "decision_time_s", "contact_time_s", "contact_distance_m",
+                          "sim_time_s", "wall_s"}) {
+    EXPECT_TRUE(trial.at(key).is_number()) << key;
+  }
+  EXPECT_LT(trial.at("apex_time_s").get<double>(), trial.at("catch_time_s").get<double>());
+  EXPECT_GT(trial.at("frames").get<int>(), 50);
+  ASSERT_FALSE(trial.at("saccades").empty());
+  for (const nlohmann::json& s : trial.at("saccades")) {
+    EXPECT_GE(s.at("onset_s").get<double>(), 0.0);
+    EXPECT_GT(s.at("amplitude_deg").get<double>(), 0.0);
+  }
+  EXPECT_TRUE(trial.at("head_submovements").is_array());
+  ASSERT_FALSE(trial.at("hand_submovements").empty());
+  EXPECT_TRUE(trial.at("hand_submovements").at(0).at("b_m").is_array());
+  EXPECT_LT(trial.at("estimator").at("position_rmse_m").get<double>(), 0.5);
+  EXPECT_GT(trial.at("estimator").at("nees_mean").get<double>(), 0.0);
+  for (const char* key : {"render_s", "perception_s", "estimator_s", "motor_s", "output_s"}) {
+    EXPECT_GE(trial.at("timing").at(key).get<double>(), 0.0) << key;
   }
   const std::string isa = eyecatch::ToString(eyecatch::render::internal::ChosenIsa());
-  EXPECT_EQ(nlohmann::json::parse(json).value("embree_isa", ""), isa);  // the ISA that rendered the trial
+  EXPECT_EQ(trial.value("embree_isa", ""), isa);  // the ISA that rendered the trial
   const std::string csv = Slurp(out / "timeline.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
   for (const char* col : {"t_s", "ball_x", "ball_y", "ball_z", "est_x", "est_y", "est_z", "est_sigma_m", "meas",

@@ -327,7 +327,8 @@ TEST_F(Report, MotionBvhIsTheHumanoidAndReproducesThePalm) {
 
   // Batch trials write it too, and their manifest hashes it.
   EXPECT_TRUE(fs::exists(root_ / "batch" / "trials" / "000000" / "motion.bvh"));
-  EXPECT_NE(Slurp(root_ / "batch" / "manifest.json").find("\"motion.bvh\""), std::string::npos);
+  const nlohmann::json manifest = nlohmann::json::parse(Slurp(root_ / "batch" / "manifest.json"));
+  EXPECT_EQ(manifest.at("trials").at(0).at("files").at("motion.bvh").get<std::string>().size(), 64u);  // SHA-256
 }
 
 }  // namespace
