@@ -99,7 +99,7 @@ std::vector<bool> ForegroundPixels(const internal::PooledPass& pass, const Eigen
 
 // Each wedge's edge point around the cap (its tolerance in OutlineRay::pixel, so that LargestArc's
 // tolerance is 1) from the coverage the wedge holds beyond an interior taken as covered, the foreground
-// left out; *wedge: each pixel's wedge.
+// left out; and each pixel's wedge.
 struct WedgeEdges {
   std::vector<internal::OutlineRay> points;
   std::vector<int> point_wedge;  // the wedge of each point

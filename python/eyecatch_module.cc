@@ -111,7 +111,7 @@ py::object Render(const Scene& scene, const Eigen::Matrix4d& X_WE, const std::op
     visible = ball_visible.value_or(visible);
     auto state_at = [&](double ti) {
       eyecatch::render::SceneState s;
-      s.p_WBall = ball ? *ball : flight.PositionAt(std::max(0.0, ti));
+      s.p_WBall = ball ? *ball : flight.PositionAt(ti);  // before the release too, as the loop
       s.ball_visible = visible;
       s.X_WL = X_WL;
       return s;

@@ -252,6 +252,7 @@ TEST(Renderer, RecordedRaysAreTheRenderedOnes) {
   const Eigen::Isometry3d up = fx.EyeLookingAt(fx.EyePosition() + Eigen::Vector3d(0.01, 0.0, 1.0));
   fx.renderer.RecordRays(narrow, Exposure::Still(up, {ball, true, fx.pose.X_WL}), r, &sky);
   EXPECT_EQ(sky.primary_rays(), rays.primary_rays());
+  EXPECT_EQ(sky.shadow_rays(), 0);  // nothing hit, so nothing lit to cast one
   EXPECT_EQ(fx.renderer.TraceBare(sky), 0u);
 }
 

@@ -46,6 +46,7 @@ const std::vector<Row> kRows = {{0, 0, 1, 1, 1, 1}, {0, 1, 0, 0, 0, 0}, {0, 2, 1
 TEST(OptionMatrix, EveryPairOfOptionValuesIsInSomeRow) {
   std::set<std::tuple<int, int, int, int>> seen;
   for (const Row& r : kRows) {
+    for (int a = 0; a < 6; ++a) ASSERT_LT(static_cast<std::size_t>(r[a]), kOptions[a].size()) << a;
     for (int a = 0; a < 6; ++a) {
       for (int b = a + 1; b < 6; ++b) seen.insert({a, r[a], b, r[b]});
     }

@@ -166,7 +166,7 @@ render::Exposure RenderExposure(const RenderRequest& r, const scenes::Scene& sce
   return render::Exposure::Sampled(steps, [&](int k) -> render::Exposure::Keyframe {
     const double f = k == steps - 1 ? 1.0 : static_cast<double>(k) / (steps - 1);  // of the exposure, 1 at close
     render::SceneState s;
-    s.p_WBall = flight.PositionAt(std::max(0.0, k == steps - 1 ? t : t - exposure_s * (1.0 - f)));
+    s.p_WBall = flight.PositionAt(k == steps - 1 ? t : t - exposure_s * (1.0 - f));  // before the release too, as the loop
     s.ball_visible = visible;
     s.X_WL = body.pose.X_WL;
     Eigen::Isometry3d X = body.X_WE;
