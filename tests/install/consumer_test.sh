@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs the build to a temporary prefix and uses it as a user would: the installed program runs the
 # default catch from outside the source tree (its trial.json is the reference) and passes `regress`
-# against its installed references (and the build tree's program against its checkout's); examples/consumer is configured against the prefix with find_package(eyecatch), built
-# with the default flags and with -march=native (AVX-512 here: another Eigen alignment than the
-# library's unless the exported definitions pin it), and each build must report exactly the reference
-# outcome and numbers.
+# against its installed references (and the build tree's program against its checkout's);
+# examples/consumer is configured against the prefix with find_package(eyecatch), built with the
+# default flags and with -march=native (AVX-512 here: another Eigen alignment than the library's
+# unless the exported definitions pin it), and each build must report exactly the reference outcome
+# and numbers.
 # With `python`, the installed Python package must import from the prefix with only PYTHONPATH set.
 # Usage: consumer_test.sh BUILD_DIR SOURCE_DIR [python|no-python]
 set -euo pipefail
