@@ -1,6 +1,6 @@
 eyecatch_module(perception
   SOURCES ball_detector.cc binned_detect.cc cap_fit.cc cap_in_image.cc clean_measure.cc detector_options.cc gate.cc neural_noise.cc
-          matched_search.cc pooled_measure.cc pooled_verdict.cc pooled_occlusion.cc pooled_streak.cc retinal_motion.cc
+          faint_streak.cc matched_search.cc pooled_measure.cc pooled_verdict.cc pooled_occlusion.cc pooled_streak.cc retinal_motion.cc
           looming.cc sensor_model.cc stereo_depth.cc swept_cap_fit.cc
           internal/arc_search.cc internal/band_kernels.cc internal/binned_camera.cc internal/chroma_classifier.cc
           internal/cap_models.cc internal/chessboard_distance.cc internal/edge_coverage.cc internal/footprint_model.cc

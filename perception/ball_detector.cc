@@ -231,7 +231,14 @@ Detection BallDetector::Impl::Detect(const ImageView<const std::uint8_t>& rgb, c
       Detection det = DetectBinned(rgb, frame, *gate, s);
       if (AtBinnedScale(det, s, frame)) return det;
     }
-    return DetectAt(rgb, frame, gate, 0, internal::Search::kWidenToImage);
+    Detection det = DetectAt(rgb, frame, gate, 0, internal::Search::kWidenToImage);
+    // A streak too faint for the colour test (or too long for its measurement).
+    if (frame.exposure_s > 0 && o_.faint_streaks && !det.measurement &&
+        (det.reason == Reason::kNoBlob || det.reason == Reason::kSmeared)) {
+      Detection faint = DetectFaintStreak(rgb, frame, gate);
+      if (faint.measurement) return faint;
+    }
+    return det;
   }
   // Pooled: from the scale the noise asks for down to half of it. A box wider than the ball mixes the
   // background into its colour (a dim ball against a bright sky is lost at once), a narrower one keeps

@@ -181,6 +181,20 @@ struct DetectorOptions {
   double streak_along_share = 0.25;
   double streak_along_unstamped = 0.5;
   double smeared_rho_share = 0.1;
+  // A faint streak (faint_streak.cc; faint_streaks, off by default: README, Perception): with an
+  // exposure, when the colour test finds no ball, a pixel counts as part ball where its unmixing
+  // against the local background leaves a residual under faint_residual_share of its difference
+  // from that background; the streak is where the 3 x 3 mean coverage reaches faint_seed_coverage;
+  // it is measured by the swept cap up to faint_max_smear diameters long.
+  bool faint_streaks = false;
+  double faint_residual_share = 0.25;
+  double faint_box_radii = 2.5;     // the background's median box: at least this many ball radii wide
+  double faint_min_contrast = 0.6;  // ... and whose radiance a / alpha is at least this share of the background's
+  int faint_sides_against = 1;     // of the eight sides' medians, how many may explain a streak's pixel
+  double faint_ring_coverage = 0.03;  // a blob whose surround has this mean coverage is part of a larger one
+  int faint_max_candidates = 8;     // blobs measured in turn (ChooseBlob's order) until one is a swept disc
+  double faint_seed_coverage = 0.08;
+  double faint_max_smear = 12.0;
   // Retinal motion (step 7): whether the measurement carries it, the streak's significance, and the
   // anisotropy's noise floors: streak_floor_px2 local pixels squared (the pixel grid's and the
   // renderer's few time samples per pixel) and streak_rel of the disc's own moment rho^2 / 4 (shading

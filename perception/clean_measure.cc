@@ -69,9 +69,11 @@ void BandBox(internal::CleanPass* pass) {
   pass->bx0 = bx0, pass->by0 = by0, pass->bx1 = bx1, pass->by1 = by1;
 }
 
+}  // namespace
+
 // The coverage's moments over the pixels it covers. The sums in scalar locals, element by element as
 // Eigen's (which would keep them in memory across the loop).
-internal::CleanMoments CoverageMoments(const internal::CoveredPixels& covered) {
+internal::CleanMoments internal::CoverageMoments(const internal::CoveredPixels& covered) {
   double omega = 0.0, area = 0.0, ray0 = 0.0, ray1 = 0.0, ray2 = 0.0, px0 = 0.0, px1 = 0.0;
   for (std::size_t k = 0; k < covered.size(); ++k) {
     const double a = covered.alpha[k], wa = covered.wa[k];
@@ -91,7 +93,7 @@ internal::CleanMoments CoverageMoments(const internal::CoveredPixels& covered) {
 
 // Elongation: second moments of the coverage in the tangent plane at the mean ray (a disc: rho^2 / 4
 // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
-internal::CleanElongation CoverageElongation(const internal::CoveredPixels& covered, const Eigen::Vector3d& axis0,
+internal::CleanElongation internal::CoverageElongation(const internal::CoveredPixels& covered, const Eigen::Vector3d& axis0,
                                              double omega, internal::ElongationTerms* terms) {
   Eigen::Vector3d t_az, t_el;
   AzElTangents(axis0, &t_az, &t_el);
@@ -115,8 +117,6 @@ internal::CleanElongation CoverageElongation(const internal::CoveredPixels& cove
   return e;
 }
 
-}  // namespace
-
 void internal::CoveredPixels::Elongation(const Eigen::Vector3d& axis, const Eigen::Vector3d& t_az,
                                          const Eigen::Vector3d& t_el, ElongationTerms* t) const {
   t->t00.resize(size()), t->t01.resize(size()), t->t11.resize(size());
@@ -132,15 +132,9 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   MeasureRegion(rgb, comps, blob, frame, &pass);
   BandBox(&pass);
   CollectPixels(&pass);
-  const internal::CleanMoments moments = CoverageMoments(pass.covered);
-  det->area_px = moments.area;
-  det->radius_px = std::sqrt(std::max(0.0, moments.area) / kPi);
-  if (moments.area > 0) det->centre_px = moments.sum_px / moments.area;
-  if (moments.area < o_.min_blob_px || !(moments.omega > 0.0)) {
-    det->reason = Reason::kTooSmall;
-    return;
-  }
-  const internal::CleanElongation elongation = CoverageElongation(pass.covered, moments.axis0, moments.omega, &pass.terms);
+  const internal::CleanMoments moments = internal::CoverageMoments(pass.covered);
+  if (!SeenEnough(moments, det)) return;
+  const internal::CleanElongation elongation = internal::CoverageElongation(pass.covered, moments.axis0, moments.omega, &pass.terms);
 
   const double pixel = camera_.PixelAngularSize(det->centre_px);
   const CapFitOptions fit_options = FitOptions(pixel);
@@ -184,6 +178,17 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
     FitStreak(pass.swept_samples, cap.fit.axis, cap.fit.rho, elongation.anisotropy, pixel, det);
   }
   CleanVerdict(moments, elongation, cap, occluded_below, eye_sweep, frame, CleanCovariance(cap.fit, pixel, streak), det);
+}
+
+bool BallDetector::Impl::SeenEnough(const internal::CleanMoments& moments, Detection* det) const {
+  det->area_px = moments.area;
+  det->radius_px = std::sqrt(std::max(0.0, moments.area) / kPi);
+  if (moments.area > 0) det->centre_px = moments.sum_px / moments.area;
+  if (moments.area < o_.min_blob_px || !(moments.omega > 0.0)) {
+    det->reason = Reason::kTooSmall;
+    return false;
+  }
+  return true;
 }
 
 void BallDetector::Impl::MeasureRegion(const ImageView<const std::uint8_t>& rgb, const Components& comps,

@@ -29,6 +29,14 @@ bool DetectorOptions::IsValid(std::string* why) const {
     return fail("need 0 < min_visible_fraction <= occluded_below <= 1");
   }
   if (!(smear_above >= 0 && smear_above <= max_smear)) return fail("need 0 <= smear_above <= max_smear");
+  if (!(faint_residual_share > 0)) return fail("faint_residual_share must be > 0");
+  if (!(faint_seed_coverage > 0 && faint_seed_coverage < 1)) return fail("faint_seed_coverage must be in (0, 1)");
+  if (!(faint_box_radii > 0)) return fail("faint_box_radii must be > 0");
+  if (!(faint_min_contrast >= 0)) return fail("faint_min_contrast must be >= 0");
+  if (faint_sides_against < 0 || faint_sides_against > 7) return fail("faint_sides_against must be in [0, 7]");
+  if (!(faint_ring_coverage > 0)) return fail("faint_ring_coverage must be > 0");
+  if (faint_max_candidates < 1) return fail("faint_max_candidates must be >= 1");
+  if (!(faint_max_smear >= max_smear)) return fail("need faint_max_smear >= max_smear");
   if (noise_model == NoiseModel::kNeural && !neural.IsValid(why)) return false;
   if (!(image_acuity_rad >= 0)) return fail("image_acuity_rad must be >= 0");
   if (!(color_jitter >= 0 && color_jitter <= 1)) return fail("color_jitter must be in [0, 1]");

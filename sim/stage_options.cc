@@ -25,6 +25,7 @@ perception::DetectorOptions DetectorOptionsFor(const scenes::Scene& s) {
   o.binned_radius_px = s.perception.binned_radius_px;
   o.noise_model = s.perception.noise_model;
   o.retinal_motion = o.streak_fit = s.perception.retinal_motion;
+  o.faint_streaks = s.perception.faint_streaks;
   o.neural.acuity_rad = s.perception.acuity_arcmin * kArcminToRad;
   o.neural.e2_rad = DegToRad(s.perception.neural_e2_deg);
   o.neural.depth_weber = s.perception.neural_depth_weber;

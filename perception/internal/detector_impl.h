@@ -18,6 +18,7 @@
 
 #include "perception/ball_detector.h"
 #include "perception/cap_fit.h"
+#include "perception/swept_cap_fit.h"
 #include "perception/internal/arc_search.h"
 #include "perception/internal/binned_camera.h"
 #include "perception/internal/chroma_classifier.h"
@@ -134,6 +135,12 @@ struct CleanElongation {
   Eigen::Vector2d anisotropy = Eigen::Vector2d::Zero();  // (m00 - m11, 2 m01) (retinal_motion.cc)
   double edge_omega2 = 0.0;
 };
+
+// The coverage's moments over the pixels it covers, and its elongation about their mean ray
+// (clean_measure.cc; faint_streak.cc measures a faint streak by them).
+CleanMoments CoverageMoments(const CoveredPixels& covered);
+CleanElongation CoverageElongation(const CoveredPixels& covered, const Eigen::Vector3d& axis0, double omega,
+                                   ElongationTerms* terms);
 
 // How much of a fitted cap the image holds (inside) and, of that, how much is seen (visible), with
 // what a whole ball's seen fraction could miss by chance (visible_sigma).
@@ -256,6 +263,8 @@ class BallDetector::Impl {
   // clean_measure.cc: the measurement of a clean image (steps 3-6), in the order of the calls.
   void Measure(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
                const FrameInfo& frame, Detection* det) const;
+  // The seen coverage's area and centre into *det; false (too_small) when it is under min_blob_px.
+  bool SeenEnough(const internal::CleanMoments& moments, Detection* det) const;
   // (3) The region of interest around the blob, widened while a streak's tail reaches its edge, and
   // the coverage over it.
   void MeasureRegion(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,
@@ -274,6 +283,33 @@ class BallDetector::Impl {
   void CleanVerdict(const internal::CleanMoments& moments, const internal::CleanElongation& elongation,
                     const internal::CleanCap& cap, double occluded_below, double eye_sweep, const FrameInfo& frame,
                     Eigen::Matrix3d cov, Detection* det) const;
+  // faint_streak.cc: with an exposure, a streak whose every pixel is too mixed with the background for
+  // the colour test (a ball swept over more than about two diameters), found and measured by its
+  // pixels' coverage unmixed against the local background; searched in the gate's window or, ungated,
+  // the whole image.
+  Detection DetectFaintStreak(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
+                              const std::optional<Gate>& gate) const;
+  // The search with the background's median over (2 half + 1)^2 pixels.
+  Detection FaintStreakAt(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame, const std::optional<Gate>& gate,
+                          int half) const;
+  // Each window pixel's unmixing against the median (alpha where it explains the pixel: mixed), and
+  // the coverage of those that stand out from every side (evidence).
+  void FaintCoverageMap(const cv::Mat& crop, const cv::Mat& median, const Window& w, int half, std::vector<float>* alpha,
+                        std::vector<std::uint8_t>* mixed, cv::Mat* evidence) const;
+  // The blobs in ChooseBlob's order, each measured until one is (else the first one's failure, or det).
+  Detection FirstFaintCandidate(const Components& comps, const std::vector<float>& alpha,
+                                const std::vector<std::uint8_t>& mixed, const FrameInfo& frame,
+                                const std::optional<Gate>& gate, Detection det) const;
+  // The chosen faint blob measured by its coverage's moments (alpha, mixed: the window's unmixing).
+  void MeasureFaintStreak(const Components& comps, const Blob& blob, const std::vector<float>& alpha,
+                          const std::vector<std::uint8_t>& mixed, const FrameInfo& frame, Detection* det) const;
+  // The swept cap fitted to the region's coverage (samples) from the moments of the pixels the mix
+  // explains (covered), and its verdict.
+  void FitFaintStreak(const internal::CoveredPixels& covered, std::span<const CoverageSample> samples,
+                      const FrameInfo& frame, Detection* det) const;
+  // The faint streak's measurement from its swept cap: the fit's covariance, its floors and what the
+  // model misses, inflated; reason smeared.
+  void FaintVerdict(const SweptCapFit& fit, double pixel, const FrameInfo& frame, Detection* det) const;
   // pooled_measure.cc: the cap fitted to every pixel's coverage, unmixed from the raw (noisy) pixels
   // between the ball's and the background's mean colours, with the noise the sensor model predicts.
   void MeasurePooled(const ImageView<const std::uint8_t>& rgb, const Components& comps, const Blob& blob,

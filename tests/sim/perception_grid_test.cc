@@ -106,6 +106,47 @@ TEST(PerceptionGrid, TheSmearTierHoldsMoreLongStreaksWithinTheirSigmas) {
   EXPECT_LT(n_tier, n_off);
 }
 
+TEST(PerceptionGrid, FaintStreaksMeasureLongExposuresTheColourTestMisses) {
+  EYECATCH_SKIP_UNDER_ASAN("two grids of long exposures; the release suite runs it");
+  // Bright 20 ms exposures, pursuit and saccades, the three cameras and both balls, on a seed none of
+  // the README's figures come from, with perception.faint_streaks off and on: the same frames.
+  PerceptionGridOptions o;
+  o.light_levels = {0.0};
+  o.exposures = {{0.02, EyeMotion::kPursuit}, {0.02, EyeMotion::kSaccade}};
+  o.frames_per_cell = 12;
+  o.seed = 13;
+  scenes::Scene scene = scenes::DefaultScene();
+  const std::vector<GridCell> off = RunPerceptionGrid(scene, o);
+  scene.perception.faint_streaks = true;
+  const std::vector<GridCell> on = RunPerceptionGrid(scene, o);
+  ASSERT_EQ(off.size(), on.size());
+  int frames = 0, measured_off = 0, added = 0, added_inside = 0;
+  for (std::size_t c = 0; c < off.size(); ++c) {
+    ASSERT_EQ(off[c].frame_results.size(), on[c].frame_results.size());
+    for (std::size_t i = 0; i < off[c].frame_results.size(); ++i) {
+      const GridFrame &a = off[c].frame_results[i], &b = on[c].frame_results[i];
+      ++frames;
+      // The search runs only where the colour test measured nothing: what it measured stays.
+      if (a.measured) {
+        ++measured_off;
+        EXPECT_TRUE(b.measured);
+        EXPECT_EQ(a.direction_md, b.direction_md);
+        continue;
+      }
+      if (!b.measured) continue;
+      ++added;
+      EXPECT_EQ(b.reason, perception::Reason::kSmeared);
+      added_inside += b.direction_md <= 3.0 && std::abs(b.range_z) <= 3.0;
+    }
+  }
+  std::printf("measured %d of %d frames without the faint search, %d more with it, %d of them inside 3 sigma\n",
+              measured_off, frames, added, added_inside);
+  // The README's figures: about a third of the frames the colour test misses measured, most of them
+  // honestly (the rest fragments of near balls' wide smears, measured small: why it is off by default).
+  EXPECT_GE(added, 0.25 * (frames - measured_off));
+  EXPECT_GE(added_inside, 0.85 * added);
+}
+
 TEST(PerceptionGrid, TheStreakIsAVelocityMeasurementInsideItsSigmas) {
   EYECATCH_SKIP_UNDER_ASAN("a grid of exposures; the release suite runs it");
   // Bright and 40 e-, 5-20 ms in pursuit and saccades, the three cameras and both balls (a seed no
