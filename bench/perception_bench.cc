@@ -3,7 +3,8 @@
 // renderer from the default world: the ball at 4 m near the fovea (pursuit, r ~ 8 px), at 0.8 m
 // (r ~ 45 px, just before the catch; gated, it is measured on 4 x 4 bins: beside it the same on every
 // pixel, as before binning), 20 degrees out (r ~ 1.5 px, before the first saccade) and at 4 m again
-// over a 10 ms exposure, crossing at 8 m/s (the swept-cap streak fit, beside the still one). In dim
+// over a 10 ms exposure, crossing at 8 m/s (the swept-cap streak fit, beside the still one), and over
+// 20 ms at 16 m/s (a faint streak, which the colour test does not find). In dim
 // light (40 e- at white, 3 e- read noise) on a 128 px fisheye, a ball 1 m away 25 degrees above the
 // gaze (r ~ 2.5 px), searched without a gate: the pooled boxes miss it and the matched search at its
 // scale measures it (beside it the pooled search alone, which fails: the fallback's cost).
@@ -69,8 +70,12 @@ struct Setup {
     const Eigen::Vector3d eye = pose.X_WL[scenes::kHead] * body.X_HE0().translation();
     const struct {
       int id;
-      double range, ecc_deg, exposure_s;
-    } kinds[] = {{0, 4.0, 0.5, 0.0}, {1, 0.8, 0.5, 0.0}, {2, 4.0, 20.0, 0.0}, {3, 4.0, 0.5, 0.01}};
+      double range, ecc_deg, exposure_s, speed_mps;
+    } kinds[] = {{0, 4.0, 0.5, 0.0, 0.0},
+                 {1, 0.8, 0.5, 0.0, 0.0},
+                 {2, 4.0, 20.0, 0.0, 0.0},
+                 {3, 4.0, 0.5, 0.01, 8.0},
+                 {4, 4.0, 0.5, 0.02, 16.0}};
     for (const auto& k : kinds) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.translation() = eye;
@@ -80,8 +85,9 @@ struct Setup {
       render::FrameRequest r;
       Case c;
       render::Exposure ex = render::Exposure::Still(X, {p_W, true, pose.X_WL});
-      // With an exposure the ball crosses the line of sight at 8 m/s: a streak of about a diameter.
-      ex.open.p_WBall = p_W - k.exposure_s * (X.linear() * Eigen::Vector3d(0.0, 8.0, 0.0));
+      // With an exposure the ball crosses the line of sight: at 8 m/s over 10 ms a streak of about a
+      // diameter, at 16 m/s over 20 ms of about four (a faint streak: no pixel keeps the ball's colour).
+      ex.open.p_WBall = p_W - k.exposure_s * (X.linear() * Eigen::Vector3d(0.0, k.speed_mps, 0.0));
       c.frame = renderer.Render(camera, ex, r);
       c.X_WE = X;
       c.exposure_s = k.exposure_s;
@@ -194,7 +200,13 @@ BENCHMARK(BM_DetectGated_Fovea80cm_Unbinned);
 BENCHMARK(BM_DetectFull_Fovea80cm);
 BENCHMARK(BM_DetectGated_Periphery20deg);
 BENCHMARK(BM_DetectFull_Periphery20deg);
+// The ball at 4 m streaking four diameters over 20 ms: found and measured by the faint-streak search
+// (perception/faint_streak.cc), after the colour test found nothing.
+void BM_DetectGated_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, true); }
+void BM_DetectFull_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, false); }
 BENCHMARK(BM_DetectGated_Fovea4m_Streak10ms);
+BENCHMARK(BM_DetectGated_Fovea4m_FaintStreak20ms);
+BENCHMARK(BM_DetectFull_Fovea4m_FaintStreak20ms);
 BENCHMARK(BM_DetectGated_Fovea4m_Streak10ms_SweptFit);
 
 }  // namespace

@@ -44,6 +44,10 @@
 //     evidence instead (internal/detector_impl.h, pooled_measure.cc): segmentation on the image
 //     box-filtered at the scale the noise needs, and the cap fitted to all raw pixels' coverages, whose
 //     noise the sensor model predicts; a ball the noise hides is low_snr.
+//  With an exposure, on a clean image where the colour test finds no ball (a streak over more than
+//     about two diameters, whose every pixel is too mixed with the background: faint_streaks),
+//     faint_streak.cc unmixes each pixel against its local median, and measures the streak it finds by
+//     the swept cap (smeared, no streak vector).
 //  7. Retinal motion (with an exposure; retinal_motion.cc): the streak's vector, first from the
 //     coverage's second moments about the axis (a disc swept by L along phi adds L^2 / 12 along phi:
 //     their anisotropy (m00 - m11, 2 m01) = L^2 / 12 (cos 2 phi, sin 2 phi) tells L and phi, not the
@@ -181,15 +185,19 @@ struct DetectorOptions {
   double streak_along_share = 0.25;
   double streak_along_unstamped = 0.5;
   double smeared_rho_share = 0.1;
-  // A faint streak (faint_streak.cc; faint_streaks, off by default: README, Perception): with an
+  // A faint streak (faint_streak.cc; README, Perception): with an
   // exposure, when the colour test finds no ball, a pixel counts as part ball where its unmixing
   // against the local background leaves a residual under faint_residual_share of its difference
   // from that background; the streak is where the 3 x 3 mean coverage reaches faint_seed_coverage;
   // it is measured by the swept cap up to faint_max_smear diameters long.
-  bool faint_streaks = false;
+  bool faint_streaks = true;
   double faint_residual_share = 0.25;
   double faint_box_radii = 2.5;     // the background's median box: at least this many ball radii wide
-  double faint_min_contrast = 0.6;  // ... and whose radiance a / alpha is at least this share of the background's
+  // ... and whose radiance a / alpha is at least this share of the background's or, before a bright
+  // one (the ball's own shaded side against the sky), faint_min_radiance (linear, along the ball's
+  // colour direction)
+  double faint_min_contrast = 0.6;
+  double faint_min_radiance = 0.3;
   int faint_sides_against = 1;     // of the eight sides' medians, how many may explain a streak's pixel
   double faint_ring_coverage = 0.03;  // a blob whose surround has this mean coverage is part of a larger one
   int faint_max_candidates = 8;     // blobs measured in turn (ChooseBlob's order) until one is a swept disc

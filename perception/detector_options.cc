@@ -33,6 +33,7 @@ bool DetectorOptions::IsValid(std::string* why) const {
   if (!(faint_seed_coverage > 0 && faint_seed_coverage < 1)) return fail("faint_seed_coverage must be in (0, 1)");
   if (!(faint_box_radii > 0)) return fail("faint_box_radii must be > 0");
   if (!(faint_min_contrast >= 0)) return fail("faint_min_contrast must be >= 0");
+  if (!(faint_min_radiance >= 0)) return fail("faint_min_radiance must be >= 0");
   if (faint_sides_against < 0 || faint_sides_against > 7) return fail("faint_sides_against must be in [0, 7]");
   if (!(faint_ring_coverage > 0)) return fail("faint_ring_coverage must be > 0");
   if (faint_max_candidates < 1) return fail("faint_max_candidates must be >= 1");

@@ -7,14 +7,15 @@
 //   p = a c + beta g  (least squares),   alpha = 1 - beta,
 // counted where the mix explains the pixel (a residual small beside p - g) and the ball's radiance
 // a / alpha is a fair share of the background's (a texture a little darker than its median unmixes as
-// a dim ball). The streak is where the 3 x 3 mean of that coverage stands clear of zero and the pixel
-// stands out from the medians on every side (a region's edge matches its own region on three). The
-// candidates, nearest the gate's prediction first (ungated: the visual axis), are measured by the
-// swept cap (perception/swept_cap_fit.h) fitted to every pixel within a ball's width of the blob;
-// the first that is whole (its ring clear, its streak on the pixels) is the measurement, with the
-// fit's covariance, its floors and what the model misses (shares of the streak along it and of rho),
-// inflated by degraded_inflation, reason `smeared`. Ungated, the median's box runs over three scales,
-// a measurement kept only by a box wide enough for the ball it measured.
+// a dim ball; against a bright sky a fixed radiance suffices). The streak is where the 3 x 3 mean of
+// that coverage stands clear of zero and the pixel stands out from the medians on every side (a
+// region's edge matches its own region on three). The candidates, nearest the gate's prediction
+// first (ungated: the visual axis), are measured by the swept cap (perception/swept_cap_fit.h) fitted
+// to every pixel within a ball's width of the blob; the first that is whole (its ring clear, its
+// streak on the pixels) is the measurement, with the fit's covariance, its floors and what the model
+// misses (shares of the streak along it and of rho), inflated by degraded_inflation, reason `smeared`.
+// Ungated, the median's box runs over three scales from the widest, a measurement kept only by a box
+// wide enough for the ball it measured.
 
 #include <algorithm>
 #include <cmath>
@@ -30,11 +31,11 @@
 namespace eyecatch::perception {
 namespace {
 
-
-// p = a c + beta g by least squares: alpha = 1 - beta where a > 0 and the residual is under
-// `residual_share` of |p - g| (and the 8-bit code's step); false where c and g are nearly parallel.
+// p = a c + beta g by least squares: alpha = 1 - beta where the ball's radiance a / alpha is above
+// min_contrast |g| or min_radiance and the residual is under `residual_share` of |p - g| (and the
+// 8-bit code's step); false where c and g are nearly parallel.
 bool Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vector3f& c, float residual_share,
-           float min_contrast, float* alpha) {
+           float min_contrast, float min_radiance, float* alpha) {
   const float ncc = c.dot(c), ncg = c.dot(g), ngg = g.dot(g);
   const float det = ncc * ngg - ncg * ncg;
   if (!(det > 1e-3f * ncc * ngg)) return false;
@@ -42,7 +43,8 @@ bool Unmix(const Eigen::Vector3f& p, const Eigen::Vector3f& g, const Eigen::Vect
   const float a = (ngg * bc - ncg * bg) / det, beta = (ncc * bg - ncg * bc) / det;
   // The ball's radiance a / alpha beside the background's: a texture a little darker or more
   // saturated than its surround's median also unmixes as a share of the ball, but a dim one.
-  if (!(a > min_contrast * (1.0f - beta) * g.norm()) || !(beta < 1.0f)) return false;
+  const float a_min = (1.0f - beta) * std::min(min_contrast * g.norm(), min_radiance);
+  if (!(a > a_min) || !(beta < 1.0f)) return false;
   const float residual = (p - a * c - beta * g).norm();
   constexpr float kStep = 2.0f / 255.0f;  // a few codes of the 8-bit image, in linear units
   if (!(residual <= residual_share * (p - g).norm() + kStep * (1.0f + g.norm()))) return false;
@@ -70,16 +72,41 @@ double RingCoverage(const cv::Mat& ring, const cv::Mat& near, int rx0, int ry0, 
   return n > 0 ? sum / n : 0.0;
 }
 
+// The median over the (2 half + 1)^2 box around each pixel. Beyond 7 px the image is first averaged
+// over f x f blocks (f = half / 7) and the median taken over 15 x 15 of them: the same box, a fraction
+// of the work (a thin streak stays a minority of the blocks as of the pixels).
+void LocalMedian(const cv::Mat& image, int half, cv::Mat* median) {
+  constexpr int kBase = 7;
+  const int f = std::max(1, half / kBase);
+  if (f == 1) {
+    cv::medianBlur(image, *median, 2 * half + 1);
+    return;
+  }
+  thread_local cv::Mat small, small_median;
+  const cv::Size size((image.cols + f - 1) / f, (image.rows + f - 1) / f);
+  cv::resize(image, small, size, 0, 0, cv::INTER_AREA);
+  cv::medianBlur(small, small_median, 2 * kBase + 1);
+  cv::resize(small_median, *median, image.size(), 0, 0, cv::INTER_LINEAR);
+}
+
+// The point of the blob's box nearest to uv: a streak reaches back from where the gate predicts the
+// ball at the shutter's close by its length, so its centroid (mid-exposure) lies half a streak off.
+Eigen::Vector2d NearestInBox(const internal::Blob& b, const Eigen::Vector2d& uv) {
+  return {std::clamp(uv.x(), static_cast<double>(b.x0), static_cast<double>(b.x1 - 1)),
+          std::clamp(uv.y(), static_cast<double>(b.y0), static_cast<double>(b.y1 - 1))};
+}
+
 }  // namespace
 
 Detection BallDetector::Impl::DetectFaintStreak(const ImageView<const std::uint8_t>& rgb, const FrameInfo& frame,
                                                 const std::optional<Gate>& gate) const {
   // The background's median over a box of 2 half + 1 pixels a side, at least faint_box_radii ball
   // radii across the path (wider and the box's own colours mix into it, narrower and the ball is the
-  // median): the gate's predicted ball says which; ungated, the scales in turn, each measurement kept
-  // only by a scale that wide for the ball it measured.
-  const int gated_half = gate ? std::clamp(static_cast<int>(std::ceil(o_.faint_box_radii * gate->radius_px)), 7, 31) : 0;
-  const std::vector<int> halves = gate ? std::vector<int>{gated_half} : std::vector<int>{7, 15, 31};
+  // median): the gate's predicted ball says which; ungated, the scales from the widest, each
+  // measurement kept only by a scale that wide for the ball it measured.
+  const int gated_half =
+      gate ? std::clamp(static_cast<int>(std::ceil(o_.faint_box_radii * gate->radius_px)), 7, 31) : 0;
+  const std::vector<int> halves = gate ? std::vector<int>{gated_half} : std::vector<int>{31, 15, 7};
   std::optional<Detection> failed;
   for (const int half : halves) {
     Detection det = FaintStreakAt(rgb, frame, gate, half);
@@ -96,13 +123,20 @@ Detection BallDetector::Impl::FaintStreakAt(const ImageView<const std::uint8_t>&
                                             const std::optional<Gate>& gate, int half) const {
   Detection det;
   det.reason = Reason::kNoBlob;
-  const Window w = gate ? GateWindow(*gate) : Window{0, 0, W_, H_};
-  if (w.area() == 0) return det;
+  // Gated, the window grows by the median's box: a streak reaches back from the predicted ball by its
+  // length, and the median needs background around it.
+  Window w = Window{0, 0, W_, H_};
+  if (gate) {
+    const Window g = GateWindow(*gate);
+    if (g.area() == 0) return det;
+    const int x0 = std::max(0, g.x - half), y0 = std::max(0, g.y - half);
+    w = {x0, y0, std::min(W_, g.x + g.width + half) - x0, std::min(H_, g.y + g.height + half) - y0};
+  }
   thread_local cv::Mat crop, median;
   cv::Mat(H_, W_, CV_8UC3, const_cast<std::uint8_t*>(rgb.row(0)), static_cast<std::size_t>(rgb.row(1) - rgb.row(0)))(
       cv::Rect(w.x, w.y, w.width, w.height))
       .copyTo(crop);
-  cv::medianBlur(crop, median, 2 * half + 1);
+  LocalMedian(crop, half, &median);
   thread_local std::vector<float> alpha;
   thread_local std::vector<std::uint8_t> mixed;
   thread_local cv::Mat evidence, mean;
@@ -137,6 +171,7 @@ void BallDetector::Impl::FaintCoverageMap(const cv::Mat& crop, const cv::Mat& me
   evidence->create(w.height, w.width, CV_32F);
   const float residual_share = static_cast<float>(o_.faint_residual_share);
   const float min_contrast = static_cast<float>(o_.faint_min_contrast);
+  const float min_radiance = static_cast<float>(o_.faint_min_radiance);
   // A ball's streak, a line, stands out from the background on every side; a pixel of a region's
   // edge (a wall's top against the sky, whose median there is the sky's) matches the region's own
   // median on the three sides facing into it. The sides: the medians half a box away in the eight
@@ -148,10 +183,9 @@ void BallDetector::Impl::FaintCoverageMap(const cv::Mat& crop, const cv::Mat& me
       const int sx = x + kDir[k][0] * half, sy = y + kDir[k][1] * half;
       if (sx < 0 || sy < 0 || sx >= w.width || sy >= w.height || At(w.x + sx, w.y + sy).solid_angle == 0.0f) continue;
       const std::uint8_t* s8 = median.ptr<std::uint8_t>(sy) + 3 * sx;
+      const Eigen::Vector3f side(lin[s8[0]], lin[s8[1]], lin[s8[2]]);
       float side_alpha = 0.0f;
-      if (!Unmix(p, Eigen::Vector3f(lin[s8[0]], lin[s8[1]], lin[s8[2]]), c, residual_share, min_contrast, &side_alpha)) {
-        ++against;
-      }
+      if (!Unmix(p, side, c, residual_share, min_contrast, min_radiance, &side_alpha)) ++against;
     }
     return against <= o_.faint_sides_against;
   };
@@ -165,7 +199,7 @@ void BallDetector::Impl::FaintCoverageMap(const cv::Mat& crop, const cv::Mat& me
       const Eigen::Vector3f p(lin[p8[3 * x]], lin[p8[3 * x + 1]], lin[p8[3 * x + 2]]);
       const Eigen::Vector3f g(lin[g8[3 * x]], lin[g8[3 * x + 1]], lin[g8[3 * x + 2]]);
       float a = 0.0f;
-      if (!Unmix(p, g, c, residual_share, min_contrast, &a)) continue;
+      if (!Unmix(p, g, c, residual_share, min_contrast, min_radiance, &a)) continue;
       (*alpha)[i] = a, (*mixed)[i] = 1;
       if (StandsOut(p, x, y)) e[x] = std::clamp(a, 0.0f, 1.0f);
     }
@@ -180,18 +214,20 @@ Detection BallDetector::Impl::FirstFaintCandidate(const Components& comps, const
   std::vector<const Blob*> order;
   for (const Blob& b : comps.blobs) order.push_back(&b);
   const auto rank = [&](const Blob* b) {
-    if (gate) return gate->Distance2(b->centroid);
+    if (gate) return gate->Distance2(NearestInBox(*b, gate->uv));
     const Eigen::Vector2d uv = b->centroid.array().round().matrix();
-    const double ecc = std::acos(std::clamp(static_cast<double>(At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x()), -1.0, 1.0));
+    const double cos_ecc = At(static_cast<int>(uv.x()), static_cast<int>(uv.y())).ray.x();
+    const double ecc = std::acos(std::clamp(cos_ecc, -1.0, 1.0));
     return b->pixels >= o_.choice_min_px ? ecc : ecc + 10.0;
   };
   std::stable_sort(order.begin(), order.end(), [&](const Blob* a, const Blob* b) { return rank(a) < rank(b); });
-  if (order.size() > static_cast<std::size_t>(o_.faint_max_candidates)) order.resize(static_cast<std::size_t>(o_.faint_max_candidates));
+  const std::size_t most = static_cast<std::size_t>(o_.faint_max_candidates);
+  if (order.size() > most) order.resize(most);
   for (const Blob* b : order) {
     Detection candidate = det;
     candidate.gated = gate.has_value();
     candidate.centre_px = b->centroid;
-    candidate.gate_distance = gate ? std::sqrt(gate->Distance2(b->centroid)) : 0.0;
+    candidate.gate_distance = gate ? std::sqrt(gate->Distance2(NearestInBox(*b, gate->uv))) : 0.0;
     if (gate && candidate.gate_distance > o_.gate_sigmas) break;  // the rest are further still
     MeasureFaintStreak(comps, *b, alpha, mixed, frame, &candidate);
     if (candidate.measurement) return candidate;
@@ -285,7 +321,8 @@ void BallDetector::Impl::FitFaintStreak(const internal::CoveredPixels& covered, 
   FaintVerdict(*fit, pixel, frame, det);
 }
 
-void BallDetector::Impl::FaintVerdict(const SweptCapFit& fit, double pixel, const FrameInfo& frame, Detection* det) const {
+void BallDetector::Impl::FaintVerdict(const SweptCapFit& fit, double pixel, const FrameInfo& frame,
+                                      Detection* det) const {
   // The fit's covariance, its floors, and what the model misses (the path's curve and the speed's
   // change over the exposure, the shading): a share of the streak along it and of rho every way.
   Eigen::Matrix3d cov = fit.cov.topLeftCorner<3, 3>();

@@ -116,6 +116,7 @@ TEST(PerceptionGrid, FaintStreaksMeasureLongExposuresTheColourTestMisses) {
   o.frames_per_cell = 12;
   o.seed = 13;
   scenes::Scene scene = scenes::DefaultScene();
+  scene.perception.faint_streaks = false;
   const std::vector<GridCell> off = RunPerceptionGrid(scene, o);
   scene.perception.faint_streaks = true;
   const std::vector<GridCell> on = RunPerceptionGrid(scene, o);
@@ -141,10 +142,10 @@ TEST(PerceptionGrid, FaintStreaksMeasureLongExposuresTheColourTestMisses) {
   }
   std::printf("measured %d of %d frames without the faint search, %d more with it, %d of them inside 3 sigma\n",
               measured_off, frames, added, added_inside);
-  // The README's figures: about a third of the frames the colour test misses measured, most of them
-  // honestly (the rest fragments of near balls' wide smears, measured small: why it is off by default).
-  EXPECT_GE(added, 0.25 * (frames - measured_off));
-  EXPECT_GE(added_inside, 0.85 * added);
+  // The README's figures: about two thirds of the frames the colour test misses measured, most of
+  // them honestly (the rest fragments of wider smears, measured small).
+  EXPECT_GE(added, 0.5 * (frames - measured_off));
+  EXPECT_GE(added_inside, 0.9 * added);
 }
 
 TEST(PerceptionGrid, TheStreakIsAVelocityMeasurementInsideItsSigmas) {
