@@ -37,6 +37,7 @@ struct Setup {
   perception::BallDetector detector{camera, Options()};
   perception::BallDetector unbinned{camera, Unbinned()};  // the previous version: every ball on pixels
   perception::BallDetector swept{camera, SweptFit()};     // the streak from the swept cap
+  perception::BallDetector faint{camera, FaintStreaks()};  // perception.faint_streaks on
   struct Case {
     render::Frame frame;
     Eigen::Isometry3d X_WE;
@@ -55,6 +56,12 @@ struct Setup {
   perception::DetectorOptions SweptFit() const {
     perception::DetectorOptions o = Options();
     o.streak_fit = true;
+    return o;
+  }
+
+  perception::DetectorOptions FaintStreaks() const {
+    perception::DetectorOptions o = Options();
+    o.faint_streaks = true;
     return o;
   }
 
@@ -163,9 +170,9 @@ void BM_InRange(benchmark::State& state) {
 }
 BENCHMARK(BM_InRange);
 
-void Detect(benchmark::State& state, int id, bool gated, bool binned = true, bool swept = false) {
+void Detect(benchmark::State& state, int id, bool gated, bool binned = true, bool swept = false, bool faint = false) {
   Setup& s = Get();
-  const perception::BallDetector& detector = swept ? s.swept : binned ? s.detector : s.unbinned;
+  const perception::BallDetector& detector = faint ? s.faint : swept ? s.swept : binned ? s.detector : s.unbinned;
   const auto& c = s.cases.at(id);
   std::optional<perception::Gate> gate;
   if (gated) gate = perception::PredictGate(c.estimate, c.X_WE, s.camera, s.scene.ball.radius_m);
@@ -201,9 +208,9 @@ BENCHMARK(BM_DetectFull_Fovea80cm);
 BENCHMARK(BM_DetectGated_Periphery20deg);
 BENCHMARK(BM_DetectFull_Periphery20deg);
 // The ball at 4 m streaking four diameters over 20 ms: found and measured by the faint-streak search
-// (perception/faint_streak.cc), after the colour test found nothing.
-void BM_DetectGated_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, true); }
-void BM_DetectFull_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, false); }
+// (perception/faint_streak.cc, perception.faint_streaks), after the colour test found nothing.
+void BM_DetectGated_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, true, true, false, true); }
+void BM_DetectFull_Fovea4m_FaintStreak20ms(benchmark::State& s) { Detect(s, 4, false, true, false, true); }
 BENCHMARK(BM_DetectGated_Fovea4m_Streak10ms);
 BENCHMARK(BM_DetectGated_Fovea4m_FaintStreak20ms);
 BENCHMARK(BM_DetectFull_Fovea4m_FaintStreak20ms);

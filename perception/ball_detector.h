@@ -185,12 +185,12 @@ struct DetectorOptions {
   double streak_along_share = 0.25;
   double streak_along_unstamped = 0.5;
   double smeared_rho_share = 0.1;
-  // A faint streak (faint_streak.cc; README, Perception): with an
+  // A faint streak (faint_streak.cc; faint_streaks, off by default: README, Perception): with an
   // exposure, when the colour test finds no ball, a pixel counts as part ball where its unmixing
   // against the local background leaves a residual under faint_residual_share of its difference
   // from that background; the streak is where the 3 x 3 mean coverage reaches faint_seed_coverage;
   // it is measured by the swept cap up to faint_max_smear diameters long.
-  bool faint_streaks = true;
+  bool faint_streaks = false;
   double faint_residual_share = 0.25;
   double faint_box_radii = 2.5;     // the background's median box: at least this many ball radii wide
   // ... and whose radiance a / alpha is at least this share of the background's or, before a bright

@@ -90,7 +90,7 @@ struct PerceptionOptions {
   double neural_depth_weber = 0.05; // neural: depth noise as a fraction of the range
   double stereo_acuity_arcsec = 30.0;  // neural, two eyes: the disparity noise a person adds
   bool retinal_motion = false;      // with an exposure, the ball's streak as a velocity measurement
-  bool faint_streaks = true;        // with an exposure, streaks too mixed for the colour test unmixed and measured
+  bool faint_streaks = false;       // with an exposure, streaks too mixed for the colour test unmixed and measured
   bool looming = false;             // the ball's growth since a frame 50 ms or more before, a measurement
   double neural_ttc_weber = 0.065;  // neural: the looming rate's noise / the rate
   double latency_s = 0.1;           // a measurement of time t reaches the estimator at t + latency_s

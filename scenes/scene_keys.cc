@@ -168,7 +168,7 @@ void PerceptionKeys(std::vector<KeyEntry>* k) {
   k->push_back(Bool("perception.faint_streaks",
                    "with an exposure, a streak the colour test cannot find (a ball swept over more than about "
                    "two diameters) found by unmixing each pixel against its background and measured by the "
-                   "swept cap (README, Perception)",
+                   "swept cap; off, as it measures a few percent of them confidently wrong (README, Perception)",
                    [](Scene& s) -> bool& { return s.perception.faint_streaks; }));
   k->push_back(Bool("perception.looming",
                    "the ball's growth on the retina since a measured frame 50-200 ms before, as the rate of "
