@@ -93,8 +93,9 @@ internal::CleanMoments internal::CoverageMoments(const internal::CoveredPixels& 
 
 // Elongation: second moments of the coverage in the tangent plane at the mean ray (a disc: rho^2 / 4
 // along every direction; a disc swept over L: L^2 / 12 more along the sweep, the same across it).
-internal::CleanElongation internal::CoverageElongation(const internal::CoveredPixels& covered, const Eigen::Vector3d& axis0,
-                                             double omega, internal::ElongationTerms* terms) {
+internal::CleanElongation internal::CoverageElongation(const internal::CoveredPixels& covered,
+                                                       const Eigen::Vector3d& axis0, double omega,
+                                                       internal::ElongationTerms* terms) {
   Eigen::Vector3d t_az, t_el;
   AzElTangents(axis0, &t_az, &t_el);
   covered.Elongation(axis0, t_az, t_el, terms);
@@ -134,7 +135,8 @@ void BallDetector::Impl::Measure(const ImageView<const std::uint8_t>& rgb, const
   CollectPixels(&pass);
   const internal::CleanMoments moments = internal::CoverageMoments(pass.covered);
   if (!SeenEnough(moments, det)) return;
-  const internal::CleanElongation elongation = internal::CoverageElongation(pass.covered, moments.axis0, moments.omega, &pass.terms);
+  const internal::CleanElongation elongation =
+      internal::CoverageElongation(pass.covered, moments.axis0, moments.omega, &pass.terms);
 
   const double pixel = camera_.PixelAngularSize(det->centre_px);
   const CapFitOptions fit_options = FitOptions(pixel);
